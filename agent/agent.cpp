@@ -1,0 +1,146 @@
+#include "agent.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "swarm/graph.hpp"
+#include "swarm/scenario.hpp"
+
+namespace swarm {
+
+Agent::Agent(const MissionConfig& cfg, int id)
+    : cfg_(cfg),
+      id_(id),
+      grid_(make_grid(cfg)),
+      pheromone_field_(grid_),
+      planner_(grid_, cfg.planner, cfg.comm.range_m) {
+  if (id < 1 || id > cfg.team.size) throw std::invalid_argument("Agent: id out of range [1, team.size]");
+  const std::size_t cells = static_cast<std::size_t>(grid_.cell_count());
+  q_.assign(cells, log_odds(cfg.maps.prior_p));
+  h_.assign(cells, static_cast<float>(q_.front()));
+  eta_.assign(cells, uncertainty(q_.front(), cfg.maps.k_eta));
+  pheromone_.assign(cells, 0.0);
+  release_.assign(cells, 0);
+  last_seen_.assign(cells, -1.0);
+}
+
+void Agent::mark_seen(const Cell& at, double t) {
+  grid_.for_each_fov_cell(at, [&](int idx) { last_seen_[idx] = t; });
+}
+
+Share Agent::sense(const SensorReading& reading) {
+  if (static_cast<int>(reading.agent) != id_) throw std::invalid_argument("Agent::sense: reading for another agent");
+  step_ = reading.step;
+  pose_ = reading.pose;
+  sensed_ = true;
+  std::vector<Observation> obs;
+  obs.reserve(reading.observations.size());
+  for (const auto& o : reading.observations) {
+    if (o.cell_index >= q_.size()) throw std::invalid_argument("Agent::sense: observation outside the map");
+    obs.push_back({static_cast<int>(o.cell_index), o.detected});
+  }
+  std::vector<double> h(q_);
+  apply_observations(h, obs, cfg_.sensor.p_detect, cfg_.sensor.p_false, cfg_.maps.q_max);  // (12)
+  for (std::size_t c = 0; c < h.size(); ++c) h_[c] = static_cast<float>(h[c]);
+  mark_seen(pose_.cell, step_ * cfg_.time.dt_s);
+
+  Share share;
+  share.step = step_;
+  share.src = static_cast<std::uint32_t>(id_);
+  share.pose = pose_;
+  share.h = h_;
+  share.links.assign(links_.begin(), links_.end());
+  return share;
+}
+
+AgentOutput Agent::act(const Inbox& inbox) {
+  if (!sensed_) throw std::invalid_argument("Agent::act before sense");
+  const double t = step_ * cfg_.time.dt_s;
+
+  // Accept each neighbour once, in id order so that the sums of (13) are reproducible.
+  std::vector<const Share*> shares;
+  std::uint32_t rejected = 0;
+  for (const auto& s : inbox.shares) {
+    const bool ok = static_cast<int>(s.src) != id_ && s.src >= 1 && static_cast<int>(s.src) <= cfg_.team.size &&
+                    s.h.size() == q_.size() && grid_.contains(s.pose.cell) && s.pose.heading >= 0 &&
+                    s.pose.heading < kHeadings &&
+                    std::all_of(s.h.begin(), s.h.end(), [](float v) { return std::isfinite(v); }) &&
+                    std::none_of(shares.begin(), shares.end(), [&](const Share* o) { return o->src == s.src; });
+    if (ok) shares.push_back(&s);
+    else ++rejected;
+  }
+  rejected_total_ += rejected;
+  std::sort(shares.begin(), shares.end(), [](const Share* a, const Share* b) { return a->src < b->src; });
+
+  // Fusion (13), or the uncooperative update of Scenario 7.
+  if (cfg_.maps.fusion == FusionMode::Consensus) {
+    std::vector<std::span<const float>> hs;
+    for (const Share* s : shares) hs.emplace_back(s->h);
+    fuse_consensus(h_, hs, cfg_.team.size, cfg_.maps.q_max, q_);
+  } else {
+    for (std::size_t c = 0; c < q_.size(); ++c) q_[c] = h_[c];
+  }
+  // Neighbours' FoVs count as revisits of those cells (their poses are in the shares).
+  for (const Share* s : shares) mark_seen(s->pose.cell, t);
+
+  // Revisit counts (32) use the switches of the previous step: the cells that needed a
+  // revisit and are in the FoV now.
+  AgentStats stats;
+  for (auto r : release_) stats.revisit_needed += r;
+  grid_.for_each_fov_cell(pose_.cell, [&](int idx) { stats.revisit_now += release_[idx]; });
+
+  // Uncertainty map (15) and the release switch k_i(c, k) (Cases 1 and 2).
+  const auto& mc = cfg_.maps;
+  const auto& pc = cfg_.pheromone;
+  for (std::size_t c = 0; c < q_.size(); ++c) {
+    eta_[c] = uncertainty(q_[c], mc.k_eta);
+    if (!pc.revisit) continue;
+    const double p = probability_from_log_odds(q_[c]);
+    release_[c] = revisit_case1(p, mc.p_max) ||
+                  revisit_case2(last_seen_[c] >= 0, t, last_seen_[c], pc.t0_s, p, mc.p_min, mc.p_max, pc.case2_scope);
+  }
+  if (pc.revisit) pheromone_field_.step(pheromone_, release_, pc.g_s, pc.e_s, pc.d_s);  // (18)-(19)
+
+  // Connectivity maintenance: which links to keep, and their disks (26).
+  const Node self{id_, grid_.centre(pose_.cell)};
+  std::vector<Node> nbr_nodes;
+  std::vector<NeighbourState> nbr_states;
+  for (const Share* s : shares) {
+    nbr_nodes.push_back({static_cast<int>(s->src), grid_.centre(s->pose.cell)});
+    nbr_states.push_back({static_cast<int>(s->src), s->pose});
+  }
+  links_.clear();
+  switch (cfg_.connectivity.mode) {
+    case ConnectivityMode::Mst: links_ = local_mst_links(self, nbr_nodes, cfg_.comm.range_m); break;
+    case ConnectivityMode::Full:
+      for (const auto& n : nbr_nodes) links_.push_back(n.id);
+      break;
+    case ConnectivityMode::None: break;
+  }
+  std::vector<Vec2> disks;
+  for (int link : links_) {
+    const auto it = std::find_if(nbr_nodes.begin(), nbr_nodes.end(), [&](const Node& n) { return n.id == link; });
+    disks.push_back({0.5 * (self.pos.x + it->pos.x), 0.5 * (self.pos.y + it->pos.y)});
+  }
+
+  const PlanResult plan = planner_.plan(pose_, eta_, pheromone_, nbr_states, disks);
+
+  stats.plan_status = plan.status;
+  stats.plan_value = plan.value;
+  stats.neighbours = static_cast<std::uint32_t>(shares.size());
+  stats.rejected = rejected;
+
+  AgentOutput out;
+  out.command.step = step_;
+  out.command.agent = static_cast<std::uint32_t>(id_);
+  out.command.turn = plan.first_turn;
+  out.command.planned = plan.path;
+  out.command.stats = stats;
+  out.telemetry.step = step_;
+  out.telemetry.agent = static_cast<std::uint32_t>(id_);
+  out.telemetry.q.assign(q_.begin(), q_.end());
+  return out;
+}
+
+}  // namespace swarm

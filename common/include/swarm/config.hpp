@@ -1,0 +1,163 @@
+// Mission configuration: plain structs with in-class defaults, strict YAML loading and
+// validation whose messages name the field, the value and the rule.
+//
+// Defaults reproduce the paper's Scenario 1 (Sec. 5.1, Tables 1 and 2). Parameters the
+// paper does not give (K_eta, lambda_A..D, G_s, E_s, d_s, T_0, p_max, p_min, Q_max, T, the
+// rivaling force) are ours; docs/CONFIG.md lists every key and says which are ours.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace swarm {
+
+/// Thrown by load and validate; what() names field, value and rule.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct GridConfig {
+  int cells_x = 50;            ///< L_x, cells along x (index m)
+  int cells_y = 50;            ///< L_y, cells along y (index n)
+  double cell_size_m = 40.0;   ///< Delta x = Delta y; the region is centred on the origin
+};
+
+struct TimeConfig {
+  double dt_s = 0.1;           ///< Delta t
+  int max_steps = 4000;        ///< the mission ends at this step if not complete before
+};
+
+struct UavConfig {
+  double speed_mps = 400.0;    ///< v_c: one 40 m cell per 0.1 s step, as in the paper
+};
+
+struct SensorConfig {
+  double radius_m = 60.0;      ///< R_s
+  double p_detect = 0.9;       ///< p_d
+  double p_false = 0.3;        ///< p_f
+};
+
+struct CommConfig {
+  double range_m = 4000.0;     ///< R_c
+  double loss_prob = 0.0;      ///< independent loss per relayed share
+  int delay_steps = 0;         ///< shares delivered this many steps late (0: same step)
+};
+
+enum class FusionMode { Consensus, None };
+enum class Case2Scope { Uncertain, All };
+enum class ConnectivityMode { Mst, Full, None };
+
+struct MapConfig {
+  double prior_p = 0.5;        ///< p_{i,c,0}
+  double p_max = 0.9;          ///< confirmation of presence
+  double p_min = 0.1;          ///< confirmation of absence
+  double q_max = 6.0;          ///< clamp of Q, Sec. 3.1.2
+  double k_eta = 2.1;          ///< K_eta of (15): eta(p_max) = eta(p_min) ~ 0.01
+  FusionMode fusion = FusionMode::Consensus;  ///< None: Scenario 7 uncooperative maps
+};
+
+struct PheromoneConfig {
+  bool revisit = true;         ///< false: the method of ref. [16] (no release)
+  double g_s = 0.2;            ///< G_s propagation factor
+  double e_s = 0.1;            ///< E_s evaporation factor
+  double d_s = 1.0;            ///< d_s release amount per step
+  double t0_s = 10.0;          ///< T_0 of revisit Case 2
+  Case2Scope case2_scope = Case2Scope::Uncertain;  ///< All: the literal Case 2
+};
+
+struct PlannerConfig {
+  int horizon = 3;             ///< T: 3^T candidate paths
+  double lambda_a = 1.0;       ///< exploration reward weight (22)
+  double lambda_b = 1.0;       ///< pheromone reward weight (23)
+  double lambda_c = 1.0;       ///< collision cost weight (25)
+  double lambda_d = 1.0;       ///< connectivity cost weight (30)
+  double rival_range_m = 120.0;        ///< rivaling force acts within this distance
+  double rival_heading_deg = 45.0;     ///< ... from UAVs within this angle of same/opposite heading
+  double rival_gain = 1.0;             ///< |F_{j->i}| = gain * cell_size / d_ij
+  double collision_penalty = 50.0;     ///< added to J_C per predicted same-cell waypoint (q >= 2)
+  double r_c_ratio = 0.8;              ///< r_c / R_c of (28)
+  bool fov_once = false;       ///< count each FoV cell once per candidate path (ours; literal: off)
+};
+
+struct ConnectivityConfig {
+  ConnectivityMode mode = ConnectivityMode::Mst;
+};
+
+struct MissionEndConfig {
+  double stop_uncertainty = 0.01;  ///< complete when global average uncertainty (33) <= this
+};
+
+/// How the distributed system treats time and slow agents (DESIGN.md sec. 3).
+struct RuntimeConfig {
+  bool realtime = false;        ///< false: lock-step as fast as possible; true: paced at dt
+  double step_timeout_s = 2.0;  ///< per-phase deadline; a late agent sent nothing that step
+  int lost_after = 5;           ///< missed steps in a row before an agent is LOST
+};
+
+enum class Placement { Table, Random };
+
+struct UavInit {
+  int m = 1;                   ///< 1-based cell (m, n)
+  int n = 1;
+  int heading_deg = 0;         ///< multiple of 45, 0 = east, counter-clockwise
+};
+
+struct TeamConfig {
+  int size = 4;
+  Placement placement = Placement::Table;
+  std::vector<UavInit> uavs = {{10, 1, 45}, {20, 1, 135}, {30, 1, 45}, {40, 1, 135}};
+};
+
+struct TargetCell {
+  int m = 1;
+  int n = 1;
+};
+
+struct TargetsConfig {
+  int count = 3;
+  Placement placement = Placement::Table;
+  std::vector<TargetCell> cells = {{10, 10}, {10, 40}, {40, 10}};
+};
+
+struct MissionConfig {
+  std::string name = "scenario1";
+  std::uint64_t seed = 1;
+  GridConfig grid;
+  TimeConfig time;
+  UavConfig uav;
+  SensorConfig sensor;
+  CommConfig comm;
+  MapConfig maps;
+  PheromoneConfig pheromone;
+  PlannerConfig planner;
+  ConnectivityConfig connectivity;
+  MissionEndConfig mission;
+  RuntimeConfig runtime;
+  TeamConfig team;
+  TargetsConfig targets;
+
+  /// Throws ConfigError naming the first violated rule.
+  void validate() const;
+};
+
+/// Parses YAML text. Unknown keys, wrong types and invalid values throw ConfigError;
+/// `origin` prefixes messages (a file name).
+MissionConfig load_mission_yaml(const std::string& yaml_text, const std::string& origin = "config");
+MissionConfig load_mission_file(const std::string& path);
+
+/// Applies "a.b.c=value" overrides (command lines, experiment sweeps) with the same
+/// strictness as the file, then validates.
+void apply_override(MissionConfig& cfg, const std::string& assignment);
+
+/// The fully resolved configuration as YAML (written to a run's config.yaml).
+std::string to_yaml(const MissionConfig& cfg);
+
+const char* to_string(FusionMode m);
+const char* to_string(Case2Scope s);
+const char* to_string(ConnectivityMode m);
+const char* to_string(Placement p);
+
+}  // namespace swarm

@@ -1,0 +1,89 @@
+// The cognitive map (Sec. 3): target probability map in log-odds (7)-(9), fusion
+// (12)-(13), uncertainty map (15), digital pheromone map (18)-(19) with the
+// controllable revisit switch (Cases 1 and 2), and Theorem 2's observation bounds.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "swarm/config.hpp"
+#include "swarm/grid.hpp"
+
+namespace swarm {
+
+/// Bayesian update of the target probability (7) for one observation inside the FoV.
+double bayes_update(double p_prev, bool detected, double p_detect, double p_false);
+
+/// Nonlinear transformation (8): Q = ln(1/p - 1). Q < 0 means "target more likely".
+double log_odds(double p);
+/// Inverse of (8): p = 1 / (1 + e^Q).
+double probability_from_log_odds(double q);
+
+/// Observation increment v_{i,c,k} of (9) for a cell inside the FoV.
+double observation_increment(bool detected, double p_detect, double p_false);
+
+/// Clamp of Sec. 3.1.2: Q in [-Q_max, Q_max] against overflow.
+double clamp_log_odds(double q, double q_max);
+
+/// (12): H_{i,c,k} = Q_{i,c,k-1} + v_{i,c,k}, for the observed cells; Q is copied to H
+/// first by the caller. Clamped to [-Q_max, Q_max].
+struct Observation {
+  int cell_index;  ///< 0-based
+  bool detected;
+};
+void apply_observations(std::span<double> h, std::span<const Observation> obs, double p_detect, double p_false,
+                        double q_max);
+
+/// Consensus weights of (13): w_ii = 1 - |N_i|/N, w_ij = 1/N for j in N_i.
+/// N is the team size from the mission, also while agents are lost, so rows sum to 1.
+struct FusionWeights {
+  double self;
+  double neighbour;
+};
+FusionWeights consensus_weights(int neighbour_count, int team_size);
+
+/// (13): Q_i = w_ii H_i + sum_{j in N_i} w_ij H_j, clamped to [-Q_max, Q_max].
+void fuse_consensus(std::span<const float> own_h, const std::vector<std::span<const float>>& neighbour_h,
+                    int team_size, double q_max, std::span<double> q_out);
+
+/// Uncertainty (15): eta = exp(-K_eta |Q|), in (0, 1].
+double uncertainty(double q, double k_eta);
+
+/// Theorem 1 limits of Q/m: expected increment per observation of a target cell
+/// (a < 0) and of an empty cell (> 0).
+double expected_increment_target(double p_detect, double p_false);
+double expected_increment_empty(double p_detect, double p_false);
+
+/// Theorem 2 (10): minimum average number of observations to reach p >= p_max in a
+/// target cell, from prior p0. (11): to reach p <= p_min in an empty cell.
+double min_observations_target(double p0, double p_max, double p_detect, double p_false);
+double min_observations_empty(double p0, double p_min, double p_detect, double p_false);
+
+/// Revisit Case 1 (Sec. 3.3): 0.5 < p < p_max: the team believes in a target but lacks
+/// evidence, so the cell releases pheromone.
+bool revisit_case1(double p, double p_max);
+/// Revisit Case 2: a cell seen before and not revisited for longer than T_0. With scope
+/// Uncertain (our default) only cells not yet confirmed (p_min < p < p_max) qualify;
+/// All is the literal rule.
+bool revisit_case2(bool seen_before, double t_now, double t_last_seen, double t0, double p, double p_min, double p_max,
+                   Case2Scope scope);
+
+/// Digital pheromone map evolution (18) with propagation (19) over the 8-neighbourhood
+/// N(c). `release` holds k_i(c, k) per cell. Mass-conserving when E_s = 0 and nothing
+/// is released: a cell keeps (1 - G_s) of its pheromone and gives G_s / |N(c)| to each
+/// neighbour.
+class PheromoneField {
+ public:
+  explicit PheromoneField(const Grid& grid);
+  /// s(c,k) = (1-E_s){(1-G_s)[s(c,k-1) + k(c,k) d_s] + g(c,k)} with g from (19).
+  void step(std::span<double> s, std::span<const std::uint8_t> release, double g_s, double e_s, double d_s);
+  int neighbour_count(int cell_index) const { return count_[cell_index]; }
+
+ private:
+  int lx_, ly_;
+  std::vector<std::uint8_t> count_;
+  std::vector<double> scratch_;
+};
+
+}  // namespace swarm

@@ -1,0 +1,75 @@
+// Plain message structs of the step protocol (DESIGN.md sec. 3). Agent and World take
+// and return these; the DDS shells convert them to and from the IDL types, so the
+// embedded engine and the distributed system run the same code.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "swarm/grid.hpp"
+#include "swarm/planner.hpp"
+
+namespace swarm {
+
+struct CellObservation {
+  std::uint32_t cell_index;  ///< 0-based (cell id - 1)
+  bool detected;             ///< Z_{i,c,k}
+};
+
+/// 1. sense: world -> A_i, the FoV (6) observations at step k.
+struct SensorReading {
+  std::uint32_t step = 0;
+  std::uint32_t agent = 0;
+  Pose pose;
+  std::vector<CellObservation> observations;
+};
+
+/// 2. share: A_i -> world, H_i of (12) and the state needed by neighbours.
+struct Share {
+  std::uint32_t step = 0;
+  std::uint32_t src = 0;
+  Pose pose;
+  std::vector<float> h;                ///< H_{i,c,k}, one per cell; float on the wire
+  std::vector<std::uint32_t> links;    ///< neighbour ids A_i maintains (connectivity)
+};
+
+/// 3. relay: world -> A_j, every share from a UAV in range of j (and not lost/delayed).
+struct Inbox {
+  std::uint32_t step = 0;
+  std::uint32_t dst = 0;
+  std::vector<Share> shares;
+};
+
+struct AgentStats {
+  std::uint32_t revisit_needed = 0;  ///< epsilon_{i,k} of (32)
+  std::uint32_t revisit_now = 0;     ///< theta_{i,k} of (32)
+  PlanStatus plan_status = PlanStatus::Ok;
+  double plan_value = 0;
+  std::uint32_t neighbours = 0;      ///< |N_i(k)| used in fusion
+  std::uint32_t rejected = 0;        ///< inbox shares this agent refused
+};
+
+/// 4. act: A_i -> world, the executed turn and the plan.
+struct Command {
+  std::uint32_t step = 0;
+  std::uint32_t agent = 0;
+  Turn turn = Turn::Straight;
+  std::vector<Pose> planned;
+  AgentStats stats;
+};
+
+/// Instrumentation, not radio: the fused map Q_i for metrics (33)(35).
+struct MapTelemetry {
+  std::uint32_t step = 0;
+  std::uint32_t agent = 0;
+  std::vector<float> q;
+};
+
+/// What one agent produces in the act phase.
+struct AgentOutput {
+  Command command;
+  MapTelemetry telemetry;
+};
+
+}  // namespace swarm

@@ -1,0 +1,461 @@
+#include "swarm/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <type_traits>
+
+#include "swarm/grid.hpp"
+
+namespace swarm {
+namespace {
+
+// One table of keys serves reading, writing and overriding: each visit() below lists a
+// struct's keys once, so the loader, config.yaml and the config reference cannot drift.
+template <class V> void visit(V& v, GridConfig& c) {
+  v("cells_x", c.cells_x);
+  v("cells_y", c.cells_y);
+  v("cell_size_m", c.cell_size_m);
+}
+template <class V> void visit(V& v, TimeConfig& c) {
+  v("dt_s", c.dt_s);
+  v("max_steps", c.max_steps);
+}
+template <class V> void visit(V& v, UavConfig& c) { v("speed_mps", c.speed_mps); }
+template <class V> void visit(V& v, SensorConfig& c) {
+  v("radius_m", c.radius_m);
+  v("p_detect", c.p_detect);
+  v("p_false", c.p_false);
+}
+template <class V> void visit(V& v, CommConfig& c) {
+  v("range_m", c.range_m);
+  v("loss_prob", c.loss_prob);
+  v("delay_steps", c.delay_steps);
+}
+template <class V> void visit(V& v, MapConfig& c) {
+  v("prior_p", c.prior_p);
+  v("p_max", c.p_max);
+  v("p_min", c.p_min);
+  v("q_max", c.q_max);
+  v("k_eta", c.k_eta);
+  v("fusion", c.fusion);
+}
+template <class V> void visit(V& v, PheromoneConfig& c) {
+  v("revisit", c.revisit);
+  v("g_s", c.g_s);
+  v("e_s", c.e_s);
+  v("d_s", c.d_s);
+  v("t0_s", c.t0_s);
+  v("case2_scope", c.case2_scope);
+}
+template <class V> void visit(V& v, PlannerConfig& c) {
+  v("horizon", c.horizon);
+  v("lambda_a", c.lambda_a);
+  v("lambda_b", c.lambda_b);
+  v("lambda_c", c.lambda_c);
+  v("lambda_d", c.lambda_d);
+  v("rival_range_m", c.rival_range_m);
+  v("rival_heading_deg", c.rival_heading_deg);
+  v("rival_gain", c.rival_gain);
+  v("collision_penalty", c.collision_penalty);
+  v("r_c_ratio", c.r_c_ratio);
+  v("fov_once", c.fov_once);
+}
+template <class V> void visit(V& v, ConnectivityConfig& c) { v("mode", c.mode); }
+template <class V> void visit(V& v, MissionEndConfig& c) { v("stop_uncertainty", c.stop_uncertainty); }
+template <class V> void visit(V& v, RuntimeConfig& c) {
+  v("realtime", c.realtime);
+  v("step_timeout_s", c.step_timeout_s);
+  v("lost_after", c.lost_after);
+}
+template <class V> void visit(V& v, UavInit& c) {
+  v("m", c.m);
+  v("n", c.n);
+  v("heading_deg", c.heading_deg);
+}
+template <class V> void visit(V& v, TargetCell& c) {
+  v("m", c.m);
+  v("n", c.n);
+}
+template <class V> void visit(V& v, TeamConfig& c) {
+  v("size", c.size);
+  v("placement", c.placement);
+  v("uavs", c.uavs);
+}
+template <class V> void visit(V& v, TargetsConfig& c) {
+  v("count", c.count);
+  v("placement", c.placement);
+  v("cells", c.cells);
+}
+template <class V> void visit(V& v, MissionConfig& c) {
+  v("name", c.name);
+  v("seed", c.seed);
+  v("grid", c.grid);
+  v("time", c.time);
+  v("uav", c.uav);
+  v("sensor", c.sensor);
+  v("comm", c.comm);
+  v("maps", c.maps);
+  v("pheromone", c.pheromone);
+  v("planner", c.planner);
+  v("connectivity", c.connectivity);
+  v("mission", c.mission);
+  v("runtime", c.runtime);
+  v("team", c.team);
+  v("targets", c.targets);
+}
+
+template <class E> struct EnumNames;
+template <> struct EnumNames<FusionMode> {
+  static constexpr std::pair<FusionMode, const char*> table[] = {{FusionMode::Consensus, "consensus"},
+                                                                  {FusionMode::None, "none"}};
+};
+template <> struct EnumNames<Case2Scope> {
+  static constexpr std::pair<Case2Scope, const char*> table[] = {{Case2Scope::Uncertain, "uncertain"},
+                                                                  {Case2Scope::All, "all"}};
+};
+template <> struct EnumNames<ConnectivityMode> {
+  static constexpr std::pair<ConnectivityMode, const char*> table[] = {
+      {ConnectivityMode::Mst, "mst"}, {ConnectivityMode::Full, "full"}, {ConnectivityMode::None, "none"}};
+};
+template <> struct EnumNames<Placement> {
+  static constexpr std::pair<Placement, const char*> table[] = {{Placement::Table, "table"},
+                                                                 {Placement::Random, "random"}};
+};
+
+template <class E> const char* enum_name(E e) {
+  for (const auto& [value, name] : EnumNames<E>::table)
+    if (value == e) return name;
+  return "?";
+}
+
+template <class E> std::string enum_choices() {
+  std::string s;
+  for (const auto& [value, name] : EnumNames<E>::table) s += (s.empty() ? "" : " | ") + std::string(name);
+  return s;
+}
+
+template <class T> constexpr bool is_struct_v = std::is_class_v<T> && !std::is_same_v<T, std::string>;
+template <class T> struct is_vector : std::false_type {};
+template <class T> struct is_vector<std::vector<T>> : std::true_type {};
+
+std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+std::string scalar_text(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+// Reads the keys present in a YAML mapping into an existing struct; absent keys keep
+// their value, unknown keys throw.
+class Reader {
+ public:
+  Reader(const YAML::Node& node, std::string path, std::string origin)
+      : node_(node), path_(std::move(path)), origin_(std::move(origin)) {}
+
+  template <class T> void operator()(const char* key, T& field) {
+    seen_.insert(key);
+    const YAML::Node child = node_[key];
+    if (!child) return;
+    read(child, join(path_, key), field);
+  }
+
+  void finish() const {
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!seen_.count(key)) fail(join(path_, key), "unknown key (see docs/CONFIG.md for the keys of '" +
+                                                        (path_.empty() ? std::string("top level") : path_) + "')");
+    }
+  }
+
+  template <class S> static void read_struct(const YAML::Node& n, const std::string& path, const std::string& origin,
+                                             S& s) {
+    if (!n.IsMap()) throw ConfigError(origin + ": " + path + ": expected a mapping, got " + scalar_text(n));
+    Reader r(n, path, origin);
+    visit(r, s);
+    r.finish();
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
+    throw ConfigError(origin_ + ": " + field + ": " + what);
+  }
+
+  template <class T> void read(const YAML::Node& n, const std::string& field, T& out) {
+    if constexpr (is_vector<T>::value) {
+      if (!n.IsSequence()) fail(field, "expected a list, got " + scalar_text(n));
+      T items;
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        typename T::value_type item{};
+        read_struct(n[i], field + "[" + std::to_string(i) + "]", origin_, item);
+        items.push_back(item);
+      }
+      out = std::move(items);
+    } else if constexpr (std::is_enum_v<T>) {
+      if (!n.IsScalar()) fail(field, "expected one of " + enum_choices<T>() + ", got " + scalar_text(n));
+      for (const auto& [value, name] : EnumNames<T>::table)
+        if (n.Scalar() == name) {
+          out = value;
+          return;
+        }
+      fail(field, "'" + n.Scalar() + "' is not one of " + enum_choices<T>());
+    } else if constexpr (is_struct_v<T>) {
+      read_struct(n, field, origin_, out);
+    } else {
+      if (!n.IsScalar()) fail(field, "expected a " + type_word<T>() + ", got " + scalar_text(n));
+      const std::string& s = n.Scalar();
+      if constexpr (std::is_same_v<T, bool>) {
+        if (s == "true") out = true;
+        else if (s == "false") out = false;
+        else fail(field, "expected true or false, got '" + s + "'");
+      } else if constexpr (std::is_same_v<T, std::string>) {
+        out = s;
+      } else {
+        // Parse strictly: "12abc" or "1.5" for an integer is an error, not a truncation.
+        std::istringstream is(s);
+        if constexpr (std::is_integral_v<T>) {
+          long long v = 0;
+          if (!(is >> v) || !(is >> std::ws).eof()) fail(field, "expected an integer, got '" + s + "'");
+          if (std::is_unsigned_v<T> && v < 0) fail(field, "expected a non-negative integer, got '" + s + "'");
+          out = static_cast<T>(v);
+        } else {
+          double v = 0;
+          if (!(is >> v) || !(is >> std::ws).eof() || !std::isfinite(v))
+            fail(field, "expected a finite number, got '" + s + "'");
+          out = v;
+        }
+      }
+    }
+  }
+
+  template <class T> static std::string type_word() {
+    if constexpr (std::is_same_v<T, bool>) return "boolean";
+    else if constexpr (std::is_same_v<T, std::string>) return "string";
+    else if constexpr (std::is_integral_v<T>) return "integer";
+    else return "number";
+  }
+
+  const YAML::Node& node_;
+  std::string path_;
+  std::string origin_;
+  std::set<std::string> seen_;
+};
+
+class Writer {
+ public:
+  explicit Writer(YAML::Emitter& out) : out_(out) {}
+  template <class T> void operator()(const char* key, T& field) {
+    out_ << YAML::Key << key << YAML::Value;
+    write(field);
+  }
+
+ private:
+  template <class T> void write(T& v) {
+    if constexpr (is_vector<T>::value) {
+      out_ << YAML::BeginSeq;
+      for (auto& item : v) {
+        out_ << YAML::Flow;
+        write(item);
+      }
+      out_ << YAML::EndSeq;
+    } else if constexpr (std::is_enum_v<T>) {
+      out_ << enum_name(v);
+    } else if constexpr (is_struct_v<T>) {
+      out_ << YAML::BeginMap;
+      visit(*this, v);
+      out_ << YAML::EndMap;
+    } else if constexpr (std::is_floating_point_v<T>) {
+      std::ostringstream os;
+      os.precision(17);
+      os << v;
+      out_ << os.str();
+    } else {
+      out_ << v;
+    }
+  }
+  YAML::Emitter& out_;
+};
+
+[[noreturn]] void invalid(const std::string& field, double value, const std::string& rule) {
+  std::ostringstream os;
+  os.precision(10);
+  os << field << " = " << value << ": " << rule;
+  throw ConfigError(os.str());
+}
+
+void require(bool ok, const std::string& field, double value, const std::string& rule) {
+  if (!ok) invalid(field, value, rule);
+}
+
+}  // namespace
+
+const char* to_string(FusionMode m) { return enum_name(m); }
+const char* to_string(Case2Scope s) { return enum_name(s); }
+const char* to_string(ConnectivityMode m) { return enum_name(m); }
+const char* to_string(Placement p) { return enum_name(p); }
+
+void MissionConfig::validate() const {
+  const auto& g = grid;
+  require(g.cells_x >= 2 && g.cells_x <= 2000, "grid.cells_x", g.cells_x, "must be in [2, 2000]");
+  require(g.cells_y >= 2 && g.cells_y <= 2000, "grid.cells_y", g.cells_y, "must be in [2, 2000]");
+  require(g.cell_size_m > 0, "grid.cell_size_m", g.cell_size_m, "must be > 0");
+  require(time.dt_s > 0, "time.dt_s", time.dt_s, "must be > 0");
+  require(time.max_steps >= 1 && time.max_steps <= 10'000'000, "time.max_steps", time.max_steps,
+          "must be in [1, 10000000]");
+  require(uav.speed_mps > 0, "uav.speed_mps", uav.speed_mps, "must be > 0");
+  {
+    // Kinematics (1) must move the UAV at least one cell per step in every heading,
+    // otherwise In[.] rounds the diagonal move to zero and the UAV stands still.
+    const double step_cells = uav.speed_mps * time.dt_s / g.cell_size_m;
+    require(std::lround(step_cells * std::cos(M_PI / 4)) >= 1, "uav.speed_mps", uav.speed_mps,
+            "speed_mps * dt_s / cell_size_m * cos(45 deg) must round to >= 1 cell (kinematics (1))");
+  }
+  require(sensor.radius_m >= 0, "sensor.radius_m", sensor.radius_m,
+          "must be >= 0 so the FoV (6) holds at least the UAV's own cell");
+  require(sensor.p_false > 0 && sensor.p_false < 0.5, "sensor.p_false", sensor.p_false,
+          "must satisfy 0 < p_false < 0.5 < p_detect < 1 (Theorem 1)");
+  require(sensor.p_detect > 0.5 && sensor.p_detect < 1, "sensor.p_detect", sensor.p_detect,
+          "must satisfy 0 < p_false < 0.5 < p_detect < 1 (Theorem 1)");
+  require(comm.range_m > 0, "comm.range_m", comm.range_m, "must be > 0");
+  require(comm.loss_prob >= 0 && comm.loss_prob < 1, "comm.loss_prob", comm.loss_prob, "must be in [0, 1)");
+  require(comm.delay_steps >= 0 && comm.delay_steps <= 1000, "comm.delay_steps", comm.delay_steps,
+          "must be in [0, 1000]");
+  require(maps.prior_p > 0 && maps.prior_p < 1, "maps.prior_p", maps.prior_p, "must be in (0, 1) (Theorem 1)");
+  require(maps.p_max > 0.5 && maps.p_max < 1, "maps.p_max", maps.p_max, "must be in (0.5, 1)");
+  require(maps.p_min > 0 && maps.p_min < 0.5, "maps.p_min", maps.p_min, "must be in (0, 0.5)");
+  require(maps.q_max > 0, "maps.q_max", maps.q_max, "must be > 0");
+  {
+    const double q_needed = std::max(std::abs(std::log(1 / maps.p_max - 1)), std::abs(std::log(1 / maps.p_min - 1)));
+    require(maps.q_max > q_needed, "maps.q_max", maps.q_max,
+            "must exceed |ln(1/p - 1)| of p_max and p_min, or no cell can ever be confirmed");
+  }
+  require(maps.k_eta > 0, "maps.k_eta", maps.k_eta, "must be > 0 (15)");
+  require(pheromone.g_s > 0 && pheromone.g_s < 1, "pheromone.g_s", pheromone.g_s, "must be in (0, 1) (18)");
+  require(pheromone.e_s >= 0 && pheromone.e_s < 1, "pheromone.e_s", pheromone.e_s, "must be in [0, 1) (18)");
+  require(pheromone.d_s >= 0, "pheromone.d_s", pheromone.d_s, "must be >= 0");
+  require(pheromone.t0_s > 0, "pheromone.t0_s", pheromone.t0_s, "must be > 0");
+  const auto& p = planner;
+  require(p.horizon >= 1 && p.horizon <= 10, "planner.horizon", p.horizon, "must be in [1, 10] (3^T paths)");
+  require(p.lambda_a >= 0, "planner.lambda_a", p.lambda_a, "must be >= 0");
+  require(p.lambda_b >= 0, "planner.lambda_b", p.lambda_b, "must be >= 0");
+  require(p.lambda_c >= 0, "planner.lambda_c", p.lambda_c, "must be >= 0");
+  require(p.lambda_d >= 0, "planner.lambda_d", p.lambda_d, "must be >= 0");
+  require(p.rival_range_m >= 0, "planner.rival_range_m", p.rival_range_m, "must be >= 0");
+  require(p.rival_heading_deg >= 0 && p.rival_heading_deg <= 90, "planner.rival_heading_deg", p.rival_heading_deg,
+          "must be in [0, 90]");
+  require(p.rival_gain >= 0, "planner.rival_gain", p.rival_gain, "must be >= 0");
+  require(p.collision_penalty >= 0, "planner.collision_penalty", p.collision_penalty, "must be >= 0");
+  require(p.r_c_ratio > 0 && p.r_c_ratio < 1, "planner.r_c_ratio", p.r_c_ratio, "must be in (0, 1) (28)");
+  require(mission.stop_uncertainty > 0 && mission.stop_uncertainty < 1, "mission.stop_uncertainty",
+          mission.stop_uncertainty, "must be in (0, 1)");
+
+  require(runtime.step_timeout_s > 0 && runtime.step_timeout_s <= 3600, "runtime.step_timeout_s",
+          runtime.step_timeout_s, "must be in (0, 3600]");
+  require(runtime.lost_after >= 1, "runtime.lost_after", runtime.lost_after, "must be >= 1");
+
+  const long long cells = static_cast<long long>(g.cells_x) * g.cells_y;
+  require(team.size >= 1 && team.size <= 64, "team.size", team.size, "must be in [1, 64]");
+  require(team.size <= cells, "team.size", team.size, "must not exceed the number of cells");
+  if (team.placement == Placement::Table) {
+    if (static_cast<int>(team.uavs.size()) != team.size)
+      invalid("team.uavs", static_cast<double>(team.uavs.size()),
+              "placement 'table' needs exactly team.size = " + std::to_string(team.size) + " entries");
+    std::set<std::pair<int, int>> used;
+    for (std::size_t i = 0; i < team.uavs.size(); ++i) {
+      const auto& u = team.uavs[i];
+      const std::string f = "team.uavs[" + std::to_string(i) + "]";
+      require(u.m >= 1 && u.m <= g.cells_x, f + ".m", u.m, "must be in [1, grid.cells_x]");
+      require(u.n >= 1 && u.n <= g.cells_y, f + ".n", u.n, "must be in [1, grid.cells_y]");
+      require(u.heading_deg % 45 == 0, f + ".heading_deg", u.heading_deg, "must be a multiple of 45 (8 headings)");
+      require(used.insert({u.m, u.n}).second, f + ".m", u.m, "two UAVs may not start in the same cell");
+    }
+  }
+  require(targets.count >= 0 && targets.count <= cells, "targets.count", targets.count,
+          "must be in [0, number of cells]");
+  if (targets.placement == Placement::Table) {
+    if (static_cast<int>(targets.cells.size()) != targets.count)
+      invalid("targets.cells", static_cast<double>(targets.cells.size()),
+              "placement 'table' needs exactly targets.count = " + std::to_string(targets.count) + " entries");
+    std::set<std::pair<int, int>> used;
+    for (std::size_t i = 0; i < targets.cells.size(); ++i) {
+      const auto& t = targets.cells[i];
+      const std::string f = "targets.cells[" + std::to_string(i) + "]";
+      require(t.m >= 1 && t.m <= g.cells_x, f + ".m", t.m, "must be in [1, grid.cells_x]");
+      require(t.n >= 1 && t.n <= g.cells_y, f + ".n", t.n, "must be in [1, grid.cells_y]");
+      require(used.insert({t.m, t.n}).second, f + ".m", t.m, "at most one target per cell (Sec. 2.1)");
+    }
+  }
+}
+
+MissionConfig load_mission_yaml(const std::string& yaml_text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + ": not valid YAML: " + e.what());
+  }
+  MissionConfig cfg;
+  if (root.IsNull()) throw ConfigError(origin + ": empty file; expected a mapping of mission keys");
+  Reader::read_struct(root, "", origin, cfg);
+  try {
+    cfg.validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(origin + ": " + e.what());
+  }
+  return cfg;
+}
+
+MissionConfig load_mission_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_mission_yaml(ss.str(), path);
+}
+
+void apply_override(MissionConfig& cfg, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("override '" + assignment + "': expected KEY=VALUE, e.g. sensor.p_detect=0.7");
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  // Build {a: {b: {c: value}}} and read it over the existing config.
+  YAML::Node leaf;
+  try {
+    leaf = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("override '" + assignment + "': value is not valid YAML: " + e.what());
+  }
+  std::vector<std::string> parts;
+  std::stringstream ks(key);
+  for (std::string part; std::getline(ks, part, '.');) parts.push_back(part);
+  YAML::Node root = leaf;
+  for (auto it = parts.rbegin(); it != parts.rend(); ++it) {
+    YAML::Node parent(YAML::NodeType::Map);
+    parent[*it] = root;
+    root = parent;
+  }
+  Reader::read_struct(root, "", "override", cfg);
+  try {
+    cfg.validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("override '") + assignment + "': " + e.what());
+  }
+}
+
+std::string to_yaml(const MissionConfig& cfg) {
+  YAML::Emitter out;
+  MissionConfig copy = cfg;
+  Writer w(out);
+  out << YAML::BeginMap;
+  visit(w, copy);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace swarm

@@ -1,0 +1,122 @@
+#include "swarm/graph.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+namespace swarm {
+namespace {
+
+double distance(const Vec2& a, const Vec2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+struct DisjointSets {
+  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  std::size_t find(std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  bool unite(std::size_t a, std::size_t b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return false;
+    parent[b] = a;
+    return true;
+  }
+  std::vector<std::size_t> parent;
+};
+
+std::unordered_map<int, std::size_t> index_by_id(const std::vector<Node>& nodes) {
+  std::unordered_map<int, std::size_t> idx;
+  for (std::size_t i = 0; i < nodes.size(); ++i) idx[nodes[i].id] = i;
+  return idx;
+}
+
+}  // namespace
+
+double link_weight(double distance_m) {
+  const double d = distance_m / 1000.0;
+  return d * d * d;
+}
+
+std::vector<Edge> communication_edges(const std::vector<Node>& nodes, double range_m) {
+  std::vector<Edge> edges;
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    for (std::size_t j = i + 1; j < nodes.size(); ++j)
+      if (distance(nodes[i].pos, nodes[j].pos) <= range_m)
+        edges.emplace_back(std::min(nodes[i].id, nodes[j].id), std::max(nodes[i].id, nodes[j].id));
+  std::sort(edges.begin(), edges.end());
+  return edges;
+}
+
+std::vector<std::vector<double>> laplacian(const std::vector<Node>& nodes, const std::vector<Edge>& edges) {
+  const auto idx = index_by_id(nodes);
+  std::vector<std::vector<double>> l(nodes.size(), std::vector<double>(nodes.size(), 0.0));
+  for (const auto& [a, b] : edges) {
+    const std::size_t i = idx.at(a), j = idx.at(b);
+    const double w = link_weight(distance(nodes[i].pos, nodes[j].pos));
+    l[i][j] -= w;
+    l[j][i] -= w;
+    l[i][i] += w;
+    l[j][j] += w;
+  }
+  return l;
+}
+
+double algebraic_connectivity(const std::vector<Node>& nodes, const std::vector<Edge>& edges) {
+  if (nodes.size() < 2) return 0.0;
+  const auto l = laplacian(nodes, edges);
+  Eigen::MatrixXd m(nodes.size(), nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    for (std::size_t j = 0; j < nodes.size(); ++j) m(i, j) = l[i][j];
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(m, Eigen::EigenvaluesOnly);
+  const double lambda2 = solver.eigenvalues()(1);
+  // Round-off leaves ~1e-17 on a disconnected graph; report exact zero there.
+  return is_connected(nodes, edges) ? std::max(lambda2, 0.0) : 0.0;
+}
+
+bool is_connected(const std::vector<Node>& nodes, const std::vector<Edge>& edges) {
+  if (nodes.empty()) return true;
+  const auto idx = index_by_id(nodes);
+  DisjointSets sets(nodes.size());
+  std::size_t components = nodes.size();
+  for (const auto& [a, b] : edges)
+    if (sets.unite(idx.at(a), idx.at(b))) --components;
+  return components == 1;
+}
+
+std::vector<Edge> minimum_spanning_forest(const std::vector<Node>& nodes, const std::vector<Edge>& edges) {
+  const auto idx = index_by_id(nodes);
+  struct Weighted {
+    double w;
+    Edge e;
+  };
+  std::vector<Weighted> sorted;
+  sorted.reserve(edges.size());
+  for (const auto& e : edges) sorted.push_back({link_weight(distance(nodes[idx.at(e.first)].pos, nodes[idx.at(e.second)].pos)), e});
+  std::sort(sorted.begin(), sorted.end(), [](const Weighted& a, const Weighted& b) {
+    return a.w != b.w ? a.w < b.w : a.e < b.e;  // unique weights: ties broken by ids
+  });
+  DisjointSets sets(nodes.size());
+  std::vector<Edge> tree;
+  for (const auto& we : sorted)
+    if (sets.unite(idx.at(we.e.first), idx.at(we.e.second))) tree.push_back(we.e);
+  std::sort(tree.begin(), tree.end());
+  return tree;
+}
+
+std::vector<int> local_mst_links(const Node& self, const std::vector<Node>& neighbours, double range_m) {
+  std::vector<Node> local{self};
+  local.insert(local.end(), neighbours.begin(), neighbours.end());
+  const auto tree = minimum_spanning_forest(local, communication_edges(local, range_m));
+  std::vector<int> links;
+  for (const auto& [a, b] : tree) {
+    if (a == self.id) links.push_back(b);
+    else if (b == self.id) links.push_back(a);
+  }
+  std::sort(links.begin(), links.end());
+  return links;
+}
+
+}  // namespace swarm

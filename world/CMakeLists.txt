@@ -1,0 +1,14 @@
+# The World core class and the run recorder: no transport.
+add_library(swarm_world world.cpp recorder.cpp run_options.cpp)
+add_library(swarm::world ALIAS swarm_world)
+target_include_directories(swarm_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_world PUBLIC swarm::core PRIVATE fmt::fmt)
+
+# The embedded engine: World + N Agents in one process.
+add_library(swarm_engine engine.cpp)
+add_library(swarm::engine ALIAS swarm_engine)
+target_include_directories(swarm_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarm_engine PUBLIC swarm::world swarm::agent)
+
+add_executable(swarm-sim sim_main.cpp)
+target_link_libraries(swarm-sim PRIVATE swarm::engine CLI11::CLI11 spdlog::spdlog fmt::fmt)

@@ -1,0 +1,38 @@
+#include "engine.hpp"
+
+namespace swarm {
+
+EmbeddedEngine::EmbeddedEngine(const MissionConfig& cfg) : world_(cfg) {
+  for (int id = 1; id <= cfg.team.size; ++id) agents_.push_back(std::make_unique<Agent>(world_.config(), id));
+}
+
+StepRecord EmbeddedEngine::step() {
+  std::vector<Share> shares;
+  for (const auto& reading : world_.sense()) shares.push_back(agents_[reading.agent - 1]->sense(reading));
+  std::vector<Command> commands;
+  std::vector<MapTelemetry> telemetry;
+  for (const auto& inbox : world_.relay(shares)) {
+    auto out = agents_[inbox.dst - 1]->act(inbox);
+    commands.push_back(std::move(out.command));
+    telemetry.push_back(std::move(out.telemetry));
+  }
+  return world_.finish_step(commands, telemetry);
+}
+
+MissionStatus EmbeddedEngine::run(RunRecorder* recorder, const std::function<void(const StepRecord&)>& on_step,
+                                  const std::atomic<bool>* stop) {
+  while (!world_.done()) {
+    if (stop && stop->load()) {
+      world_.abort("interrupted");
+      break;
+    }
+    const StepRecord rec = step();
+    if (recorder) recorder->record(rec);
+    if (on_step) on_step(rec);
+  }
+  if (recorder)
+    recorder->finish(to_string(world_.status()), world_.abort_reason(), world_.rejection_counts());
+  return world_.status();
+}
+
+}  // namespace swarm

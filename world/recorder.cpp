@@ -1,0 +1,212 @@
+#include "recorder.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace swarm {
+
+namespace {
+
+std::ofstream open_or_throw(const std::filesystem::path& p) {
+  std::ofstream out(p, std::ios::out | std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot write " + p.string());
+  return out;
+}
+
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      out += fmt::format("\\u{:04x}", static_cast<int>(c));
+      continue;
+    }
+    out += c;
+  }
+  return out;
+}
+
+std::string json_number(double v) { return std::isfinite(v) ? format_number(v) : "null"; }
+
+}  // namespace
+
+bool RunSummary::all_confirmed() const {
+  for (const auto& t : targets)
+    if (t.confirmed_s < 0) return false;
+  return true;
+}
+
+std::string format_number(double v) { return fmt::format("{:.9g}", v); }
+
+RunRecorder::RunRecorder(const std::filesystem::path& dir, const MissionConfig& cfg, const ResolvedMission& resolved)
+    : dir_(dir), dt_(cfg.time.dt_s), cells_x_(cfg.grid.cells_x) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec) throw std::runtime_error("cannot create the run folder " + dir_.string() + ": " + ec.message());
+  {
+    auto c = open_or_throw(dir_ / "config.yaml");
+    c << "# Fully resolved mission; rerun with: swarm sim " << (dir_ / "config.yaml").string() << "\n";
+    c << to_yaml(cfg);
+  }
+  metrics_ = open_or_throw(dir_ / "metrics.csv");
+  trajectories_ = open_or_throw(dir_ / "trajectories.csv");
+  events_ = open_or_throw(dir_ / "events.csv");
+  metrics_ << "step,t_s,avg_uncertainty,deviation,coverage,revisited_rate,lambda2,min_distance_m,links,"
+              "maintained_links,active_agents,targets_confirmed,messages_sent,messages_dropped\n";
+  trajectories_ << "step,t_s,agent,m,n,cell_id,x_m,y_m,heading_deg,turn,plan_status\n";
+  events_ << "step,t_s,event,agent,other,m,n,cell_id,detail\n";
+  summary_.name = cfg.name;
+  summary_.seed = cfg.seed;
+  summary_.min_distance_m = std::numeric_limits<double>::infinity();
+  summary_.min_lambda2 = std::numeric_limits<double>::infinity();
+  for (std::size_t t = 0; t < resolved.targets.size(); ++t)
+    summary_.targets.push_back({static_cast<int>(t) + 1, resolved.targets[t]});
+  finish("running", "", {});
+}
+
+RunRecorder::~RunRecorder() {
+  metrics_.flush();
+  trajectories_.flush();
+  events_.flush();
+}
+
+void RunRecorder::record(const StepRecord& rec) {
+  const auto& m = rec.metrics;
+  metrics_ << m.step << ',' << format_number(m.t) << ',' << format_number(m.avg_uncertainty) << ','
+           << format_number(m.deviation) << ',' << format_number(m.coverage) << ',' << format_number(m.revisited_rate)
+           << ',' << format_number(m.lambda2) << ',' << format_number(m.min_distance) << ',' << m.links << ','
+           << m.maintained_links << ',' << m.active_agents << ',' << m.targets_confirmed << ',' << m.messages_sent
+           << ',' << m.messages_dropped << '\n';
+  for (const auto& r : rec.trajectory) {
+    trajectories_ << r.step << ',' << format_number(r.step * dt_) << ',' << r.agent << ',' << r.pose.cell.m << ','
+                  << r.pose.cell.n << ',' << (r.pose.cell.m + (r.pose.cell.n - 1) * cells_x_) << ','
+                  << format_number(r.pos.x) << ',' << format_number(r.pos.y) << ',' << r.pose.heading * 45 << ','
+                  << r.turn << ',' << to_string(r.plan) << '\n';
+  }
+  for (const auto& e : rec.events) {
+    const int cell_id = e.cell.m >= 1 ? e.cell.m + (e.cell.n - 1) * cells_x_ : 0;
+    events_ << e.step << ',' << format_number(e.step * dt_) << ',' << to_string(e.type) << ',' << e.agent << ','
+            << e.other << ',' << e.cell.m << ',' << e.cell.n << ',' << cell_id << ',' << e.detail << '\n';
+    switch (e.type) {
+      case EventType::FirstDetection:
+        summary_.targets[e.other - 1].first_detection_s = e.step * dt_;
+        summary_.targets[e.other - 1].detected_by = e.agent;
+        break;
+      case EventType::Confirmation:
+        summary_.targets[e.other - 1].confirmed_s = e.step * dt_;
+        summary_.targets[e.other - 1].confirmed_by = e.agent;
+        break;
+      case EventType::FalseConfirmation: ++summary_.false_confirmations; break;
+      case EventType::Collision: ++summary_.collisions; break;
+      case EventType::Lost: ++summary_.lost_events; break;
+      case EventType::Rejoin: ++summary_.rejoin_events; break;
+      case EventType::MissionEnd: break;
+    }
+  }
+  summary_.steps = m.step + 1;
+  summary_.mission_time_s = m.t;
+  summary_.final_uncertainty = m.avg_uncertainty;
+  summary_.final_coverage = m.coverage;
+  summary_.final_deviation = m.deviation;
+  if (m.active_agents >= 2) {
+    summary_.min_distance_m = std::min(summary_.min_distance_m, m.min_distance);
+    summary_.min_lambda2 = std::min(summary_.min_lambda2, m.lambda2);
+    if (m.lambda2 <= 0) ++summary_.steps_disconnected;
+  }
+  summary_.messages_sent += m.messages_sent;
+  summary_.messages_dropped += m.messages_dropped;
+  have_row_ = true;
+}
+
+void RunRecorder::finish(const std::string& status, const std::string& reason,
+                         const std::map<std::string, std::uint64_t>& rejections) {
+  summary_.status = status;
+  summary_.reason = reason;
+  summary_.rejections = rejections;
+  metrics_.flush();
+  trajectories_.flush();
+  events_.flush();
+  // Write to a temporary and rename, so a crash never leaves half a summary.
+  const auto tmp = dir_ / "summary.json.tmp";
+  {
+    auto out = open_or_throw(tmp);
+    out << summary_json(summary_);
+  }
+  std::filesystem::rename(tmp, dir_ / "summary.json");
+}
+
+std::string summary_json(const RunSummary& s) {
+  std::ostringstream o;
+  o << "{\n";
+  o << "  \"name\": \"" << json_escape(s.name) << "\",\n";
+  o << "  \"seed\": " << s.seed << ",\n";
+  o << "  \"status\": \"" << json_escape(s.status) << "\",\n";
+  o << "  \"reason\": \"" << json_escape(s.reason) << "\",\n";
+  o << "  \"steps\": " << s.steps << ",\n";
+  o << "  \"mission_time_s\": " << json_number(s.mission_time_s) << ",\n";
+  o << "  \"final_uncertainty\": " << json_number(s.final_uncertainty) << ",\n";
+  o << "  \"final_coverage\": " << json_number(s.final_coverage) << ",\n";
+  o << "  \"final_deviation\": " << json_number(s.final_deviation) << ",\n";
+  o << "  \"min_distance_m\": " << json_number(s.min_distance_m) << ",\n";
+  o << "  \"min_lambda2\": " << json_number(s.min_lambda2) << ",\n";
+  o << "  \"steps_disconnected\": " << s.steps_disconnected << ",\n";
+  o << "  \"collisions\": " << s.collisions << ",\n";
+  o << "  \"false_confirmations\": " << s.false_confirmations << ",\n";
+  o << "  \"lost_events\": " << s.lost_events << ",\n";
+  o << "  \"rejoin_events\": " << s.rejoin_events << ",\n";
+  o << "  \"messages_sent\": " << s.messages_sent << ",\n";
+  o << "  \"messages_dropped\": " << s.messages_dropped << ",\n";
+  o << "  \"all_targets_confirmed\": " << (s.all_confirmed() ? "true" : "false") << ",\n";
+  o << "  \"targets\": [";
+  for (std::size_t i = 0; i < s.targets.size(); ++i) {
+    const auto& t = s.targets[i];
+    o << (i ? "," : "") << "\n    {\"id\": " << t.id << ", \"m\": " << t.cell.m << ", \"n\": " << t.cell.n
+      << ", \"first_detection_s\": " << (t.first_detection_s < 0 ? "null" : json_number(t.first_detection_s))
+      << ", \"detected_by\": " << t.detected_by
+      << ", \"confirmed_s\": " << (t.confirmed_s < 0 ? "null" : json_number(t.confirmed_s))
+      << ", \"confirmed_by\": " << t.confirmed_by << "}";
+  }
+  o << (s.targets.empty() ? "" : "\n  ") << "],\n";
+  o << "  \"rejections\": {";
+  bool first = true;
+  for (const auto& [k, v] : s.rejections) {
+    o << (first ? "" : ", ") << "\"" << json_escape(k) << "\": " << v;
+    first = false;
+  }
+  o << "},\n";
+  o << "  \"process\": {";
+  first = true;
+  for (const auto& [k, v] : s.extra) {
+    o << (first ? "" : ", ") << "\"" << json_escape(k) << "\": " << json_number(v);
+    first = false;
+  }
+  o << "}\n}\n";
+  return o.str();
+}
+
+std::string summary_table(const RunSummary& s) {
+  std::ostringstream o;
+  o << fmt::format("Mission '{}' (seed {}): {}{}\n", s.name, s.seed, s.status, s.reason.empty() ? "" : " - " + s.reason);
+  o << fmt::format("  mission time      {:>10.1f} s  ({} steps)\n", s.mission_time_s, s.steps);
+  o << fmt::format("  avg uncertainty   {:>10.4f}   (33)\n", s.final_uncertainty);
+  o << fmt::format("  coverage          {:>10.1f} %  (34)\n", 100 * s.final_coverage);
+  o << fmt::format("  deviation         {:>10.4f}   (35)\n", s.final_deviation);
+  o << fmt::format("  min distance      {:>10.1f} m\n", std::isfinite(s.min_distance_m) ? s.min_distance_m : 0.0);
+  o << fmt::format("  min lambda2       {:>10.4g}\n", std::isfinite(s.min_lambda2) ? s.min_lambda2 : 0.0);
+  o << fmt::format("  collisions        {:>10}\n", s.collisions);
+  o << fmt::format("  false confirms    {:>10}\n", s.false_confirmations);
+  o << fmt::format("  messages          {:>10} sent, {} dropped\n", s.messages_sent, s.messages_dropped);
+  o << "  target  cell       detected(s)  by  confirmed(s)  by\n";
+  for (const auto& t : s.targets) {
+    o << fmt::format("  T{:<5} ({:>3},{:>3})  {:>11}  {:>2}  {:>12}  {:>2}\n", t.id, t.cell.m, t.cell.n,
+                     t.first_detection_s < 0 ? "-" : fmt::format("{:.1f}", t.first_detection_s), t.detected_by,
+                     t.confirmed_s < 0 ? "-" : fmt::format("{:.1f}", t.confirmed_s), t.confirmed_by);
+  }
+  return o.str();
+}
+
+}  // namespace swarm

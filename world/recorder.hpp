@@ -1,0 +1,82 @@
+// The run folder of DESIGN.md sec. 6: config.yaml, metrics.csv, trajectories.csv,
+// events.csv and summary.json. Rows are written as steps finish, so a run stopped by
+// Ctrl-C or a failure still leaves every finished step and a summary saying why.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "world.hpp"
+
+namespace swarm {
+
+struct TargetOutcome {
+  int id;
+  Cell cell;
+  double first_detection_s = -1;  ///< -1: never
+  double confirmed_s = -1;
+  int detected_by = 0, confirmed_by = 0;
+};
+
+struct RunSummary {
+  std::string name;
+  std::uint64_t seed = 0;
+  std::string status = "running";
+  std::string reason;
+  std::uint32_t steps = 0;
+  double mission_time_s = 0;
+  double final_uncertainty = 1;
+  double final_coverage = 0;
+  double final_deviation = 0;
+  double min_distance_m = 0;   ///< over the whole mission
+  double min_lambda2 = 0;
+  int steps_disconnected = 0;  ///< steps with lambda2 == 0 (and >= 2 agents)
+  int collisions = 0;
+  int false_confirmations = 0;
+  int lost_events = 0, rejoin_events = 0;
+  std::uint64_t messages_sent = 0, messages_dropped = 0;
+  std::vector<TargetOutcome> targets;
+  std::map<std::string, std::uint64_t> rejections;
+  std::map<std::string, double> extra;  ///< process-level figures (wall time, ...)
+  bool all_confirmed() const;
+};
+
+/// Formats a double the same way everywhere (%.9g), so the embedded engine and the
+/// distributed system produce byte-identical files.
+std::string format_number(double v);
+
+class RunRecorder {
+ public:
+  /// Creates the folder (and parents) and writes config.yaml; throws std::runtime_error
+  /// naming the path when it cannot.
+  RunRecorder(const std::filesystem::path& dir, const MissionConfig& cfg, const ResolvedMission& resolved);
+  ~RunRecorder();
+  RunRecorder(const RunRecorder&) = delete;
+  RunRecorder& operator=(const RunRecorder&) = delete;
+
+  void record(const StepRecord& rec);
+  /// Writes summary.json (idempotent: the last call wins) and flushes the CSVs.
+  void finish(const std::string& status, const std::string& reason,
+              const std::map<std::string, std::uint64_t>& rejections);
+  RunSummary& summary() { return summary_; }
+  const RunSummary& summary() const { return summary_; }
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+  double dt_;
+  int cells_x_;
+  std::ofstream metrics_, trajectories_, events_;
+  RunSummary summary_;
+  bool have_row_ = false;
+};
+
+std::string summary_json(const RunSummary& s);
+/// The human summary table printed at the end of a run.
+std::string summary_table(const RunSummary& s);
+
+}  // namespace swarm

@@ -1,0 +1,35 @@
+#include "run_options.hpp"
+
+#include <ctime>
+
+#include <fmt/format.h>
+
+namespace swarm {
+
+int exit_code_for(MissionStatus s) {
+  switch (s) {
+    case MissionStatus::Complete: return kExitComplete;
+    case MissionStatus::StepLimit: return kExitStepLimit;
+    case MissionStatus::Aborted: return kExitInterrupted;
+    case MissionStatus::Running: return kExitFailure;
+  }
+  return kExitFailure;
+}
+
+MissionConfig load_with_overrides(const std::string& path, const std::vector<std::string>& sets, long long seed) {
+  MissionConfig cfg = load_mission_file(path);
+  if (seed >= 0) apply_override(cfg, "seed=" + std::to_string(seed));
+  for (const auto& s : sets) apply_override(cfg, s);
+  return cfg;
+}
+
+std::string default_run_dir(const MissionConfig& cfg) {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  return fmt::format("runs/{}-seed{}-{}", cfg.name, cfg.seed, stamp);
+}
+
+}  // namespace swarm

@@ -1,0 +1,318 @@
+#include "world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "swarm/graph.hpp"
+#include "swarm/maps.hpp"
+#include "swarm/metrics.hpp"
+#include "swarm/rng.hpp"
+
+namespace swarm {
+
+const char* to_string(EventType e) {
+  switch (e) {
+    case EventType::FirstDetection: return "first_detection";
+    case EventType::Confirmation: return "confirmation";
+    case EventType::FalseConfirmation: return "false_confirmation";
+    case EventType::Collision: return "collision";
+    case EventType::Lost: return "lost";
+    case EventType::Rejoin: return "rejoin";
+    case EventType::MissionEnd: return "mission_end";
+  }
+  return "?";
+}
+
+const char* to_string(MissionStatus s) {
+  switch (s) {
+    case MissionStatus::Running: return "running";
+    case MissionStatus::Complete: return "complete";
+    case MissionStatus::StepLimit: return "step_limit";
+    case MissionStatus::Aborted: return "aborted";
+  }
+  return "?";
+}
+
+World::World(const MissionConfig& cfg) : cfg_(cfg), grid_(make_grid(cfg)) {
+  cfg_.validate();
+  resolved_ = resolve_mission(cfg_, grid_);
+  const int n = cfg_.team.size;
+  poses_ = resolved_.uav_start;
+  lost_.assign(n, 0);
+  missed_.assign(n, 0);
+  pending_rejoin_.assign(n, 0);
+  last_links_.assign(n, {});
+  is_target_.assign(grid_.cell_count(), 0);
+  for (const auto& t : resolved_.targets) is_target_[grid_.index(t)] = 1;
+  covered_.assign(grid_.cell_count(), 0);
+  detected_at_.assign(resolved_.targets.size(), -1);
+  confirmed_at_.assign(resolved_.targets.size(), -1);
+  false_confirmed_.assign(grid_.cell_count(), 0);
+}
+
+std::vector<int> World::active_agents() const {
+  std::vector<int> ids;
+  for (int i = 1; i <= cfg_.team.size; ++i)
+    if (!lost_[i - 1]) ids.push_back(i);
+  return ids;
+}
+
+void World::reject(const std::string& kind, const std::string& reason, int agent) {
+  ++rejection_counts_[kind + "." + reason];
+  new_rejections_.push_back({kind, reason, agent});
+}
+
+std::vector<Rejection> World::take_new_rejections() { return std::exchange(new_rejections_, {}); }
+
+std::vector<SensorReading> World::sense() {
+  if (done()) throw std::logic_error("World::sense after the mission ended");
+  std::vector<SensorReading> out;
+  for (int id : active_agents()) {
+    SensorReading r;
+    r.step = step_;
+    r.agent = static_cast<std::uint32_t>(id);
+    r.pose = poses_[id - 1];
+    grid_.for_each_fov_cell(r.pose.cell, [&](int idx) {
+      const bool target = is_target_[idx] != 0;
+      const double u = counter_uniform(cfg_.seed, Purpose::Sensor, step_, id, idx);
+      const bool z = u < (target ? cfg_.sensor.p_detect : cfg_.sensor.p_false);
+      r.observations.push_back({static_cast<std::uint32_t>(idx), z});
+      covered_[idx] = 1;
+      if (target && z) {
+        for (std::size_t t = 0; t < resolved_.targets.size(); ++t)
+          if (grid_.index(resolved_.targets[t]) == idx && detected_at_[t] < 0) {
+            detected_at_[t] = step_;
+            pending_events_.push_back({step_, EventType::FirstDetection, id, static_cast<int>(t) + 1,
+                                       resolved_.targets[t], ""});
+          }
+      }
+    });
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
+  const int n = cfg_.team.size;
+  std::vector<const Share*> valid(n, nullptr);
+  for (const auto& s : shares) {
+    const int id = static_cast<int>(s.src);
+    if (id < 1 || id > n) { reject("share", "unknown_id", id); continue; }
+    if (lost_[id - 1]) { reject("share", "lost", id); continue; }
+    if (s.step != step_) { reject("share", "wrong_step", id); continue; }
+    if (valid[id - 1]) { reject("share", "duplicate", id); continue; }
+    if (static_cast<int>(s.h.size()) != grid_.cell_count()) { reject("share", "bad_size", id); continue; }
+    if (!std::all_of(s.h.begin(), s.h.end(), [](float v) { return std::isfinite(v); })) {
+      reject("share", "non_finite", id);
+      continue;
+    }
+    if (!(s.pose == poses_[id - 1])) { reject("share", "bad_pose", id); continue; }
+    valid[id - 1] = &s;
+    last_links_[id - 1] = s.links;
+  }
+
+  std::vector<Inbox> now;
+  for (int dst : active_agents()) {
+    Inbox box;
+    box.step = step_;
+    box.dst = static_cast<std::uint32_t>(dst);
+    const Vec2 pd = grid_.centre(poses_[dst - 1].cell);
+    for (int src = 1; src <= n; ++src) {
+      if (src == dst || !valid[src - 1]) continue;
+      ++sent_this_step_;
+      const Vec2 ps = grid_.centre(poses_[src - 1].cell);
+      const bool in_range = std::hypot(ps.x - pd.x, ps.y - pd.y) <= cfg_.comm.range_m;
+      const bool lost = cfg_.comm.loss_prob > 0 &&
+                        counter_uniform(cfg_.seed, Purpose::LinkLoss, step_, src, dst) < cfg_.comm.loss_prob;
+      if (!in_range || lost) {
+        ++dropped_this_step_;
+        continue;
+      }
+      box.shares.push_back(*valid[src - 1]);
+    }
+    now.push_back(std::move(box));
+  }
+  if (cfg_.comm.delay_steps == 0) return now;
+
+  // Delay: what was sent at step k arrives at step k + d, addressed to whoever is
+  // active then; until then inboxes are empty.
+  delayed_.push_back(std::move(now));
+  std::vector<Inbox> out;
+  for (int dst : active_agents()) {
+    Inbox box;
+    box.step = step_;
+    box.dst = static_cast<std::uint32_t>(dst);
+    if (static_cast<int>(delayed_.size()) > cfg_.comm.delay_steps)
+      for (auto& old : delayed_.front())
+        if (static_cast<int>(old.dst) == dst) box.shares = std::move(old.shares);
+    out.push_back(std::move(box));
+  }
+  if (static_cast<int>(delayed_.size()) > cfg_.comm.delay_steps) delayed_.pop_front();
+  return out;
+}
+
+Pose World::autopilot(const Pose& p) const {
+  for (Turn t : {Turn::Straight, Turn::Left, Turn::Right}) {
+    const Pose q = grid_.advance(p, t);
+    if (grid_.viable(q)) return q;
+  }
+  return p;  // unreachable from a viable state
+}
+
+void World::rejoin(int id) {
+  if (id < 1 || id > cfg_.team.size) throw std::invalid_argument("World::rejoin: unknown id");
+  if (lost_[id - 1]) pending_rejoin_[id - 1] = 1;
+}
+
+void World::abort(const std::string& why) {
+  status_ = MissionStatus::Aborted;
+  abort_reason_ = why;
+}
+
+StepRecord World::finish_step(const std::vector<Command>& commands, const std::vector<MapTelemetry>& telemetry) {
+  if (done()) throw std::logic_error("World::finish_step after the mission ended");
+  const int n = cfg_.team.size;
+  const std::size_t cells = static_cast<std::size_t>(grid_.cell_count());
+  StepRecord rec;
+  rec.events = std::exchange(pending_events_, {});
+
+  std::vector<const Command*> cmd(n, nullptr);
+  for (const auto& c : commands) {
+    const int id = static_cast<int>(c.agent);
+    if (id < 1 || id > n) { reject("command", "unknown_id", id); continue; }
+    if (lost_[id - 1]) { reject("command", "lost", id); continue; }
+    if (c.step != step_) { reject("command", "wrong_step", id); continue; }
+    if (cmd[id - 1]) { reject("command", "duplicate", id); continue; }
+    if (static_cast<int>(c.turn) > 2) { reject("command", "bad_turn", id); continue; }
+    cmd[id - 1] = &c;
+  }
+  std::vector<const MapTelemetry*> tel(n, nullptr);
+  for (const auto& m : telemetry) {
+    const int id = static_cast<int>(m.agent);
+    if (id < 1 || id > n) { reject("telemetry", "unknown_id", id); continue; }
+    if (lost_[id - 1]) { reject("telemetry", "lost", id); continue; }
+    if (m.step != step_) { reject("telemetry", "wrong_step", id); continue; }
+    if (tel[id - 1]) { reject("telemetry", "duplicate", id); continue; }
+    if (m.q.size() != cells) { reject("telemetry", "bad_size", id); continue; }
+    if (!std::all_of(m.q.begin(), m.q.end(), [](float v) { return std::isfinite(v); })) {
+      reject("telemetry", "non_finite", id);
+      continue;
+    }
+    tel[id - 1] = &m;
+  }
+
+  // Metrics of step k over the maps received.
+  std::vector<std::vector<double>> eta;
+  std::vector<RevisitCounts> revisit;
+  const double q_confirm = log_odds(cfg_.maps.p_max);  // p >= p_max  <=>  Q <= q_confirm
+  for (int id = 1; id <= n; ++id) {
+    const MapTelemetry* m = tel[id - 1];
+    if (!m) continue;
+    std::vector<double> e(cells);
+    for (std::size_t c = 0; c < cells; ++c) {
+      e[c] = uncertainty(m->q[c], cfg_.maps.k_eta);
+      if (m->q[c] <= q_confirm) {
+        if (is_target_[c]) {
+          for (std::size_t t = 0; t < resolved_.targets.size(); ++t)
+            if (grid_.index(resolved_.targets[t]) == static_cast<int>(c) && confirmed_at_[t] < 0) {
+              confirmed_at_[t] = step_;
+              rec.events.push_back({step_, EventType::Confirmation, id, static_cast<int>(t) + 1,
+                                    resolved_.targets[t], ""});
+            }
+        } else if (!false_confirmed_[c]) {
+          false_confirmed_[c] = 1;
+          rec.events.push_back({step_, EventType::FalseConfirmation, id, 0, grid_.cell_at(static_cast<int>(c)), ""});
+        }
+      }
+    }
+    eta.push_back(std::move(e));
+    if (cmd[id - 1]) revisit.push_back({cmd[id - 1]->stats.revisit_needed, cmd[id - 1]->stats.revisit_now});
+  }
+
+  std::vector<Node> nodes;
+  std::vector<Vec2> positions;
+  for (int id : active_agents()) {
+    nodes.push_back({id, grid_.centre(poses_[id - 1].cell)});
+    positions.push_back(nodes.back().pos);
+  }
+  const auto edges = communication_edges(nodes, cfg_.comm.range_m);
+  int maintained = 0;
+  for (const auto& [a, b] : edges) {
+    const auto& la = last_links_[a - 1];
+    const auto& lb = last_links_[b - 1];
+    if (std::find(la.begin(), la.end(), static_cast<std::uint32_t>(b)) != la.end() &&
+        std::find(lb.begin(), lb.end(), static_cast<std::uint32_t>(a)) != lb.end())
+      ++maintained;
+  }
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    for (std::size_t j = i + 1; j < nodes.size(); ++j)
+      if (poses_[nodes[i].id - 1].cell == poses_[nodes[j].id - 1].cell)
+        rec.events.push_back({step_, EventType::Collision, nodes[i].id, nodes[j].id, poses_[nodes[i].id - 1].cell, ""});
+
+  auto& row = rec.metrics;
+  row.step = step_;
+  row.t = step_ * cfg_.time.dt_s;
+  row.avg_uncertainty = global_average_uncertainty(eta);
+  row.deviation = uncertainty_deviation(eta);
+  row.coverage = aggregated_coverage(covered_);
+  row.revisited_rate = global_revisited_rate(revisit);
+  row.lambda2 = algebraic_connectivity(nodes, edges);
+  row.min_distance = positions.size() >= 2 ? min_pairwise_distance(positions) : 0.0;
+  row.links = static_cast<int>(edges.size());
+  row.maintained_links = maintained;
+  row.active_agents = static_cast<int>(nodes.size());
+  row.targets_confirmed = static_cast<int>(std::count_if(confirmed_at_.begin(), confirmed_at_.end(),
+                                                         [](std::int64_t s) { return s >= 0; }));
+  row.messages_sent = sent_this_step_;
+  row.messages_dropped = dropped_this_step_;
+  total_sent_ += sent_this_step_;
+  total_dropped_ += dropped_this_step_;
+  sent_this_step_ = dropped_this_step_ = 0;
+
+  // Kinematics (1) for the next step. The world is physics: a turn into a non-viable
+  // state is replaced by the autopilot, so no UAV ever leaves the region.
+  for (int id = 1; id <= n; ++id) {
+    const Pose cur = poses_[id - 1];
+    char turn_ch = 'a';
+    PlanStatus plan = PlanStatus::Ok;
+    Pose next;
+    const Command* c = cmd[id - 1];
+    if (c) {
+      next = grid_.advance(cur, c->turn);
+      turn_ch = "lsr"[static_cast<int>(c->turn)];
+      plan = c->stats.plan_status;
+      if (!grid_.viable(next)) {
+        reject("command", "non_viable_turn", id);
+        next = autopilot(cur);
+        turn_ch = 'a';
+      }
+      missed_[id - 1] = 0;
+    } else {
+      next = autopilot(cur);
+      if (!lost_[id - 1] && ++missed_[id - 1] >= cfg_.runtime.lost_after) {
+        lost_[id - 1] = 1;
+        rec.events.push_back({step_, EventType::Lost, id, 0, cur.cell,
+                              "no command for " + std::to_string(missed_[id - 1]) + " steps"});
+      }
+    }
+    if (!lost_[id - 1] || c) rec.trajectory.push_back({step_, id, cur, grid_.centre(cur.cell), turn_ch, plan});
+    poses_[id - 1] = next;
+  }
+  for (int id = 1; id <= n; ++id)
+    if (pending_rejoin_[id - 1]) {
+      pending_rejoin_[id - 1] = 0;
+      lost_[id - 1] = 0;
+      missed_[id - 1] = 0;
+      rec.events.push_back({step_, EventType::Rejoin, id, 0, poses_[id - 1].cell, ""});
+    }
+
+  if (!eta.empty() && row.avg_uncertainty <= cfg_.mission.stop_uncertainty) status_ = MissionStatus::Complete;
+  else if (step_ + 1 >= static_cast<std::uint32_t>(cfg_.time.max_steps)) status_ = MissionStatus::StepLimit;
+  if (done())
+    rec.events.push_back({step_, EventType::MissionEnd, 0, 0, {0, 0}, to_string(status_)});
+  ++step_;
+  return rec;
+}
+
+}  // namespace swarm

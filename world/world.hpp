@@ -1,0 +1,148 @@
+// The world: ground truth, sensing, the range-limited radio, kinematics, metrics and
+// events, free of transport (DESIGN.md sec. 3). swarm-world (DDS) and swarm-sim
+// (embedded) drive the same class.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarm/config.hpp"
+#include "swarm/grid.hpp"
+#include "swarm/messages.hpp"
+#include "swarm/scenario.hpp"
+
+namespace swarm {
+
+enum class EventType {
+  FirstDetection,     ///< first Z = 1 on a target cell, by any UAV
+  Confirmation,       ///< first p >= p_max on a target cell, in any UAV's map
+  FalseConfirmation,  ///< first p >= p_max on an empty cell, in any UAV's map
+  Collision,          ///< two UAVs in one cell
+  Lost,               ///< agent missed runtime.lost_after steps in a row
+  Rejoin,             ///< a lost agent is back
+  MissionEnd,
+};
+const char* to_string(EventType e);
+
+struct Event {
+  std::uint32_t step;
+  EventType type;
+  int agent;       ///< 0 where not applicable
+  int other;       ///< second agent of a collision, target number (1-based) of detections
+  Cell cell;
+  std::string detail;
+};
+
+enum class MissionStatus { Running, Complete, StepLimit, Aborted };
+const char* to_string(MissionStatus s);
+
+/// One row of metrics.csv.
+struct MetricsRow {
+  std::uint32_t step = 0;
+  double t = 0;
+  double avg_uncertainty = 0;     ///< (33)
+  double deviation = 0;           ///< (35), per-cell mean
+  double coverage = 0;            ///< (34)
+  double revisited_rate = 0;      ///< (32)
+  double lambda2 = 0;             ///< of the communication graph (4)
+  double min_distance = 0;        ///< between UAVs, metres
+  int links = 0;                  ///< edges of the communication graph
+  int maintained_links = 0;       ///< links kept by both ends
+  int active_agents = 0;
+  int targets_confirmed = 0;
+  std::uint64_t messages_sent = 0;     ///< shares offered for relay to in-range receivers
+  std::uint64_t messages_dropped = 0;  ///< of those: out of range, lost, or rejected
+};
+
+struct TrajectoryRow {
+  std::uint32_t step;
+  int agent;
+  Pose pose;
+  Vec2 pos;
+  char turn;         ///< 'l', 's', 'r' or 'a' (autopilot: no command this step)
+  PlanStatus plan;
+};
+
+struct StepRecord {
+  MetricsRow metrics;
+  std::vector<TrajectoryRow> trajectory;  ///< poses at this step, then the turn taken
+  std::vector<Event> events;
+};
+
+/// Why the world refused a message; counted in summary.json.
+struct Rejection {
+  std::string kind;    ///< share, command, telemetry, ready
+  std::string reason;  ///< unknown_id, duplicate, wrong_step, bad_size, non_finite, lost, bad_pose
+  int agent;
+};
+
+class World {
+ public:
+  explicit World(const MissionConfig& cfg);
+
+  const MissionConfig& config() const { return cfg_; }
+  const Grid& grid() const { return grid_; }
+  const ResolvedMission& resolved() const { return resolved_; }
+  std::uint32_t step() const { return step_; }
+  MissionStatus status() const { return status_; }
+  bool done() const { return status_ != MissionStatus::Running; }
+  bool active(int id) const { return !lost_[id - 1]; }
+  std::vector<int> active_agents() const;
+  const Pose& pose(int id) const { return poses_[id - 1]; }
+
+  /// Phase 1: readings for every active agent at the current step.
+  std::vector<SensorReading> sense();
+
+  /// Phase 3: validates the shares of this step and relays each to the active agents in
+  /// range R_c (by the world's own poses, not the claimed ones), with loss and delay.
+  /// Returns one inbox per active agent, in id order.
+  std::vector<Inbox> relay(const std::vector<Share>& shares);
+
+  /// Phase 4: applies the commands (agents without one fly autopilot), computes metrics
+  /// and events from the telemetry, advances to the next step.
+  StepRecord finish_step(const std::vector<Command>& commands, const std::vector<MapTelemetry>& telemetry);
+
+  /// An agent process with this id came back (READY again): active from the next sense.
+  void rejoin(int id);
+  /// Ends the mission early (Ctrl-C, failure); the next record is not produced.
+  void abort(const std::string& why);
+
+  const std::map<std::string, std::uint64_t>& rejection_counts() const { return rejection_counts_; }
+  /// Rejections since the last call (for logging once per reason).
+  std::vector<Rejection> take_new_rejections();
+  std::uint64_t total_sent() const { return total_sent_; }
+  std::uint64_t total_dropped() const { return total_dropped_; }
+  const std::string& abort_reason() const { return abort_reason_; }
+
+ private:
+  void reject(const std::string& kind, const std::string& reason, int agent);
+  Pose autopilot(const Pose& p) const;
+
+  MissionConfig cfg_;
+  Grid grid_;
+  ResolvedMission resolved_;
+  std::vector<std::uint8_t> is_target_;
+  std::uint32_t step_ = 0;
+  MissionStatus status_ = MissionStatus::Running;
+  std::string abort_reason_;
+  std::vector<Pose> poses_;
+  std::vector<std::uint8_t> lost_;
+  std::vector<int> missed_;
+  std::vector<std::uint8_t> pending_rejoin_;
+  std::vector<std::uint8_t> covered_;
+  std::vector<std::int64_t> detected_at_, confirmed_at_;  // per target, -1: not yet
+  std::vector<std::uint8_t> false_confirmed_;
+  std::vector<std::vector<std::uint32_t>> last_links_;    // maintained links per agent (from shares)
+  std::deque<std::vector<Inbox>> delayed_;                // inboxes waiting for delivery
+  std::uint64_t sent_this_step_ = 0, dropped_this_step_ = 0;
+  std::uint64_t total_sent_ = 0, total_dropped_ = 0;
+  std::map<std::string, std::uint64_t> rejection_counts_;
+  std::vector<Rejection> new_rejections_;
+  std::vector<Event> pending_events_;
+};
+
+}  // namespace swarm
