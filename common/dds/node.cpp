@@ -1,0 +1,169 @@
+#include "node.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <unistd.h>
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#ifndef SWARM_QOS_SOURCE_PATH
+#define SWARM_QOS_SOURCE_PATH ""
+#endif
+
+namespace swarm::dds {
+
+using eprosima::fastdds::dds::DomainParticipantFactory;
+using eprosima::fastrtps::types::ReturnCode_t;
+namespace fdds = eprosima::fastdds::dds;
+
+int resolve_domain(int cli) {
+  long value = cli;
+  std::string source = "--domain";
+  if (cli < 0) {
+    const char* env = std::getenv("SWARM_DOMAIN_ID");
+    if (!env || !*env) return kDefaultDomain;
+    source = "SWARM_DOMAIN_ID";
+    char* end = nullptr;
+    value = std::strtol(env, &end, 10);
+    if (*end != '\0') throw std::invalid_argument(source + "=" + env + ": not an integer (domain ids are 0.." +
+                                                  std::to_string(kMaxDomain) + ")");
+  }
+  if (value < 0 || value > kMaxDomain)
+    throw std::invalid_argument(source + "=" + std::to_string(value) + ": domain ids are 0.." +
+                                std::to_string(kMaxDomain));
+  return static_cast<int>(value);
+}
+
+namespace topic {
+std::string sensor(int agent_id) { return "swarm/uav/" + std::to_string(agent_id) + "/sensor"; }
+std::string inbox(int agent_id) { return "swarm/uav/" + std::to_string(agent_id) + "/inbox"; }
+}  // namespace topic
+
+std::string text_hash(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+namespace {
+std::filesystem::path exe_dir() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::path{} : p.parent_path();
+}
+
+std::string do_load() {
+  if (const char* user = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); user && *user)
+    return std::string("FASTRTPS_DEFAULT_PROFILES_FILE=") + user + " (loaded by Fast DDS)";
+  std::vector<std::filesystem::path> candidates;
+  if (const char* own = std::getenv("SWARM_QOS_FILE"); own && *own) {
+    candidates.push_back(own);
+  } else {
+    const auto dir = exe_dir();
+    if (!dir.empty()) {
+      candidates.push_back(dir / "swarm_qos.xml");
+      candidates.push_back(dir.parent_path() / "swarm_qos.xml");
+      candidates.push_back(dir.parent_path() / "share" / "swarmsearch" / "swarm_qos.xml");
+    }
+    candidates.push_back(SWARM_QOS_SOURCE_PATH);
+  }
+  for (const auto& c : candidates) {
+    if (c.empty() || !std::filesystem::exists(c)) continue;
+    if (DomainParticipantFactory::get_instance()->load_XML_profiles_file(c.string()) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("cannot load QoS profiles from " + c.string() + " (see the Fast DDS log above)");
+    return c.string();
+  }
+  std::string msg = "no QoS profile file swarm_qos.xml found (tried";
+  for (const auto& c : candidates) msg.append(" ").append(c.string());
+  msg.append("); set SWARM_QOS_FILE or FASTRTPS_DEFAULT_PROFILES_FILE");
+  throw DdsError(msg);
+}
+}  // namespace
+
+std::string load_qos_profiles() {
+  static std::once_flag once;
+  static std::string loaded;
+  static std::string error;
+  std::call_once(once, [] {
+    try {
+      loaded = do_load();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  });
+  if (!error.empty()) throw DdsError(error);
+  return loaded;
+}
+
+Node::Node(int domain, const std::string& name) : domain_(domain) {
+  load_qos_profiles();
+  auto* factory = DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos pqos;
+  if (factory->get_participant_qos_from_profile(profile::kParticipant, pqos) != ReturnCode_t::RETCODE_OK)
+    throw DdsError(std::string("QoS profile '") + profile::kParticipant + "' not found");
+  pqos.name(name);
+  participant_ = factory->create_participant(domain, pqos);
+  if (!participant_) throw DdsError("cannot create a DomainParticipant on domain " + std::to_string(domain));
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) {
+    close();
+    throw DdsError("cannot create the publisher/subscriber");
+  }
+}
+
+Node::~Node() { close(); }
+
+void Node::close() {
+  if (!participant_) return;
+  participant_->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  participant_ = nullptr;
+  publisher_ = nullptr;
+  subscriber_ = nullptr;
+  topics_.clear();
+}
+
+fdds::Topic* Node::topic(const std::string& name, std::unique_ptr<fdds::TopicDataType> type) {
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  const std::string type_name = type->getName();
+  if (participant_->find_type(type_name).empty()) {
+    fdds::TypeSupport ts(type.release());
+    if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("cannot register type " + type_name);
+  }
+  fdds::Topic* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw DdsError("cannot create topic " + name);
+  topics_[name] = t;
+  return t;
+}
+
+fdds::DataWriter* Node::create_writer(fdds::Topic* t, const char* profile_name, fdds::DataWriterListener* l) {
+  fdds::DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK)
+    throw DdsError(std::string("QoS profile '") + profile_name + "' not found");
+  fdds::DataWriter* w = publisher_->create_datawriter(t, qos, l, fdds::StatusMask::publication_matched());
+  if (!w) throw DdsError("cannot create a writer on " + t->get_name() + " with profile " + profile_name);
+  return w;
+}
+
+fdds::DataReader* Node::create_reader(fdds::Topic* t, const char* profile_name, fdds::DataReaderListener* l) {
+  fdds::DataReaderQos qos;
+  if (subscriber_->get_datareader_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK)
+    throw DdsError(std::string("QoS profile '") + profile_name + "' not found");
+  fdds::DataReader* r = subscriber_->create_datareader(
+      t, qos, l, fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+  if (!r) throw DdsError("cannot create a reader on " + t->get_name() + " with profile " + profile_name);
+  return r;
+}
+
+}  // namespace swarm::dds

@@ -1,0 +1,196 @@
+// libswarm_dds: one DomainParticipant with its publisher and subscriber, the topic names
+// and QoS profiles of DESIGN.md sec. 3, and small typed reader/writer wrappers. Only
+// common/dds and the two executables' main files include Fast DDS headers.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+namespace swarm::dds {
+
+/// Any failure to set up DDS entities (what() says which).
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+constexpr int kDefaultDomain = 42;
+constexpr int kMaxDomain = 232;
+
+/// The domain id: `cli` when given (>= 0), else $SWARM_DOMAIN_ID, else 42. Throws
+/// std::invalid_argument naming the source when the value is not an integer in 0..232.
+int resolve_domain(int cli = -1);
+
+/// Topic names (API: keep them stable, documented in docs/DDS.md).
+namespace topic {
+inline constexpr const char* kShare = "swarm/share";
+inline constexpr const char* kCommand = "swarm/command";
+inline constexpr const char* kTelemetry = "swarm/telemetry";
+inline constexpr const char* kGroundTruth = "swarm/ground_truth";
+inline constexpr const char* kMission = "swarm/mission";
+inline constexpr const char* kStatus = "swarm/status";
+std::string sensor(int agent_id);  ///< swarm/uav/<id>/sensor
+std::string inbox(int agent_id);   ///< swarm/uav/<id>/inbox
+}  // namespace topic
+
+/// Profile names in swarm_qos.xml.
+namespace profile {
+inline constexpr const char* kParticipant = "swarm_participant";
+inline constexpr const char* kStepWriter = "swarm_step_writer";
+inline constexpr const char* kStepReader = "swarm_step_reader";
+inline constexpr const char* kStateWriter = "swarm_state_writer";
+inline constexpr const char* kStateReader = "swarm_state_reader";
+inline constexpr const char* kTruthWriter = "swarm_truth_writer";
+inline constexpr const char* kTruthReader = "swarm_truth_reader";
+}  // namespace profile
+
+/// Status.state values.
+namespace state {
+inline constexpr const char* kReady = "READY";
+inline constexpr const char* kWaiting = "WAITING";
+inline constexpr const char* kRunning = "RUNNING";
+inline constexpr const char* kDone = "DONE";
+inline constexpr const char* kStopping = "STOPPING";
+}  // namespace state
+
+/// Loads the QoS profiles once per process: nothing when FASTRTPS_DEFAULT_PROFILES_FILE
+/// is set (Fast DDS loads it), else $SWARM_QOS_FILE, else swarm_qos.xml next to the
+/// executable, in ../share/swarmsearch/, or in the source tree. Returns a description
+/// of what was loaded (for the log); throws DdsError when no file can be loaded.
+std::string load_qos_profiles();
+
+/// FNV-1a 64 of a text, as 16 hex digits (the mission hash of config_yaml).
+std::string text_hash(const std::string& text);
+
+/// Counts matched remote endpoints of one reader or writer.
+class MatchCount {
+ public:
+  int current() const { return current_.load(); }
+  int total() const { return total_.load(); }
+  void update(int current, int total_count) {
+    current_.store(current);
+    total_.store(total_count);
+  }
+
+ private:
+  std::atomic<int> current_{0};
+  std::atomic<int> total_{0};
+};
+
+/// A participant with one publisher and one subscriber; owns every entity it creates
+/// and deletes them in order (delete_contained_entities, then delete_participant).
+/// `on_change` is called (from DDS threads) whenever a match count changes or a sample
+/// arrives, so the owner can wake its condition variable.
+class Node {
+ public:
+  Node(int domain, const std::string& name);
+  ~Node();
+  /// Deletes every entity (idempotent). Owners call it first in their destructor, so no
+  /// listener callback runs while the listeners and what they touch are destroyed.
+  void close();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  int domain() const { return domain_; }
+  eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
+
+  /// Registers the type (once) and creates the topic (once per name).
+  eprosima::fastdds::dds::Topic* topic(const std::string& name, std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
+
+  eprosima::fastdds::dds::DataWriter* create_writer(eprosima::fastdds::dds::Topic* t, const char* profile_name,
+                                                    eprosima::fastdds::dds::DataWriterListener* l);
+  eprosima::fastdds::dds::DataReader* create_reader(eprosima::fastdds::dds::Topic* t, const char* profile_name,
+                                                    eprosima::fastdds::dds::DataReaderListener* l);
+
+ private:
+  int domain_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+/// Typed writer. T is a generated IDL type, PST its PubSubType.
+template <class T, class PST>
+class Writer : public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  Writer(Node& node, const std::string& topic_name, const char* profile_name, std::function<void()> on_change = {})
+      : on_change_(std::move(on_change)) {
+    writer_ = node.create_writer(node.topic(topic_name, std::make_unique<PST>()), profile_name, this);
+  }
+  /// Returns false when the middleware refused the sample (logged by the caller).
+  bool write(T& sample) { return writer_->write(&sample); }
+  int matched() const { return matches_.current(); }
+  eprosima::fastdds::dds::DataWriter* get() { return writer_; }
+  /// Waits until every matched reader acknowledged what was written (shutdown).
+  bool wait_acked(double seconds) {
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds)) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+    matches_.update(s.current_count, s.total_count);
+    if (on_change_) on_change_();
+  }
+
+ private:
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;  // owned by the Node
+  MatchCount matches_;
+  std::function<void()> on_change_;
+};
+
+/// Typed reader: every valid sample is handed to `on_sample` from a DDS thread.
+template <class T, class PST>
+class Reader : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Handler = std::function<void(T&&, const eprosima::fastdds::dds::SampleInfo&)>;
+  Reader(Node& node, const std::string& topic_name, const char* profile_name, Handler on_sample,
+         std::function<void()> on_change = {})
+      : on_sample_(std::move(on_sample)), on_change_(std::move(on_change)) {
+    reader_ = node.create_reader(node.topic(topic_name, std::make_unique<PST>()), profile_name, this);
+  }
+  int matched() const { return matches_.current(); }
+  int matched_total() const { return matches_.total(); }
+  eprosima::fastdds::dds::DataReader* get() { return reader_; }
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* r) override {
+    T sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (r->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) on_sample_(std::move(sample), info);
+      sample = T();
+    }
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    matches_.update(s.current_count, s.total_count);
+    if (on_change_) on_change_();
+  }
+
+ private:
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;  // owned by the Node
+  MatchCount matches_;
+  Handler on_sample_;
+  std::function<void()> on_change_;
+};
+
+}  // namespace swarm::dds

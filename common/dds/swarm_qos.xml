@@ -1,0 +1,113 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  QoS of the swarmsearch DDS system (DESIGN.md sec. 3), Fast DDS 2.9 XML profiles.
+
+  The executables load this file at start-up unless FASTRTPS_DEFAULT_PROFILES_FILE is
+  set; then Fast DDS loads that file instead and it must define every profile below
+  (copy this file and edit it). SWARM_QOS_FILE names another copy of this file.
+
+  swarm_step_*   the lock-step path (sensor, share, inbox, command, telemetry):
+                 RELIABLE, VOLATILE, deep KEEP_LAST (never blocks a writer; the
+                 protocol has at most one sample per agent and step in flight), short
+                 heartbeat so a lost fragment is repaired in ~50 ms, not 3 s.
+  swarm_state_*  mission and status: RELIABLE, TRANSIENT_LOCAL, so agents started
+                 late (or restarted) get the mission and the world gets their READY.
+  swarm_truth_*  ground truth for observers: RELIABLE, VOLATILE, KEEP_LAST.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <participant profile_name="swarm_participant">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <!-- A killed process is noticed after the lease (default 20 s). -->
+            <leaseDuration><sec>6</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <data_writer profile_name="swarm_step_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>1</sec><nanosec>0</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+
+    <data_reader profile_name="swarm_step_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
+
+    <data_writer profile_name="swarm_state_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+
+    <data_reader profile_name="swarm_state_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
+
+    <data_writer profile_name="swarm_truth_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+
+    <data_reader profile_name="swarm_truth_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
+  </profiles>
+</dds>
