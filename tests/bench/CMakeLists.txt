@@ -1,0 +1,6 @@
+# swarm_bench: Google Benchmark figures for the core (agent step, fusion, pheromone,
+# planner, a whole Scenario 1 mission). Run it with tests/bench/run_bench.sh, which
+# writes the table that goes into docs/PERFORMANCE.md.
+add_executable(swarm_bench bench_core.cpp)
+target_link_libraries(swarm_bench PRIVATE swarm::engine benchmark::benchmark)
+target_compile_definitions(swarm_bench PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,233 @@
+// swarm_bench: Google Benchmark figures for the core (docs/PERFORMANCE.md).
+//
+//   1. BM_AgentStep       one agent step, Agent::sense + Agent::act (Bayes update (12),
+//                         fusion (13) with the real shares of the 3 other agents, uncertainty
+//                         (15), revisit switch, pheromone (18)-(19), LMST links, planning
+//                         (20)-(31)), from a realistic mid-mission state, N = 4.
+//   2. BM_FuseConsensus, BM_PheromoneStep, BM_Plan: the three heavy parts alone.
+//   3. BM_Scenario1Mission: a whole Scenario 1 mission in the embedded engine, no recorder.
+//
+// The realistic state: an EmbeddedEngine runs kWarmupSteps lock-step rounds, then the
+// world senses once more and every agent produces its Share from a copy, and the world
+// relays them. The benchmarks replay agent 1's reading and inbox on a fresh copy of
+// agent 1, so each iteration is the same step k = kWarmupSteps.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "agent.hpp"
+#include "engine.hpp"
+#include "swarm/config.hpp"
+#include "swarm/graph.hpp"
+#include "swarm/maps.hpp"
+#include "swarm/planner.hpp"
+
+#ifndef SWARM_SOURCE_DIR
+#error "SWARM_SOURCE_DIR must be defined (tests/bench/CMakeLists.txt)"
+#endif
+
+namespace {
+
+using swarm::Agent;
+using swarm::EmbeddedEngine;
+using swarm::Inbox;
+using swarm::MissionConfig;
+using swarm::SensorReading;
+using swarm::Share;
+
+// 20 s of mission time: past T_0 = 10 s, so Case 2 releases are on, and maps, pheromone
+// and positions are those of a mission in progress (Scenario 1 ends near step 1150).
+constexpr int kWarmupSteps = 200;
+constexpr int kAgent = 1;
+
+/// Scenario 1 defaults on an L x L grid with horizon T. The Scenario 1 UAV table (row 1,
+/// m = 10..40) is valid on any grid of at least 40 x 2 cells and keeps all four UAVs
+/// within R_c = 4000 m, so the inbox holds 3 shares; the target table is scaled to the
+/// grid (cells (10,10), (10,40), (40,10) times L/50).
+MissionConfig bench_config(int cells, int horizon) {
+  MissionConfig cfg;  // in-class defaults = Scenario 1
+  cfg.grid.cells_x = cells;
+  cfg.grid.cells_y = cells;
+  cfg.planner.horizon = horizon;
+  for (auto& t : cfg.targets.cells) {
+    t.m = t.m * cells / 50;
+    t.n = t.n * cells / 50;
+  }
+  cfg.validate();
+  return cfg;
+}
+
+struct WarmState {
+  explicit WarmState(const MissionConfig& c) : cfg(c), engine(c) {
+    for (int k = 0; k < kWarmupSteps; ++k) {
+      engine.step();
+      if (engine.world().done()) throw std::runtime_error("bench: mission ended during warm-up");
+    }
+    base = std::make_unique<Agent>(engine.agent(kAgent));  // state before sensing step k
+    readings = engine.world().sense();
+    for (const auto& r : readings) {
+      Agent copy = engine.agent(static_cast<int>(r.agent));
+      shares.push_back(copy.sense(r));
+    }
+    inboxes = engine.world().relay(shares);
+    for (const auto& r : readings)
+      if (static_cast<int>(r.agent) == kAgent) reading = r;
+    for (const auto& s : shares)
+      if (static_cast<int>(s.src) == kAgent) own_share = s;
+    for (const auto& b : inboxes)
+      if (static_cast<int>(b.dst) == kAgent) inbox = b;
+    if (inbox.shares.empty()) throw std::runtime_error("bench: agent 1 has no neighbours");
+  }
+
+  MissionConfig cfg;
+  EmbeddedEngine engine;         // owns the Grid the copies' planners refer to: keep alive
+  std::unique_ptr<Agent> base;   // agent 1 after step k-1
+  std::vector<SensorReading> readings;
+  std::vector<Share> shares;
+  std::vector<Inbox> inboxes;
+  SensorReading reading;         // agent 1's reading at step k
+  Share own_share;               // agent 1's H (12) at step k
+  Inbox inbox;                   // agent 1's inbox at step k: the other agents' shares
+};
+
+/// One warmed-up engine per (grid, horizon), built on first use: Google Benchmark calls a
+/// benchmark function several times while it sizes the iteration count.
+WarmState& warm(int cells, int horizon) {
+  static std::map<std::pair<int, int>, std::unique_ptr<WarmState>> cache;
+  auto& slot = cache[{cells, horizon}];
+  if (!slot) slot = std::make_unique<WarmState>(bench_config(cells, horizon));
+  return *slot;
+}
+
+double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+/// Arguments (cells, T): 50x50 then 200x200, each with T = 3..6.
+void grids_and_horizons(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"cells", "T"});
+  for (int cells : {50, 200})
+    for (int horizon : {3, 4, 5, 6}) b->Args({cells, horizon});
+}
+
+// 1. One agent step: sense + act on a fresh copy of agent 1 (the copy is not timed).
+void BM_AgentStep(benchmark::State& state) {
+  auto& w = warm(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  for (auto _ : state) {
+    Agent a = *w.base;
+    const auto t0 = std::chrono::steady_clock::now();
+    Share share = a.sense(w.reading);
+    swarm::AgentOutput out = a.act(w.inbox);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(share);
+    benchmark::DoNotOptimize(out);
+    state.SetIterationTime(seconds_between(t0, t1));
+  }
+  state.counters["neighbours"] = static_cast<double>(w.inbox.shares.size());
+  state.counters["fov_cells"] = static_cast<double>(w.reading.observations.size());
+}
+BENCHMARK(BM_AgentStep)
+    ->Apply(grids_and_horizons)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+
+// 2a. Fusion (13) alone: own H and the 3 neighbours' H, N = 4.
+void BM_FuseConsensus(benchmark::State& state) {
+  auto& w = warm(static_cast<int>(state.range(0)), 3);
+  std::vector<std::span<const float>> hs;
+  for (const auto& s : w.inbox.shares) hs.emplace_back(s.h);
+  std::vector<double> q(w.own_share.h.size());
+  for (auto _ : state) {
+    swarm::fuse_consensus(w.own_share.h, hs, w.cfg.team.size, w.cfg.maps.q_max, q);
+    benchmark::DoNotOptimize(q.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["neighbours"] = static_cast<double>(hs.size());
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(q.size()));
+}
+BENCHMARK(BM_FuseConsensus)->ArgNames({"cells"})->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
+
+// 2b. Pheromone map (18)-(19) alone, with agent 1's release switches of the warm state.
+// The map is reset (untimed) every iteration: stepping it in place for 10^5 iterations
+// would decay it into subnormal numbers, which no mission sees at step k.
+void BM_PheromoneStep(benchmark::State& state) {
+  auto& w = warm(static_cast<int>(state.range(0)), 3);
+  swarm::PheromoneField field(w.engine.world().grid());
+  const std::vector<double>& s0 = w.base->pheromone();
+  const std::vector<std::uint8_t>& release = w.base->release();
+  std::vector<double> s(s0.size());
+  const auto& pc = w.cfg.pheromone;
+  std::size_t releasing = 0;
+  for (auto r : release) releasing += r;
+  for (auto _ : state) {
+    std::copy(s0.begin(), s0.end(), s.begin());
+    const auto t0 = std::chrono::steady_clock::now();
+    field.step(s, release, pc.g_s, pc.e_s, pc.d_s);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(s.data());
+    benchmark::ClobberMemory();
+    state.SetIterationTime(seconds_between(t0, t1));
+  }
+  state.counters["releasing"] = static_cast<double>(releasing);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.size()));
+}
+BENCHMARK(BM_PheromoneStep)->ArgNames({"cells"})->Arg(50)->Arg(200)->UseManualTime()->Unit(benchmark::kMicrosecond);
+
+// 2c. Planner::plan alone: agent 1's pose, eta and pheromone maps, neighbours and LMST
+// disks exactly as Agent::act builds them.
+void BM_Plan(benchmark::State& state) {
+  auto& w = warm(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const auto& grid = w.engine.world().grid();
+  swarm::Planner planner(grid, w.cfg.planner, w.cfg.comm.range_m);
+  const swarm::Node self{kAgent, grid.centre(w.reading.pose.cell)};
+  std::vector<swarm::Node> nodes;
+  std::vector<swarm::NeighbourState> neighbours;
+  for (const auto& s : w.inbox.shares) {
+    nodes.push_back({static_cast<int>(s.src), grid.centre(s.pose.cell)});
+    neighbours.push_back({static_cast<int>(s.src), s.pose});
+  }
+  std::vector<swarm::Vec2> disks;
+  for (int link : swarm::local_mst_links(self, nodes, w.cfg.comm.range_m))
+    for (const auto& n : nodes)
+      if (n.id == link) disks.push_back({0.5 * (self.pos.x + n.pos.x), 0.5 * (self.pos.y + n.pos.y)});
+  int candidates = 0;
+  for (auto _ : state) {
+    swarm::PlanResult r = planner.plan(w.reading.pose, w.base->eta(), w.base->pheromone(), neighbours, disks);
+    benchmark::DoNotOptimize(r);
+    candidates = r.candidates;
+  }
+  state.counters["candidates"] = candidates;
+  state.counters["disks"] = static_cast<double>(disks.size());
+}
+BENCHMARK(BM_Plan)->Apply(grids_and_horizons)->Unit(benchmark::kMicrosecond);
+
+// 3. A whole Scenario 1 mission: engine construction (grid, viability, agents) and the
+// lock-step run to completion, no recorder.
+void BM_Scenario1Mission(benchmark::State& state) {
+  const MissionConfig cfg = swarm::load_mission_file(SWARM_SOURCE_DIR "/launch/scenarios/scenario1.yaml");
+  std::uint32_t steps = 0;
+  bool complete = false;
+  for (auto _ : state) {
+    EmbeddedEngine engine(cfg);
+    const auto status = engine.run(nullptr);
+    steps = engine.world().step();
+    complete = status == swarm::MissionStatus::Complete;
+    benchmark::DoNotOptimize(steps);
+  }
+  state.counters["steps"] = steps;
+  state.counters["complete"] = complete ? 1 : 0;
+}
+BENCHMARK(BM_Scenario1Mission)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();
