@@ -12,3 +12,7 @@ target_link_libraries(swarm_engine PUBLIC swarm::world swarm::agent)
 
 add_executable(swarm-sim sim_main.cpp)
 target_link_libraries(swarm-sim PRIVATE swarm::engine CLI11::CLI11 spdlog::spdlog fmt::fmt)
+
+# swarm-world: the world process of the distributed system (DDS shell around World).
+add_executable(swarm-world world_main.cpp)
+target_link_libraries(swarm-world PRIVATE swarm::world swarm::dds CLI11::CLI11 spdlog::spdlog fmt::fmt)

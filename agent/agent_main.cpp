@@ -1,0 +1,383 @@
+// swarm-agent: one UAV as its own process. A thin DDS shell around swarm::Agent
+// (DESIGN.md sec. 3): reads the mission from swarm/mission, announces READY once its
+// readers and writers matched the world's, then per step turns a SensorReading into a
+// Share and an Inbox into a Command + MapTelemetry. Exits 0 when the world announces
+// DONE, nonzero when the world disappears or never comes.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+
+#include "agent.hpp"
+#include "dds/convert.hpp"
+#include "dds/node.hpp"
+#include "dds/signals.hpp"
+#include "swarm/config.hpp"
+#include "swarm_idl/swarmPubSubTypes.h"
+
+namespace {
+
+namespace dds = swarm::dds;
+namespace idl = swarm::idl;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitInterrupted = 130;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+class AgentNode {
+ public:
+  AgentNode(int id, int domain, double wait_s, std::shared_ptr<spdlog::logger> log)
+      : id_(id),
+        wait_s_(wait_s),
+        log_(std::move(log)),
+        node_(domain, "swarm-agent-" + std::to_string(id)),
+        mission_r_(node_, dds::topic::kMission, dds::profile::kStateReader,
+                   [this](idl::MissionAnnouncement&& m, const auto&) { on_mission(std::move(m)); }, wake()),
+        status_r_(node_, dds::topic::kStatus, dds::profile::kStateReader,
+                  [this](idl::Status&& s, const auto&) { on_status(std::move(s)); }, wake()),
+        sensor_r_(node_, dds::topic::sensor(id), dds::profile::kStepReader,
+                  [this](idl::SensorReading&& r, const auto&) { on_reading(r); }, wake()),
+        inbox_r_(node_, dds::topic::inbox(id), dds::profile::kStepReader,
+                 [this](idl::Inbox&& b, const auto&) { on_inbox(b); }, wake()),
+        share_w_(node_, dds::topic::kShare, dds::profile::kStepWriter, wake()),
+        command_w_(node_, dds::topic::kCommand, dds::profile::kStepWriter, wake()),
+        telemetry_w_(node_, dds::topic::kTelemetry, dds::profile::kStepWriter, wake()),
+        status_w_(node_, dds::topic::kStatus, dds::profile::kStateWriter, wake()) {}
+
+  ~AgentNode() { node_.close(); }  // no callback may run while the members go away
+
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+  }
+
+  int run();
+
+ private:
+  std::function<void()> wake() {
+    return [this] {
+      { std::lock_guard<std::mutex> lock(m_); }
+      cv_.notify_all();
+    };
+  }
+
+  void on_mission(idl::MissionAnnouncement&& m) {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      if (!mission_) mission_ = std::move(m);
+      else if (m.world_id() != mission_->world_id()) other_missions_.insert(m.world_id());
+    }
+    cv_.notify_all();
+  }
+  void on_status(idl::Status&& s) {
+    if (s.agent() != 0) return;  // other agents' READY
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      if (s.state() == dds::state::kDone) done_.push_back(std::move(s));
+    }
+    cv_.notify_all();
+  }
+  void on_reading(const idl::SensorReading& r) {
+    auto core = dds::from_idl(r);
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      last_sample_ = Clock::now();
+      readings_[core.step] = std::move(core);
+    }
+    cv_.notify_all();
+  }
+  void on_inbox(const idl::Inbox& b) {
+    auto core = dds::from_idl(b);
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      last_sample_ = Clock::now();
+      inboxes_[core.step] = std::move(core);
+    }
+    cv_.notify_all();
+  }
+
+  bool matched() const {
+    return sensor_r_.matched() >= 1 && inbox_r_.matched() >= 1 && share_w_.matched() >= 1 &&
+           command_w_.matched() >= 1 && telemetry_w_.matched() >= 1 && mission_r_.matched() >= 1;
+  }
+  void announce(const char* state, std::uint32_t step, const std::string& detail = {}) {
+    idl::Status s;
+    s.agent(static_cast<std::uint32_t>(id_));
+    s.state(state);
+    s.step(step);
+    s.mission_hash(mission_hash_);
+    s.world_id(world_id_);
+    s.detail(detail);
+    if (!status_w_.write(s)) log_->warn("could not publish status {}", state);
+  }
+  void warn_once(const std::string& key, const std::string& msg) {
+    if (warned_.insert(key).second) log_->warn("{} (logged once)", msg);
+  }
+
+  int id_;
+  double wait_s_;
+  std::shared_ptr<spdlog::logger> log_;
+
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::optional<idl::MissionAnnouncement> mission_;
+  std::set<std::string> other_missions_;
+  std::vector<idl::Status> done_;
+  std::map<std::uint32_t, swarm::SensorReading> readings_;
+  std::map<std::uint32_t, swarm::Inbox> inboxes_;
+  Clock::time_point last_sample_ = Clock::now();
+
+  std::string mission_hash_, world_id_;
+  std::set<std::string> warned_;
+
+  // DDS entities last: constructed after the state their callbacks touch.
+  dds::Node node_;
+  dds::Reader<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType> mission_r_;
+  dds::Reader<idl::Status, idl::StatusPubSubType> status_r_;
+  dds::Reader<idl::SensorReading, idl::SensorReadingPubSubType> sensor_r_;
+  dds::Reader<idl::Inbox, idl::InboxPubSubType> inbox_r_;
+  dds::Writer<idl::Share, idl::SharePubSubType> share_w_;
+  dds::Writer<idl::Command, idl::CommandPubSubType> command_w_;
+  dds::Writer<idl::MapTelemetry, idl::MapTelemetryPubSubType> telemetry_w_;
+  dds::Writer<idl::Status, idl::StatusPubSubType> status_w_;
+};
+
+int AgentNode::run() {
+  // 1. The mission (TRANSIENT_LOCAL: also when the world started first).
+  std::unique_lock<std::mutex> lock(m_);
+  const auto t0 = Clock::now();
+  if (!cv_.wait_until(lock, t0 + std::chrono::duration<double>(wait_s_), [&] { return stop_ || mission_; })) {
+    log_->error("no mission on {} within {} s: is swarm-world running on domain {}?", dds::topic::kMission, wait_s_,
+                node_.domain());
+    return kExitFailure;
+  }
+  if (stop_) return kExitInterrupted;
+  const idl::MissionAnnouncement mission = *mission_;
+  lock.unlock();
+
+  swarm::MissionConfig cfg;
+  try {
+    cfg = swarm::load_mission_yaml(mission.config_yaml(), dds::topic::kMission);
+  } catch (const swarm::ConfigError& e) {
+    log_->error("mission rejected: {}", e.what());
+    return kExitBadInput;
+  }
+  mission_hash_ = dds::text_hash(mission.config_yaml());
+  world_id_ = mission.world_id();
+  if (id_ > cfg.team.size) {
+    log_->error("--id {} is not in this mission's team (team.size = {})", id_, cfg.team.size);
+    return kExitBadInput;
+  }
+  if (mission_hash_ != mission.mission_hash())
+    log_->warn("mission hash mismatch: computed {}, announced {}", mission_hash_, mission.mission_hash());
+  log_->info("mission '{}' seed {} from world {}: team of {}, {} x {} cells", cfg.name, cfg.seed, world_id_,
+             cfg.team.size, cfg.grid.cells_x, cfg.grid.cells_y);
+  swarm::Agent agent(cfg, id_);
+
+  // 2. Handshake: READY only once our readers and writers matched the world's.
+  lock.lock();
+  if (!cv_.wait_until(lock, Clock::now() + std::chrono::duration<double>(wait_s_),
+                      [&] { return stop_ || matched(); })) {
+    log_->error("world endpoints not matched within {} s (sensor {}, inbox {}, share {}, command {}, telemetry {})",
+                wait_s_, sensor_r_.matched(), inbox_r_.matched(), share_w_.matched(), command_w_.matched(),
+                telemetry_w_.matched());
+    return kExitFailure;
+  }
+  if (stop_) return kExitInterrupted;
+  lock.unlock();
+  announce(dds::state::kReady, 0);
+  log_->info("READY (matched the world's endpoints in {:.2f} s)", seconds_since(t0));
+
+  // 3. The step loop.
+  const double reannounce_s = std::max(1.0, 2 * cfg.runtime.step_timeout_s);
+  const double idle_s = std::max(wait_s_, 20 * cfg.runtime.step_timeout_s);
+  std::int64_t sensed = -1;  // last step sensed
+  std::int64_t acted = -1;   // last step acted
+  std::uint64_t steps = 0;
+  auto last_announce = Clock::now();
+  lock.lock();
+  last_sample_ = Clock::now();
+  for (;;) {
+    cv_.wait_until(lock, Clock::now() + std::chrono::milliseconds(500), [&] {
+      return stop_ || !done_.empty() || !readings_.empty() || inboxes_.count(static_cast<std::uint32_t>(sensed)) ||
+             !other_missions_.empty() || mission_r_.matched() == 0;
+    });
+    if (stop_) {
+      lock.unlock();
+      log_->info("stopped by signal after {} steps", steps);
+      announce(dds::state::kStopping, static_cast<std::uint32_t>(std::max<std::int64_t>(sensed, 0)));
+      status_w_.wait_acked(1.0);
+      return kExitInterrupted;
+    }
+    for (const auto& d : done_)
+      if (d.world_id() == world_id_) {
+        const std::string detail = d.detail();
+        lock.unlock();
+        log_->info("mission DONE at step {}: {} ({} steps flown by this agent)", d.step(), detail, steps);
+        return kExitOk;
+      }
+    done_.clear();
+    for (const auto& w : other_missions_) warn_once("mission:" + w, "ignoring a mission from another world " + w);
+    other_missions_.clear();
+    if (mission_r_.matched() == 0) {
+      lock.unlock();
+      log_->error("the world disappeared (its mission writer is gone) without announcing DONE");
+      return kExitFailure;
+    }
+
+    // Newest reading first; older unprocessed ones are stale.
+    if (!readings_.empty()) {
+      auto newest = std::prev(readings_.end());
+      swarm::SensorReading reading = std::move(newest->second);
+      readings_.clear();
+      if (static_cast<std::int64_t>(reading.step) <= sensed) {
+        warn_once("old_reading", "ignoring a reading for an old step " + std::to_string(reading.step));
+      } else if (reading.agent != static_cast<std::uint32_t>(id_)) {
+        warn_once("reading_id", "ignoring a reading for agent " + std::to_string(reading.agent));
+      } else {
+        lock.unlock();
+        if (sensed >= 0 && static_cast<std::int64_t>(reading.step) != sensed + 1)
+          log_->warn("step {} follows step {}: missed steps in between", reading.step, sensed);
+        swarm::Share share;
+        try {
+          share = agent.sense(reading);
+        } catch (const std::exception& e) {
+          log_->error("sense failed at step {}: {}", reading.step, e.what());
+          return kExitFailure;
+        }
+        sensed = reading.step;
+        auto msg = dds::to_idl(share);
+        if (!share_w_.write(msg)) log_->warn("could not publish the share of step {}", sensed);
+        lock.lock();
+      }
+    }
+    // Drop inboxes for steps already handled or older than the last reading.
+    for (auto it = inboxes_.begin(); it != inboxes_.end();) {
+      const auto step = static_cast<std::int64_t>(it->first);
+      if (step < sensed || step <= acted) {
+        warn_once("old_inbox", "ignoring an inbox for an old step " + std::to_string(step));
+        it = inboxes_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (auto it = inboxes_.find(static_cast<std::uint32_t>(sensed)); sensed >= 0 && it != inboxes_.end()) {
+      swarm::Inbox inbox = std::move(it->second);
+      inboxes_.erase(it);
+      lock.unlock();
+      if (inbox.dst != static_cast<std::uint32_t>(id_)) {
+        warn_once("inbox_id", "ignoring an inbox for agent " + std::to_string(inbox.dst));
+      } else {
+        swarm::AgentOutput out;
+        try {
+          out = agent.act(inbox);
+        } catch (const std::exception& e) {
+          log_->error("act failed at step {}: {}", inbox.step, e.what());
+          return kExitFailure;
+        }
+        acted = sensed;
+        ++steps;
+        auto cmd = dds::to_idl(out.command);
+        auto tel = dds::to_idl(out.telemetry);
+        if (!command_w_.write(cmd)) log_->warn("could not publish the command of step {}", acted);
+        if (!telemetry_w_.write(tel)) log_->warn("could not publish the telemetry of step {}", acted);
+      }
+      lock.lock();
+    }
+
+    // Quiet for a while: say READY again (a LOST agent rejoins this way); quiet for
+    // much longer: the world is gone or stuck.
+    const double quiet = seconds_since(last_sample_);
+    if (quiet > idle_s) {
+      lock.unlock();
+      log_->error("no message from the world for {:.0f} s and no DONE: giving up", quiet);
+      return kExitFailure;
+    }
+    if (quiet > reannounce_s && seconds_since(last_announce) > reannounce_s) {
+      lock.unlock();
+      announce(dds::state::kReady, static_cast<std::uint32_t>(std::max<std::int64_t>(sensed, 0)));
+      last_announce = Clock::now();
+      lock.lock();
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarm-agent: one UAV of a swarmsearch mission, as its own DDS process"};
+  int id = 0;
+  int domain_cli = -1;
+  std::string log_dir;
+  double wait_s = 120;
+  app.add_option("--id", id, "agent id, 1..team.size")->required()->check(CLI::PositiveNumber);
+  app.add_option("--domain", domain_cli, "DDS domain id 0..232 (default $SWARM_DOMAIN_ID or 42)");
+  app.add_option("--log-dir", log_dir, "also log to DIR/agent-<id>.log");
+  app.add_option("--wait-timeout", wait_s, "seconds to wait for the mission / the world before giving up")
+      ->check(CLI::PositiveNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kExitBadInput;
+  }
+
+  int domain = 0;
+  try {
+    domain = swarm::dds::resolve_domain(domain_cli);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "swarm-agent: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  std::vector<spdlog::sink_ptr> sinks{std::make_shared<spdlog::sinks::stdout_color_sink_mt>()};
+  try {
+    if (!log_dir.empty()) {
+      std::filesystem::create_directories(log_dir);
+      sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(
+          (std::filesystem::path(log_dir) / ("agent-" + std::to_string(id) + ".log")).string(), true));
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "swarm-agent: cannot open the log in " << log_dir << ": " << e.what() << "\n";
+    return kExitFailure;
+  }
+  auto log = std::make_shared<spdlog::logger>("agent-" + std::to_string(id), sinks.begin(), sinks.end());
+  log->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
+  log->flush_on(spdlog::level::info);
+
+  // Before any DDS thread exists, so every thread inherits the blocked signals.
+  swarm::dds::SignalWatcher signals(nullptr);
+  try {
+    log->info("starting on domain {} ({})", domain, swarm::dds::load_qos_profiles());
+    AgentNode node(id, domain, wait_s, log);
+    signals.set_handler([&node, log](int sig) {
+      log->info("signal {}: stopping", sig);
+      node.stop();
+    });
+    const int rc = node.run();
+    signals.set_handler(nullptr);
+    return rc;
+  } catch (const std::exception& e) {
+    signals.set_handler(nullptr);
+    log->error("{}", e.what());
+    return kExitFailure;
+  }
+}

@@ -1,0 +1,495 @@
+// swarm-world: the world process of the distributed system. A thin DDS shell around
+// swarm::World (DESIGN.md sec. 3): publishes the mission, waits until every agent is
+// READY, then runs the lock-step protocol over DDS (sense, share, relay, act) with a
+// deadline per phase, records the run folder exactly as swarm-sim does, publishes the
+// ground truth per step and DONE at the end.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "dds/convert.hpp"
+#include "dds/node.hpp"
+#include "dds/signals.hpp"
+#include "recorder.hpp"
+#include "run_options.hpp"
+#include "swarm/graph.hpp"
+#include "swarm_idl/swarmPubSubTypes.h"
+#include "world.hpp"
+
+namespace {
+
+namespace dds = swarm::dds;
+namespace idl = swarm::idl;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string make_world_id() {
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  return std::string(host) + "-" + std::to_string(getpid()) + "-" +
+         std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(now).count());
+}
+
+std::string join_ids(const std::vector<int>& ids) {
+  std::string s;
+  for (int id : ids) s += (s.empty() ? "" : ", ") + std::to_string(id);
+  return s;
+}
+
+class WorldNode {
+ public:
+  WorldNode(swarm::World& world, int domain, std::shared_ptr<spdlog::logger> log)
+      : world_(world),
+        n_(world.config().team.size),
+        log_(std::move(log)),
+        config_yaml_(swarm::to_yaml(world.config())),
+        mission_hash_(dds::text_hash(config_yaml_)),
+        world_id_(make_world_id()),
+        node_(domain, "swarm-world"),
+        mission_w_(node_, dds::topic::kMission, dds::profile::kStateWriter, wake()),
+        status_w_(node_, dds::topic::kStatus, dds::profile::kStateWriter, wake()),
+        truth_w_(node_, dds::topic::kGroundTruth, dds::profile::kTruthWriter, wake()),
+        status_r_(node_, dds::topic::kStatus, dds::profile::kStateReader,
+                  [this](idl::Status&& s, const auto&) { on_status(s); }, wake()),
+        share_r_(node_, dds::topic::kShare, dds::profile::kStepReader,
+                 [this](idl::Share&& s, const auto&) { push(shares_, dds::from_idl(std::move(s))); }, wake()),
+        command_r_(node_, dds::topic::kCommand, dds::profile::kStepReader,
+                   [this](idl::Command&& c, const auto&) { push(commands_, dds::from_idl(c)); }, wake()),
+        telemetry_r_(node_, dds::topic::kTelemetry, dds::profile::kStepReader,
+                     [this](idl::MapTelemetry&& m, const auto&) { push(telemetry_, dds::from_idl(std::move(m))); },
+                     wake()) {
+    ready_.assign(n_ + 1, 0);
+    for (int id = 1; id <= n_; ++id) {
+      sensor_w_.push_back(std::make_unique<SensorWriter>(node_, dds::topic::sensor(id), dds::profile::kStepWriter, wake()));
+      inbox_w_.push_back(std::make_unique<InboxWriter>(node_, dds::topic::inbox(id), dds::profile::kStepWriter, wake()));
+    }
+    // The agents rebuild the config from this text: it must round-trip exactly.
+    if (swarm::to_yaml(swarm::load_mission_yaml(config_yaml_, "mission")) != config_yaml_)
+      log_->warn("the resolved config does not round-trip through YAML; agents may differ from the world");
+  }
+
+  ~WorldNode() { node_.close(); }  // no callback may run while the members go away
+
+  const std::string& world_id() const { return world_id_; }
+
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+  }
+  bool stopped() {
+    std::lock_guard<std::mutex> lock(m_);
+    return stop_;
+  }
+
+  /// Publishes the mission and waits for every agent's READY and for the world's own
+  /// endpoints to match theirs. False on timeout (logged, naming the missing ids) or stop.
+  bool handshake(double timeout_s) {
+    idl::MissionAnnouncement m;
+    m.config_yaml(config_yaml_);
+    m.team_size(static_cast<std::uint32_t>(n_));
+    m.world_id(world_id_);
+    m.mission_hash(mission_hash_);
+    if (!mission_w_.write(m)) throw dds::DdsError("cannot publish the mission");
+    announce(dds::state::kWaiting, 0, "waiting for " + std::to_string(n_) + " agents");
+    log_->info("mission {} published (world {}); waiting up to {} s for {} agents", mission_hash_, world_id_,
+               timeout_s, n_);
+    const auto t0 = Clock::now();
+    std::unique_lock<std::mutex> lock(m_);
+    const bool ok = cv_.wait_until(lock, t0 + std::chrono::duration<double>(timeout_s),
+                                   [&] { return stop_ || missing().empty(); });
+    if (stop_) return false;
+    if (!ok) {
+      std::vector<int> not_ready, unmatched;
+      for (int id = 1; id <= n_; ++id) {
+        if (!ready_[id]) not_ready.push_back(id);
+        else if (sensor_w_[id - 1]->matched() < 1 || inbox_w_[id - 1]->matched() < 1) unmatched.push_back(id);
+      }
+      if (!not_ready.empty())
+        log_->error("handshake timeout after {} s: no READY from agent(s) {} on domain {}", timeout_s,
+                    join_ids(not_ready), node_.domain());
+      if (!unmatched.empty())
+        log_->error("handshake timeout: agent(s) {} READY but the world's writers did not match them",
+                    join_ids(unmatched));
+      if (not_ready.empty() && unmatched.empty())
+        log_->error("handshake timeout: the world's readers matched only share {}, command {}, telemetry {} of {} agents",
+                    share_r_.matched(), command_r_.matched(), telemetry_r_.matched(), n_);
+      return false;
+    }
+    ready_events_.clear();  // the initial READYs are not rejoins
+    lock.unlock();
+    log_->info("all {} agents READY after {:.2f} s", n_, seconds_since(t0));
+    announce(dds::state::kRunning, 0, "");
+    return true;
+  }
+
+  /// The lock-step loop until the mission ends or stop().
+  swarm::MissionStatus run(swarm::RunRecorder& recorder, const std::function<void(const swarm::StepRecord&)>& on_step) {
+    const auto& cfg = world_.config();
+    const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg.runtime.step_timeout_s));
+    const auto dt = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg.time.dt_s));
+    const auto t_start = Clock::now();
+    while (!world_.done()) {
+      const std::uint32_t k = world_.step();
+      {
+        std::unique_lock<std::mutex> lock(m_);
+        if (cfg.runtime.realtime) cv_.wait_until(lock, t_start + dt * k, [&] { return stop_; });
+        if (stop_) {
+          world_.abort("interrupted");
+          break;
+        }
+        for (int id : std::exchange(ready_events_, {}))
+          if (!world_.active(id)) {
+            log_->info("agent {} announced READY again: rejoins at step {}", id, k);
+            world_.rejoin(id);
+          }
+      }
+
+      // 1. sense
+      const auto readings = world_.sense();
+      std::vector<int> expected;
+      for (const auto& r : readings) {
+        auto msg = dds::to_idl(r);
+        if (!sensor_w_[r.agent - 1]->write(msg)) log_->warn("step {}: could not publish the reading of agent {}", k, r.agent);
+        expected.push_back(static_cast<int>(r.agent));
+      }
+      // 2. share
+      std::vector<swarm::Share> shares;
+      if (!collect(shares_, shares, expected, k, Clock::now() + timeout, "share")) {
+        world_.abort("interrupted");
+        break;
+      }
+      // 3. relay
+      const auto inboxes = world_.relay(shares);
+      std::vector<int> receivers;
+      for (const auto& b : inboxes) {
+        auto msg = dds::to_idl(b);
+        if (!inbox_w_[b.dst - 1]->write(msg)) log_->warn("step {}: could not publish the inbox of agent {}", k, b.dst);
+        receivers.push_back(static_cast<int>(b.dst));
+      }
+      // 4. act
+      std::vector<swarm::Command> commands;
+      std::vector<swarm::MapTelemetry> telemetry;
+      const auto act_deadline = Clock::now() + timeout;
+      if (!collect(commands_, commands, receivers, k, act_deadline, "command") ||
+          !collect(telemetry_, telemetry, receivers, k, act_deadline, "telemetry")) {
+        world_.abort("interrupted");
+        break;
+      }
+      const swarm::StepRecord rec = world_.finish_step(commands, telemetry);
+      for (const auto& rej : world_.take_new_rejections())
+        if (logged_rejections_.insert(rej.kind + "." + rej.reason + "." + std::to_string(rej.agent)).second)
+          log_->warn("step {}: rejected a {} from agent {}: {} (logged once)", k, rej.kind, rej.agent, rej.reason);
+      for (const auto& e : rec.events)
+        if (e.type == swarm::EventType::Lost || e.type == swarm::EventType::Rejoin)
+          log_->warn("step {}: agent {} {} {}", e.step, e.agent, swarm::to_string(e.type), e.detail);
+      recorder.record(rec);
+      publish_truth(rec);
+      if (on_step) on_step(rec);
+    }
+    const double wall = seconds_since(t_start);
+    steps_per_s_ = wall > 0 ? world_.step() / wall : 0;
+    return world_.status();
+  }
+
+  double steps_per_s() const { return steps_per_s_; }
+
+  /// DONE with the reason; waits (bounded) until the agents acknowledged it.
+  void announce_done() {
+    std::string detail = swarm::to_string(world_.status());
+    if (!world_.abort_reason().empty()) detail += ": " + world_.abort_reason();
+    announce(dds::state::kDone, world_.step(), detail);
+    if (!status_w_.wait_acked(3.0)) log_->warn("not every process acknowledged DONE within 3 s");
+  }
+
+ private:
+  using SensorWriter = dds::Writer<idl::SensorReading, idl::SensorReadingPubSubType>;
+  using InboxWriter = dds::Writer<idl::Inbox, idl::InboxPubSubType>;
+
+  std::function<void()> wake() {
+    return [this] {
+      { std::lock_guard<std::mutex> lock(m_); }
+      cv_.notify_all();
+    };
+  }
+  template <class T> void push(std::vector<T>& queue, T&& item) {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      queue.push_back(std::move(item));
+    }
+    cv_.notify_all();
+  }
+  void on_status(const idl::Status& s) {
+    if (s.agent() == 0) return;  // our own
+    const int id = static_cast<int>(s.agent());
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      if (s.state() != dds::state::kReady) {
+        if (s.state() == dds::state::kStopping) stopping_.push_back(id);
+      } else if (id < 1 || id > n_) {
+        bad_ready_.push_back("agent " + std::to_string(id) + " is not in the team");
+      } else if (s.world_id() != world_id_ || s.mission_hash() != mission_hash_) {
+        bad_ready_.push_back("agent " + std::to_string(id) + " READY for another mission (" + s.world_id() + ")");
+      } else {
+        ready_[id] = 1;
+        ready_events_.push_back(id);
+      }
+    }
+    cv_.notify_all();
+  }
+  /// Ids not yet ready or whose endpoints did not match yet (called with m_ held).
+  std::vector<int> missing() const {
+    std::vector<int> ids;
+    for (int id = 1; id <= n_; ++id)
+      if (!ready_[id] || sensor_w_[id - 1]->matched() < 1 || inbox_w_[id - 1]->matched() < 1) ids.push_back(id);
+    if (ids.empty() && (share_r_.matched() < n_ || command_r_.matched() < n_ || telemetry_r_.matched() < n_))
+      ids.push_back(0);
+    return ids;
+  }
+  /// Moves everything received into `out` once every expected id sent one for step k,
+  /// or at the deadline (then logs who missed it). Messages of other steps are passed on
+  /// too: World rejects and counts them. False when stopped.
+  template <class T>
+  bool collect(std::vector<T>& queue, std::vector<T>& out, const std::vector<int>& expected, std::uint32_t k,
+               Clock::time_point deadline, const char* what) {
+    std::unique_lock<std::mutex> lock(m_);
+    auto have = [&](int id) {
+      return std::any_of(queue.begin(), queue.end(), [&](const T& x) { return id_of(x) == id && x.step == k; });
+    };
+    auto complete = [&] { return std::all_of(expected.begin(), expected.end(), have); };
+    cv_.wait_until(lock, deadline, [&] { return stop_ || complete(); });
+    if (stop_) return false;
+    if (!complete()) {
+      std::vector<int> late;
+      for (int id : expected)
+        if (!have(id)) late.push_back(id);
+      log_->warn("step {}: no {} from agent(s) {} within {} s", k, what, join_ids(late),
+                 world_.config().runtime.step_timeout_s);
+    }
+    for (auto& s : bad_ready_) log_->warn("ignored: {}", s);
+    bad_ready_.clear();
+    for (int id : std::exchange(stopping_, {})) log_->warn("agent {} is stopping", id);
+    out = std::exchange(queue, {});
+    return true;
+  }
+  static int id_of(const swarm::Share& s) { return static_cast<int>(s.src); }
+  static int id_of(const swarm::Command& c) { return static_cast<int>(c.agent); }
+  static int id_of(const swarm::MapTelemetry& m) { return static_cast<int>(m.agent); }
+
+  void announce(const char* state, std::uint32_t step, const std::string& detail) {
+    idl::Status s;
+    s.agent(0);
+    s.state(state);
+    s.step(step);
+    s.mission_hash(mission_hash_);
+    s.world_id(world_id_);
+    s.detail(detail);
+    if (!status_w_.write(s)) log_->warn("could not publish status {}", state);
+  }
+
+  void publish_truth(const swarm::StepRecord& rec) {
+    for (const auto& e : rec.events) {
+      if (e.type == swarm::EventType::FirstDetection) detected_.insert(e.other);
+      if (e.type == swarm::EventType::Confirmation) confirmed_.insert(e.other);
+    }
+    idl::GroundTruth gt;
+    gt.step(rec.metrics.step);
+    std::vector<swarm::Node> nodes;
+    for (const auto& tr : rec.trajectory) {
+      idl::UavState u;
+      u.agent(static_cast<std::uint32_t>(tr.agent));
+      u.pose(dds::to_idl(tr.pose));
+      u.x(tr.pos.x);
+      u.y(tr.pos.y);
+      u.active(true);
+      gt.poses().push_back(u);
+      nodes.push_back({tr.agent, tr.pos});
+    }
+    const auto& targets = world_.resolved().targets;
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      idl::TargetState ts;
+      ts.target(static_cast<std::uint32_t>(t + 1));
+      ts.m(targets[t].m);
+      ts.n(targets[t].n);
+      ts.detected(detected_.count(static_cast<int>(t + 1)) > 0);
+      ts.confirmed(confirmed_.count(static_cast<int>(t + 1)) > 0);
+      gt.targets().push_back(ts);
+    }
+    for (const auto& [a, b] : swarm::communication_edges(nodes, world_.config().comm.range_m)) {
+      idl::Link l;
+      l.a(static_cast<std::uint32_t>(a));
+      l.b(static_cast<std::uint32_t>(b));
+      gt.links().push_back(l);
+    }
+    const auto& m = rec.metrics;
+    gt.lambda2(m.lambda2);
+    idl::StepMetrics sm;
+    sm.t(m.t);
+    sm.avg_uncertainty(m.avg_uncertainty);
+    sm.deviation(m.deviation);
+    sm.coverage(m.coverage);
+    sm.revisited_rate(m.revisited_rate);
+    sm.lambda2(m.lambda2);
+    sm.min_distance(m.min_distance);
+    sm.links(m.links);
+    sm.maintained_links(m.maintained_links);
+    sm.active_agents(m.active_agents);
+    sm.targets_confirmed(m.targets_confirmed);
+    sm.messages_sent(m.messages_sent);
+    sm.messages_dropped(m.messages_dropped);
+    gt.metrics(sm);
+    truth_w_.write(gt);
+  }
+
+  swarm::World& world_;
+  int n_;
+  std::shared_ptr<spdlog::logger> log_;
+  std::string config_yaml_, mission_hash_, world_id_;
+
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::vector<std::uint8_t> ready_;
+  std::vector<int> ready_events_, stopping_;
+  std::vector<std::string> bad_ready_;
+  std::vector<swarm::Share> shares_;
+  std::vector<swarm::Command> commands_;
+  std::vector<swarm::MapTelemetry> telemetry_;
+  std::set<std::string> logged_rejections_;
+  std::set<int> detected_, confirmed_;
+  double steps_per_s_ = 0;
+
+  // DDS entities last: constructed after, closed before, the state their callbacks touch.
+  dds::Node node_;
+  dds::Writer<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType> mission_w_;
+  dds::Writer<idl::Status, idl::StatusPubSubType> status_w_;
+  dds::Writer<idl::GroundTruth, idl::GroundTruthPubSubType> truth_w_;
+  dds::Reader<idl::Status, idl::StatusPubSubType> status_r_;
+  dds::Reader<idl::Share, idl::SharePubSubType> share_r_;
+  dds::Reader<idl::Command, idl::CommandPubSubType> command_r_;
+  dds::Reader<idl::MapTelemetry, idl::MapTelemetryPubSubType> telemetry_r_;
+  std::vector<std::unique_ptr<SensorWriter>> sensor_w_;
+  std::vector<std::unique_ptr<InboxWriter>> inbox_w_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarm-world: the world process of a distributed swarmsearch mission over DDS"};
+  std::string scenario;
+  std::string out_dir;
+  std::vector<std::string> sets;
+  long long seed = -1;
+  int domain_cli = -1;
+  bool realtime = false;
+  bool quiet = false;
+  double wait_s = 60;
+  app.add_option("scenario", scenario, "scenario YAML file (see launch/scenarios/)")->required()->check(CLI::ExistingFile);
+  app.add_option("--out,-o", out_dir, "run folder (default runs/<name>-seed<seed>-<time>)");
+  app.add_option("--seed", seed, "override the scenario's seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--set", sets, "override a config key, e.g. --set sensor.p_detect=0.7 (repeatable)");
+  app.add_option("--domain", domain_cli, "DDS domain id 0..232 (default $SWARM_DOMAIN_ID or 42)");
+  app.add_flag("--realtime", realtime, "pace steps at dt of wall clock (runtime.realtime=true)");
+  app.add_option("--wait-timeout", wait_s, "seconds to wait for every agent's READY before failing")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--quiet,-q", quiet, "no progress line and no summary table");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : swarm::kExitBadInput;
+  }
+
+  swarm::MissionConfig cfg;
+  int domain = 0;
+  try {
+    cfg = swarm::load_with_overrides(scenario, sets, seed);
+    if (realtime) swarm::apply_override(cfg, "runtime.realtime=true");
+    domain = swarm::dds::resolve_domain(domain_cli);
+  } catch (const std::exception& e) {
+    std::cerr << "swarm-world: " << e.what() << "\n";
+    return swarm::kExitBadInput;
+  }
+  if (out_dir.empty()) out_dir = swarm::default_run_dir(cfg);
+
+  // Before any DDS thread exists, so every thread inherits the blocked signals.
+  swarm::dds::SignalWatcher signals(nullptr);
+  std::shared_ptr<spdlog::logger> log;
+  try {
+    swarm::World world(cfg);
+    swarm::RunRecorder recorder(out_dir, world.config(), world.resolved());
+    std::vector<spdlog::sink_ptr> sinks{
+        std::make_shared<spdlog::sinks::stdout_color_sink_mt>(),
+        std::make_shared<spdlog::sinks::basic_file_sink_mt>((recorder.dir() / "world.log").string(), true)};
+    log = std::make_shared<spdlog::logger>("world", sinks.begin(), sinks.end());
+    log->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
+    log->flush_on(spdlog::level::info);
+    log->info("scenario {} seed {}: {} agents, domain {}, {} mode, QoS {}", cfg.name, cfg.seed, cfg.team.size, domain,
+              cfg.runtime.realtime ? "realtime" : "lockstep", swarm::dds::load_qos_profiles());
+
+    WorldNode node(world, domain, log);
+    signals.set_handler([&node, log](int sig) {
+      log->warn("signal {}: stopping (the run folder is still written)", sig);
+      node.stop();
+    });
+    const auto t0 = Clock::now();
+    if (!node.handshake(wait_s)) {
+      if (node.stopped()) world.abort("interrupted");
+      else world.abort("handshake timeout: not every agent became READY");
+      node.announce_done();
+      recorder.finish(swarm::to_string(world.status()), world.abort_reason(), world.rejection_counts());
+      signals.set_handler(nullptr);
+      return node.stopped() ? swarm::kExitInterrupted : swarm::kExitFailure;
+    }
+    const bool tty = isatty(STDERR_FILENO);
+    auto progress = [&](const swarm::StepRecord& rec) {
+      if (quiet) return;
+      const auto& m = rec.metrics;
+      if (!tty && m.step % 200 != 0) return;
+      std::fprintf(stderr, "%sstep %6u  t=%7.1fs  uncertainty=%.4f  coverage=%5.1f%%  targets=%d/%zu  lambda2=%.3g%s",
+                   tty ? "\r" : "", m.step, m.t, m.avg_uncertainty, 100 * m.coverage, m.targets_confirmed,
+                   world.resolved().targets.size(), m.lambda2, tty ? "   " : "\n");
+    };
+    const auto status = node.run(recorder, progress);
+    if (!quiet && tty) std::fputc('\n', stderr);
+    const double wall = seconds_since(t0);
+    node.announce_done();
+    recorder.summary().extra["wall_time_s"] = wall;
+    recorder.summary().extra["steps_per_s"] = node.steps_per_s();
+    recorder.finish(swarm::to_string(status), world.abort_reason(), world.rejection_counts());
+    log->info("mission {} after {} steps, {:.1f} steps/s, wall {:.2f} s", swarm::to_string(status), world.step(),
+              node.steps_per_s(), wall);
+    if (!quiet) {
+      std::cout << swarm::summary_table(recorder.summary());
+      std::cout << "  wall time         " << wall << " s\n  run folder        " << out_dir << "\n";
+    }
+    signals.set_handler(nullptr);
+    return swarm::exit_code_for(status);
+  } catch (const swarm::ConfigError& e) {
+    signals.set_handler(nullptr);
+    std::cerr << "swarm-world: " << e.what() << "\n";
+    return swarm::kExitBadInput;
+  } catch (const std::exception& e) {
+    signals.set_handler(nullptr);
+    if (log) log->error("{}", e.what());
+    else std::cerr << "swarm-world: error: " << e.what() << "\n";
+    return swarm::kExitFailure;
+  }
+}
