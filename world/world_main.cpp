@@ -411,6 +411,9 @@ int main(int argc, char** argv) {
   app.add_option("--wait-timeout", wait_s, "seconds to wait for every agent's READY before failing")
       ->check(CLI::PositiveNumber);
   app.add_flag("--quiet,-q", quiet, "no progress line and no summary table");
+  bool print_plan = false;
+  app.add_flag("--print-plan", print_plan,
+               "print 'team_size N' and 'run_dir DIR' for the resolved config and exit (used by launch/run_mission.sh)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -428,6 +431,10 @@ int main(int argc, char** argv) {
     return swarm::kExitBadInput;
   }
   if (out_dir.empty()) out_dir = swarm::default_run_dir(cfg);
+  if (print_plan) {
+    std::cout << "team_size " << cfg.team.size << "\nrun_dir " << out_dir << "\n";
+    return 0;
+  }
 
   // Before any DDS thread exists, so every thread inherits the blocked signals.
   swarm::dds::SignalWatcher signals(nullptr);
