@@ -9,8 +9,8 @@
 //
 // The realistic state: an EmbeddedEngine runs kWarmupSteps lock-step rounds, then the
 // world senses once more and every agent produces its Share from a copy, and the world
-// relays them. The benchmarks replay agent 1's reading and inbox on a fresh copy of
-// agent 1, so each iteration is the same step k = kWarmupSteps.
+// relays them. The benchmarks replay agent 1's reading and inbox on a copy of agent 1,
+// so each iteration is the same step k = kWarmupSteps.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -119,26 +119,26 @@ void grids_and_horizons(benchmark::internal::Benchmark* b) {
     for (int horizon : {3, 4, 5, 6}) b->Args({cells, horizon});
 }
 
-// 1. One agent step: sense + act on a fresh copy of agent 1 (the copy is not timed).
+// 1. One agent step: sense + act, repeated on one copy of agent 1. Every iteration
+// replays the same reading and inbox, so the work per iteration is that of step k: the
+// Bayes update, fusion with the same 3 shares, the whole-map passes (15), revisit and
+// (18)-(19), and a plan from the same pose (the maps drift towards a fixed point of the
+// replay, which changes values, not the amount of work). No per-iteration copy: copying
+// and freeing a whole Agent makes glibc trim and re-grow the heap, whose page faults
+// would dominate the figure (see docs/PERFORMANCE.md).
 void BM_AgentStep(benchmark::State& state) {
   auto& w = warm(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  Agent a = *w.base;
   for (auto _ : state) {
-    Agent a = *w.base;
-    const auto t0 = std::chrono::steady_clock::now();
     Share share = a.sense(w.reading);
     swarm::AgentOutput out = a.act(w.inbox);
-    const auto t1 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(share);
     benchmark::DoNotOptimize(out);
-    state.SetIterationTime(seconds_between(t0, t1));
   }
   state.counters["neighbours"] = static_cast<double>(w.inbox.shares.size());
   state.counters["fov_cells"] = static_cast<double>(w.reading.observations.size());
 }
-BENCHMARK(BM_AgentStep)
-    ->Apply(grids_and_horizons)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AgentStep)->Apply(grids_and_horizons)->Unit(benchmark::kMicrosecond);
 
 // 2a. Fusion (13) alone: own H and the 3 neighbours' H, N = 4.
 void BM_FuseConsensus(benchmark::State& state) {

@@ -48,23 +48,24 @@ machine_nproc=$(nproc)
 machine_date=$(date -u '+%Y-%m-%d %H:%M:%S UTC')
 machine_kernel=$(uname -sr)
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
+revision=$(git -C "$src_dir" describe --always --dirty 2>/dev/null || echo unknown)
 
 echo "run_bench.sh: $command_line" >&2
 "$bin" "${args[@]}" >&2
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 
 python3 - "$json" "$out" "$command_line" "$cpu_model" "$machine_nproc" "$machine_date" "$machine_kernel" \
-  "$load_before" "$load_after" <<'PY'
+  "$load_before" "$load_after" "$revision" <<'PY'
 import json
 import sys
 
-json_path, out_path, command, cpu, nproc, date, kernel, load_before, load_after = sys.argv[1:10]
+json_path, out_path, command, cpu, nproc, date, kernel, load_before, load_after, revision = sys.argv[1:11]
 with open(json_path) as f:
     data = json.load(f)
 
 # Targets of the issue: one agent step on 50x50 with T = 3, and a whole Scenario 1 mission.
 TARGETS = {
-    "BM_AgentStep/cells:50/T:3/manual_time": (100.0, "us"),
+    "BM_AgentStep/cells:50/T:3": (100.0, "us"),
     "BM_Scenario1Mission/iterations:3": (1000.0, "ms"),
 }
 TO_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
@@ -138,7 +139,7 @@ md = []
 md.append(f"- Machine: {cpu or 'unknown CPU'}, nproc = {nproc}, {ctx.get('mhz_per_cpu', '?')} MHz"
           + (f", caches: {caches}" if caches else ""))
 md.append(f"- Kernel: {kernel}; load average (1/5/15 min) before {load_before}, after {load_after}")
-md.append(f"- Date: {date}")
+md.append(f"- Date: {date}; source revision {revision} (-dirty: uncommitted changes in the tree)")
 version = ctx.get("library_version") or ""
 md.append(f"- Google Benchmark {version + ' ' if version else ''}(library build type: "
           f"{ctx.get('library_build_type', '?')}); {reps} repetitions; Time = wall time per iteration "
