@@ -13,3 +13,5 @@ find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_subdirectory(bench)
 endif()
+
+add_subdirectory(integration)

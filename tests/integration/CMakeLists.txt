@@ -1,0 +1,20 @@
+# Integration tests: real processes (swarm-world + N swarm-agent over DDS), each on its
+# own DDS domain so parallel ctest runs never cross-talk, each with a timeout.
+set(_run_mission ${PROJECT_SOURCE_DIR}/launch/run_mission.sh)
+set(_driver ${CMAKE_CURRENT_SOURCE_DIR}/equivalence_test.sh)
+set(_scenarios ${PROJECT_SOURCE_DIR}/launch/scenarios)
+
+function(swarm_equivalence_test name scenario domain)
+  add_test(NAME integration.equivalence.${name}
+    COMMAND bash ${_driver} ${_run_mission} $<TARGET_FILE:swarm-sim> ${scenario} ${domain}
+            ${CMAKE_CURRENT_BINARY_DIR}/${name} 1 ${ARGN})
+  set_tests_properties(integration.equivalence.${name} PROPERTIES
+    TIMEOUT 300
+    LABELS integration
+    ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_QOS_FILE=${PROJECT_SOURCE_DIR}/common/dds/swarm_qos.xml")
+endfunction()
+
+# Scenario 1 (Sec. 5.1): R_c = 4000 m, the team is always connected.
+swarm_equivalence_test(scenario1 ${_scenarios}/scenario1.yaml 101)
+# Scenario 2 (Sec. 5.2): R_c = 1000 m, range-limited relaying and connectivity control.
+swarm_equivalence_test(scenario2 ${_scenarios}/scenario1.yaml 102 --set comm.range_m=1000)

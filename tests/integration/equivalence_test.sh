@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Equivalence test (DESIGN.md sec. 5): the distributed system (swarm-world + N
+# swarm-agent processes over DDS, started by launch/run_mission.sh) and the embedded
+# engine (swarm-sim) with the same seed must write byte-identical trajectories.csv,
+# metrics.csv and events.csv. Also checks that no agent process is left behind.
+#
+#   equivalence_test.sh RUN_MISSION SWARM_SIM SCENARIO DOMAIN WORKDIR SEED [--set K=V]...
+#
+# SWARM_BIN_DIR (for run_mission.sh) comes from the environment (ctest sets it).
+set -u
+(($# >= 6)) || { echo "usage: $0 RUN_MISSION SWARM_SIM SCENARIO DOMAIN WORKDIR SEED [--set K=V]..." >&2; exit 2; }
+run_mission=$1 sim=$2 scenario=$3 domain=$4 work=$5 seed=$6
+shift 6
+extra=("$@")
+
+rm -rf "$work"
+mkdir -p "$work"
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+echo "== distributed: $run_mission $scenario --domain $domain --seed $seed ${extra[*]}"
+start=$(date +%s.%N)
+"$run_mission" "$scenario" --domain "$domain" --seed "$seed" --out "$work/dds" --quiet "${extra[@]}"
+dds_rc=$?
+end=$(date +%s.%N)
+echo "   exit code $dds_rc, $(awk -v a="$start" -v b="$end" 'BEGIN{printf "%.2f", b-a}') s wall"
+
+echo "== embedded: $sim $scenario --seed $seed ${extra[*]}"
+"$sim" "$scenario" --seed "$seed" --out "$work/sim" --quiet "${extra[@]}"
+sim_rc=$?
+echo "   exit code $sim_rc"
+
+# No process may outlive the launcher.
+left=$(pgrep -f -- "swarm-(agent|world) .*--domain $domain( |\$)" || true)
+[[ -z $left ]] || fail "processes left behind on domain $domain: $(ps -o pid=,args= -p $left | tr '\n' ';')"
+
+[[ $dds_rc == 0 || $dds_rc == 3 ]] || fail "run_mission.sh exited with $dds_rc (see $work/dds/world.log)"
+[[ $dds_rc == "$sim_rc" ]] || fail "exit codes differ: distributed $dds_rc, embedded $sim_rc"
+
+status=0
+for f in trajectories.csv metrics.csv events.csv; do
+  if cmp "$work/dds/$f" "$work/sim/$f"; then
+    echo "   $f identical ($(wc -l <"$work/sim/$f") lines)"
+  else
+    echo "   $f DIFFERS; first differing lines:" >&2
+    diff "$work/dds/$f" "$work/sim/$f" | head -n 10 >&2
+    status=1
+  fi
+done
+grep -h '"steps_per_s"\|"wall_time_s"' "$work/dds/summary.json" | sed 's/^ */   distributed /'
+((status == 0)) || fail "the distributed run differs from swarm-sim"
+echo "PASS"
