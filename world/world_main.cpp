@@ -147,11 +147,15 @@ class WorldNode {
     const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg.runtime.step_timeout_s));
     const auto dt = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg.time.dt_s));
     const auto t_start = Clock::now();
+    auto next_start = t_start;  // realtime: a step starts dt after the previous one (no catching up)
     while (!world_.done()) {
       const std::uint32_t k = world_.step();
       {
         std::unique_lock<std::mutex> lock(m_);
-        if (cfg.runtime.realtime) cv_.wait_until(lock, t_start + dt * k, [&] { return stop_; });
+        if (cfg.runtime.realtime) {
+          cv_.wait_until(lock, next_start, [&] { return stop_; });
+          next_start = std::max(next_start, Clock::now()) + dt;
+        }
         if (stop_) {
           world_.abort("interrupted");
           break;
