@@ -2,7 +2,8 @@
 // (DESIGN.md sec. 3): reads the mission from swarm/mission, announces READY once its
 // readers and writers matched the world's, then per step turns a SensorReading into a
 // Share and an Inbox into a Command + MapTelemetry. Exits 0 when the world announces
-// DONE, nonzero when the world disappears or never comes.
+// DONE of a finished mission (complete or step limit), 130 when interrupted, 1 when the
+// mission was aborted, the world disappears or never comes, 2 on a rejected mission.
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -233,7 +234,11 @@ int AgentNode::run() {
         const std::string detail = d.detail();
         lock.unlock();
         log_->info("mission DONE at step {}: {} ({} steps flown by this agent)", d.step(), detail, steps);
-        return kExitOk;
+        // Same meaning as the world's exit code: finished (complete or step limit) is
+        // success, an interrupted mission 130, any other abort a failure.
+        if (detail.rfind("complete", 0) == 0 || detail.rfind("step_limit", 0) == 0) return kExitOk;
+        if (detail.find("interrupted") != std::string::npos) return kExitInterrupted;
+        return kExitFailure;
       }
     done_.clear();
     for (const auto& w : other_missions_) warn_once("mission:" + w, "ignoring a mission from another world " + w);
