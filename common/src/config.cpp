@@ -61,6 +61,7 @@ template <class V> void visit(V& v, PlannerConfig& c) {
   v("rival_heading_deg", c.rival_heading_deg);
   v("rival_gain", c.rival_gain);
   v("collision_penalty", c.collision_penalty);
+  v("safety_depth", c.safety_depth);
   v("r_c_ratio", c.r_c_ratio);
   v("fov_once", c.fov_once);
 }
@@ -350,6 +351,7 @@ void MissionConfig::validate() const {
           "must be in [0, 90]");
   require(p.rival_gain >= 0, "planner.rival_gain", p.rival_gain, "must be >= 0");
   require(p.collision_penalty >= 0, "planner.collision_penalty", p.collision_penalty, "must be >= 0");
+  require(p.safety_depth >= 0 && p.safety_depth <= 6, "planner.safety_depth", p.safety_depth, "must be in [0, 6]");
   require(p.r_c_ratio > 0 && p.r_c_ratio < 1, "planner.r_c_ratio", p.r_c_ratio, "must be in (0, 1) (28)");
   require(mission.stop_uncertainty > 0 && mission.stop_uncertainty < 1, "mission.stop_uncertainty",
           mission.stop_uncertainty, "must be in (0, 1)");

@@ -9,6 +9,11 @@ namespace swarm {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::array<Turn, 3> kTurnOrder = {Turn::Straight, Turn::Left, Turn::Right};
+// Violation weights of the first move: a possible collision outranks breaking a
+// connectivity disk, which outranks entering a trap state.
+constexpr int kCollisionViolation = 4;
+constexpr int kDiskViolation = 2;
+constexpr int kTrapViolation = 1;
 
 double dist2(Vec2 a, Vec2 b) { return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y); }
 }  // namespace
@@ -75,6 +80,7 @@ struct Planner::Search {
   Vec2 force;
   std::vector<std::vector<Cell>> predicted;  // predicted[q-1]: neighbours' straight-flight cells at k+q
   std::vector<Cell> excluded_first;          // cells a neighbour can reach at k+1
+  std::vector<std::array<Pose, 3>> nearby_next;  // next states of neighbours close enough to trap us
   std::vector<int> counted;                  // fov_once bookkeeping
   std::vector<Pose> path;
   std::vector<Turn> turns;
@@ -83,6 +89,42 @@ struct Planner::Search {
   int best_viol_first = 0, best_viol_later = 0;
   bool have_best = false;
   int candidates = 0;
+
+  static bool contains(const std::vector<Cell>& cells, const Cell& c) {
+    return std::find(cells.begin(), cells.end(), c) != cells.end();
+  }
+
+  // Pairwise safety game against one neighbour: from (si, sj), can A_i avoid sharing a
+  // cell with A_j for `depth` more steps whatever A_j does? Needed because the
+  // one-step rule alone walks into traps (head-on two cells apart, or along a border),
+  // where every first move may collide.
+  bool safe(const Pose& si, const Pose& sj, int depth) const {
+    if (depth == 0) return true;
+    for (Turn t : kTurnOrder) {
+      const Pose ni = p.grid_.advance(si, t);
+      if (!p.grid_.viable(ni)) continue;
+      bool all_ok = true;
+      for (Turn u : kTurnOrder) {
+        const Pose nj = p.grid_.advance(sj, u);
+        if (!p.grid_.viable(nj)) continue;
+        if (nj.cell == ni.cell || !safe(ni, nj, depth - 1)) {
+          all_ok = false;
+          break;
+        }
+      }
+      if (all_ok) return true;
+    }
+    return false;
+  }
+
+  // A first move is a trap if some next move of a nearby neighbour leaves no safe
+  // continuation.
+  bool trapped(const Pose& s1) const {
+    for (const auto& options : nearby_next)
+      for (const Pose& sj : options)
+        if (p.grid_.viable(sj) && sj.cell != s1.cell && !safe(s1, sj, p.cfg_.safety_depth)) return true;
+    return false;
+  }
 
   void visit(const Pose& from, int q, int viol_first, int viol_later, double ja, double jb, double jc, double jd) {
     const int horizon = p.cfg_.horizon;
@@ -94,13 +136,14 @@ struct Planner::Search {
       const Vec2 centre = p.grid_.centre(next.cell);
       double v = total_connectivity_potential(centre, disks, p.r_c_, p.range_c_);
       if (std::isinf(v)) {
-        (q == 1 ? vf : vl) += 1;
+        (q == 1 ? vf : vl) += q == 1 ? kDiskViolation : 1;
         v = 0;  // ranked by violation count first; the potential of a violated disk is moot
       }
       // Collision: hard at the first move, predicted coincidences cost later.
       double jcq = waypoint_collision_cost(force, next.heading);
       if (q == 1) {
-        if (std::find(excluded_first.begin(), excluded_first.end(), next.cell) != excluded_first.end()) vf += 1;
+        if (contains(excluded_first, next.cell)) vf += kCollisionViolation;
+        if (trapped(next)) vf += kTrapViolation;
       } else {
         for (const auto& c : predicted[q - 1])
           if (c == next.cell) jcq += p.cfg_.collision_penalty;
@@ -161,7 +204,14 @@ PlanResult Planner::plan(const Pose& self, std::span<const double> eta, std::spa
       pose = grid_.advance(pose, Turn::Straight);
       s.predicted[q].push_back(pose.cell);
     }
-    for (Turn t : kTurnOrder) s.excluded_first.push_back(grid_.advance(nb.pose, t).cell);
+    std::array<Pose, 3> next{};
+    for (int t = 0; t < 3; ++t) {
+      next[t] = grid_.advance(nb.pose, kTurnOrder[t]);
+      s.excluded_first.push_back(next[t].cell);
+    }
+    const int cheb = std::max(std::abs(nb.pose.cell.m - self.cell.m), std::abs(nb.pose.cell.n - self.cell.n));
+    const int reach = std::max(std::abs(grid_.step_increment(0)[0]), std::abs(grid_.step_increment(2)[1]));
+    if (cfg_.safety_depth > 0 && cheb <= 2 * (cfg_.safety_depth + 1) * reach) s.nearby_next.push_back(next);
   }
   s.path.reserve(cfg_.horizon);
   s.visit(self, 1, 0, 0, 0, 0, 0, 0);

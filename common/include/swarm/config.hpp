@@ -62,22 +62,23 @@ struct MapConfig {
 struct PheromoneConfig {
   bool revisit = true;         ///< false: the method of ref. [16] (no release)
   double g_s = 0.2;            ///< G_s propagation factor
-  double e_s = 0.1;            ///< E_s evaporation factor
+  double e_s = 0.05;           ///< E_s evaporation factor
   double d_s = 1.0;            ///< d_s release amount per step
-  double t0_s = 10.0;          ///< T_0 of revisit Case 2
+  double t0_s = 60.0;          ///< T_0 of revisit Case 2
   Case2Scope case2_scope = Case2Scope::Uncertain;  ///< All: the literal Case 2
 };
 
 struct PlannerConfig {
   int horizon = 3;             ///< T: 3^T candidate paths
   double lambda_a = 1.0;       ///< exploration reward weight (22)
-  double lambda_b = 1.0;       ///< pheromone reward weight (23)
+  double lambda_b = 0.2;       ///< pheromone reward weight (23)
   double lambda_c = 1.0;       ///< collision cost weight (25)
   double lambda_d = 1.0;       ///< connectivity cost weight (30)
   double rival_range_m = 120.0;        ///< rivaling force acts within this distance
   double rival_heading_deg = 45.0;     ///< ... from UAVs within this angle of same/opposite heading
   double rival_gain = 1.0;             ///< |F_{j->i}| = gain * cell_size / d_ij
   double collision_penalty = 50.0;     ///< added to J_C per predicted same-cell waypoint (q >= 2)
+  int safety_depth = 3;                ///< steps of the pairwise collision safety game (0: off)
   double r_c_ratio = 0.8;              ///< r_c / R_c of (28)
   bool fov_once = false;       ///< count each FoV cell once per candidate path (ours; literal: off)
 };
