@@ -1,0 +1,13 @@
+# Scenario 7, Group A (Sec. 5.7): uncooperative maps, each UAV only its own observations.
+# Random UAV positions and headings and random target cells per seed (Sec. 5.3-5.7).
+name: scenario7_uncooperative
+seed: 1
+grid: {cells_x: 50, cells_y: 50, cell_size_m: 40}
+time: {dt_s: 0.1, max_steps: 6000}
+sensor: {radius_m: 60, p_detect: 0.9, p_false: 0.3}
+comm: {range_m: 1000}
+maps: {fusion: none}
+connectivity: {mode: mst}
+mission: {stop_uncertainty: 0.1}
+team: {size: 4, placement: random, uavs: []}
+targets: {count: 3, placement: random, cells: []}
