@@ -2,11 +2,30 @@ find_package(GTest REQUIRED)
 find_package(rapidcheck REQUIRED)
 include(GoogleTest)
 
+# Unit tests: one group per paper equation, hand-computed expectations.
 add_executable(swarm_unit_tests
   unit/config_test.cpp
+  unit/graph_test.cpp
+  unit/grid_test.cpp
+  unit/maps_test.cpp
+  unit/metrics_test.cpp
+  unit/pheromone_test.cpp
+  unit/planner_test.cpp
+  unit/scenario_test.cpp
 )
 target_link_libraries(swarm_unit_tests PRIVATE swarm::engine GTest::gtest_main GTest::gmock)
 gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# Property tests (RapidCheck). main.cpp fixes the RapidCheck seed unless RC_PARAMS is set,
+# so ctest runs are deterministic.
+add_executable(swarm_property_tests
+  property/main.cpp
+  property/engine_property_test.cpp
+  property/graph_property_test.cpp
+  property/maps_property_test.cpp
+)
+target_link_libraries(swarm_property_tests PRIVATE swarm::engine rapidcheck rapidcheck_gtest GTest::gtest)
+gtest_discover_tests(swarm_property_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # Benchmarks (Google Benchmark; optional): tests/bench/swarm_bench.
 find_package(benchmark QUIET)

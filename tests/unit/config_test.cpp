@@ -1,3 +1,305 @@
+// Unit tests of the mission configuration: defaults, strict YAML loading with exact
+// error messages, overrides, and the to_yaml round trip.
 #include <gtest/gtest.h>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+
 #include "swarm/config.hpp"
-TEST(Config, DefaultsValidate) { swarm::MissionConfig c; EXPECT_NO_THROW(c.validate()); }
+
+namespace swarm {
+namespace {
+
+// The whole what() of the ConfigError thrown by f, or "<no error>".
+template <class F> std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+std::string load_error(const std::string& yaml) {
+  return error_of([&] { load_mission_yaml(yaml); });
+}
+
+std::string override_error(const std::string& assignment) {
+  MissionConfig cfg;
+  return error_of([&] { apply_override(cfg, assignment); });
+}
+
+const std::string kSensorRule = "must satisfy 0 < p_false < 0.5 < p_detect < 1 (Theorem 1)";
+
+// ------------------------------------------------------------------ defaults
+
+TEST(ConfigDefaults, Validate) {
+  const MissionConfig c;
+  EXPECT_NO_THROW(c.validate());
+}
+
+TEST(ConfigDefaults, AreScenario1) {
+  const MissionConfig c;
+  EXPECT_EQ(c.grid.cells_x, 50);
+  EXPECT_EQ(c.grid.cells_y, 50);
+  EXPECT_DOUBLE_EQ(c.grid.cell_size_m, 40.0);
+  EXPECT_DOUBLE_EQ(c.sensor.radius_m, 60.0);
+  EXPECT_DOUBLE_EQ(c.sensor.p_detect, 0.9);
+  EXPECT_DOUBLE_EQ(c.sensor.p_false, 0.3);
+  EXPECT_DOUBLE_EQ(c.comm.range_m, 4000.0);
+  EXPECT_DOUBLE_EQ(c.time.dt_s, 0.1);
+  EXPECT_DOUBLE_EQ(c.uav.speed_mps * c.time.dt_s, c.grid.cell_size_m);  // one cell per step
+  ASSERT_EQ(c.team.uavs.size(), 4u);  // Table 1 (A_3 at (30,1), the typo fixed)
+  EXPECT_EQ(c.team.uavs[2].m, 30);
+  EXPECT_EQ(c.team.uavs[2].heading_deg, 45);
+  EXPECT_EQ(c.team.uavs[3].heading_deg, 135);
+  ASSERT_EQ(c.targets.cells.size(), 3u);  // Table 2
+  EXPECT_EQ(c.targets.cells[1].m, 10);
+  EXPECT_EQ(c.targets.cells[1].n, 40);
+  EXPECT_EQ(c.connectivity.mode, ConnectivityMode::Mst);
+}
+
+TEST(ConfigLoad, EmptyMappingEqualsDefaults) {
+  const MissionConfig loaded = load_mission_yaml("{}");
+  EXPECT_EQ(to_yaml(loaded), to_yaml(MissionConfig{}));
+  EXPECT_EQ(loaded.seed, 1u);
+  EXPECT_EQ(loaded.name, "scenario1");
+}
+
+TEST(ConfigLoad, KeysOverrideOnlyWhatTheyName) {
+  const MissionConfig c = load_mission_yaml(
+      "name: test\n"
+      "seed: 42\n"
+      "sensor: {radius_m: 100, p_detect: 0.8}\n"
+      "connectivity: {mode: full}\n"
+      "pheromone: {revisit: false, case2_scope: all}\n"
+      "team: {size: 2, uavs: [{m: 5, n: 5, heading_deg: 90}, {m: 8, n: 5, heading_deg: -45}]}\n");
+  EXPECT_EQ(c.name, "test");
+  EXPECT_EQ(c.seed, 42u);
+  EXPECT_DOUBLE_EQ(c.sensor.radius_m, 100.0);
+  EXPECT_DOUBLE_EQ(c.sensor.p_detect, 0.8);
+  EXPECT_DOUBLE_EQ(c.sensor.p_false, 0.3);  // untouched default
+  EXPECT_EQ(c.connectivity.mode, ConnectivityMode::Full);
+  EXPECT_FALSE(c.pheromone.revisit);
+  EXPECT_EQ(c.pheromone.case2_scope, Case2Scope::All);
+  ASSERT_EQ(c.team.uavs.size(), 2u);
+  EXPECT_EQ(c.team.uavs[1].m, 8);
+  EXPECT_EQ(c.team.uavs[1].heading_deg, -45);
+}
+
+// -------------------------------------------------------- exact error messages
+
+TEST(ConfigErrors, UnknownKey) {
+  EXPECT_EQ(load_error("sensor: {radius: 60}"),
+            "config: sensor.radius: unknown key (see docs/CONFIG.md for the keys of 'sensor')");
+  EXPECT_EQ(load_error("colour: red"), "config: colour: unknown key (see docs/CONFIG.md for the keys of 'top level')");
+  EXPECT_EQ(load_error("team: {uavs: [{m: 1, n: 1, heading: 0}]}"),
+            "config: team.uavs[0].heading: unknown key (see docs/CONFIG.md for the keys of 'team.uavs[0]')");
+}
+
+TEST(ConfigErrors, WrongType) {
+  EXPECT_EQ(load_error("sensor: {p_detect: abc}"), "config: sensor.p_detect: expected a finite number, got 'abc'");
+  EXPECT_EQ(load_error("sensor: {p_detect: [0.9]}"), "config: sensor.p_detect: expected a number, got a list");
+  EXPECT_EQ(load_error("sensor: {radius_m: .inf}"), "config: sensor.radius_m: expected a finite number, got '.inf'");
+  EXPECT_EQ(load_error("pheromone: {revisit: yes}"), "config: pheromone.revisit: expected true or false, got 'yes'");
+  EXPECT_EQ(load_error("connectivity: {mode: star}"), "config: connectivity.mode: 'star' is not one of mst | full | none");
+  EXPECT_EQ(load_error("maps: {fusion: {a: 1}}"),
+            "config: maps.fusion: expected one of consensus | none, got a mapping");
+  EXPECT_EQ(load_error("seed: -1"), "config: seed: expected a non-negative integer, got '-1'");
+  EXPECT_EQ(load_error("name: [a]"), "config: name: expected a string, got a list");
+}
+
+TEST(ConfigErrors, IntegerGivenAFraction) {
+  EXPECT_EQ(load_error("grid: {cells_x: 1.5}"), "config: grid.cells_x: expected an integer, got '1.5'");
+  EXPECT_EQ(load_error("planner: {horizon: 3abc}"), "config: planner.horizon: expected an integer, got '3abc'");
+}
+
+TEST(ConfigErrors, PFalseAtOrAboveHalf) {
+  EXPECT_EQ(load_error("sensor: {p_false: 0.5}"), "config: sensor.p_false = 0.5: " + kSensorRule);
+  EXPECT_EQ(load_error("sensor: {p_false: 0}"), "config: sensor.p_false = 0: " + kSensorRule);
+}
+
+TEST(ConfigErrors, PDetectNotAbovePFalse) {
+  // p_detect = p_false = 0.3: p_false passes its range, p_detect fails "0.5 < p_detect".
+  EXPECT_EQ(load_error("sensor: {p_detect: 0.3}"), "config: sensor.p_detect = 0.3: " + kSensorRule);
+  EXPECT_EQ(load_error("sensor: {p_detect: 0.45, p_false: 0.4}"), "config: sensor.p_detect = 0.45: " + kSensorRule);
+  EXPECT_EQ(load_error("sensor: {p_detect: 1}"), "config: sensor.p_detect = 1: " + kSensorRule);
+}
+
+TEST(ConfigErrors, HeadingNotAMultipleOf45) {
+  EXPECT_EQ(load_error("team: {size: 1, uavs: [{m: 10, n: 1, heading_deg: 30}]}"),
+            "config: team.uavs[0].heading_deg = 30: must be a multiple of 45 (8 headings)");
+}
+
+TEST(ConfigErrors, TablePlacementCountMismatch) {
+  // Four default rows for a team of 3.
+  EXPECT_EQ(load_error("team: {size: 3}"), "config: team.uavs = 4: placement 'table' needs exactly team.size = 3 entries");
+  EXPECT_EQ(load_error("targets: {count: 1}"),
+            "config: targets.cells = 3: placement 'table' needs exactly targets.count = 1 entries");
+  // Random placement ignores the table.
+  EXPECT_EQ(load_error("team: {size: 3, placement: random}"), "<no error>");
+}
+
+TEST(ConfigErrors, DuplicateCells) {
+  EXPECT_EQ(load_error("targets: {count: 2, cells: [{m: 5, n: 5}, {m: 5, n: 5}]}"),
+            "config: targets.cells[1].m = 5: at most one target per cell (Sec. 2.1)");
+  EXPECT_EQ(load_error("team: {size: 2, uavs: [{m: 7, n: 3, heading_deg: 0}, {m: 7, n: 3, heading_deg: 90}]}"),
+            "config: team.uavs[1].m = 7: two UAVs may not start in the same cell");
+}
+
+TEST(ConfigErrors, OtherRanges) {
+  EXPECT_EQ(load_error("grid: {cells_x: 1}"), "config: grid.cells_x = 1: must be in [2, 2000]");
+  EXPECT_EQ(load_error("targets: {cells: [{m: 51, n: 1}, {m: 1, n: 1}, {m: 2, n: 2}]}"),
+            "config: targets.cells[0].m = 51: must be in [1, grid.cells_x]");
+  EXPECT_EQ(load_error("maps: {q_max: 2}"),
+            "config: maps.q_max = 2: must exceed |ln(1/p - 1)| of p_max and p_min, or no cell can ever be confirmed");
+  EXPECT_EQ(load_error("time: {dt_s: 0.01}"),
+            "config: uav.speed_mps = 400: speed_mps * dt_s / cell_size_m * cos(45 deg) must round to >= 1 cell "
+            "(kinematics (1))");
+}
+
+TEST(ConfigErrors, NotAMapping) {
+  EXPECT_EQ(load_error("[1, 2]"), "config: : expected a mapping, got a list");
+  EXPECT_EQ(load_error("42"), "config: : expected a mapping, got '42'");
+  EXPECT_EQ(load_error("grid: 5"), "config: grid: expected a mapping, got '5'");
+  EXPECT_EQ(load_error("team: {uavs: [5]}"), "config: team.uavs[0]: expected a mapping, got '5'");
+  EXPECT_EQ(load_error("team: {uavs: {m: 1}}"), "config: team.uavs: expected a list, got a mapping");
+}
+
+TEST(ConfigErrors, InvalidYaml) {
+  // After "not valid YAML: " comes yaml-cpp's own text (yaml-cpp 0.7, Debian bookworm).
+  EXPECT_EQ(load_error("grid: {cells_x: 5"),
+            "config: not valid YAML: yaml-cpp: error at line 1, column 1: end of map flow not found");
+  EXPECT_EQ(load_error(""), "config: empty file; expected a mapping of mission keys");
+}
+
+TEST(ConfigErrors, OriginPrefixesMessages) {
+  EXPECT_EQ(error_of([] { load_mission_yaml("sensor: {p_detect: abc}", "mission.yaml"); }),
+            "mission.yaml: sensor.p_detect: expected a finite number, got 'abc'");
+  EXPECT_EQ(error_of([] { load_mission_file("/nonexistent/dir/mission.yaml"); }),
+            "/nonexistent/dir/mission.yaml: cannot open the file");
+}
+
+// Integers are parsed as long long and then cast: 4294967297 = 2^32 + 1 becomes int 1,
+// a valid max_steps, instead of an error. Disabled: core bug, see the report.
+TEST(ConfigErrors, DISABLED_IntegerOutOfRangeIsAnErrorNotATruncation) {
+  EXPECT_NE(load_error("time: {max_steps: 4294967297}"), "<no error>");  // today: accepted as max_steps = 1
+  EXPECT_NE(load_error("grid: {cells_x: 4294967346}"), "<no error>");    // 2^32 + 50: accepted as 50
+}
+
+// seed is a std::uint64_t, but the loader reads every integer as long long, so seeds at
+// or above 2^63 (which to_yaml writes) cannot be read back. Disabled: core bug, see the report.
+TEST(ConfigLoad, DISABLED_FullRangeSeedRoundTrips) {
+  MissionConfig cfg;
+  cfg.seed = std::numeric_limits<std::uint64_t>::max();
+  const std::string text = to_yaml(cfg);  // writes seed: 18446744073709551615
+  MissionConfig back;
+  EXPECT_EQ(error_of([&] { back = load_mission_yaml(text); }), "<no error>");  // today: "expected an integer"
+  EXPECT_EQ(back.seed, cfg.seed);
+}
+
+// -------------------------------------------------------------- apply_override
+
+TEST(ConfigOverride, HappyPath) {
+  MissionConfig cfg;
+  apply_override(cfg, "sensor.p_detect=0.7");
+  EXPECT_DOUBLE_EQ(cfg.sensor.p_detect, 0.7);
+  apply_override(cfg, "connectivity.mode=full");
+  EXPECT_EQ(cfg.connectivity.mode, ConnectivityMode::Full);
+  apply_override(cfg, "planner.horizon=4");
+  EXPECT_EQ(cfg.planner.horizon, 4);
+  apply_override(cfg, "planner.fov_once=true");
+  EXPECT_TRUE(cfg.planner.fov_once);
+  apply_override(cfg, "name=my run");
+  EXPECT_EQ(cfg.name, "my run");
+  apply_override(cfg, "seed=99");
+  EXPECT_EQ(cfg.seed, 99u);
+  apply_override(cfg, "team.placement=random");
+  apply_override(cfg, "team.size=6");  // allowed: the table is not used by random placement
+  EXPECT_EQ(cfg.team.size, 6);
+  apply_override(cfg, "targets.cells=[{m: 1, n: 2}, {m: 3, n: 4}, {m: 5, n: 6}]");
+  ASSERT_EQ(cfg.targets.cells.size(), 3u);
+  EXPECT_EQ(cfg.targets.cells[2].n, 6);
+  // Untouched fields keep their values.
+  EXPECT_DOUBLE_EQ(cfg.sensor.p_false, 0.3);
+}
+
+TEST(ConfigOverride, Errors) {
+  EXPECT_EQ(override_error("sensor.p_detect"), "override 'sensor.p_detect': expected KEY=VALUE, e.g. sensor.p_detect=0.7");
+  EXPECT_EQ(override_error("=0.7"), "override '=0.7': expected KEY=VALUE, e.g. sensor.p_detect=0.7");
+  EXPECT_EQ(override_error("sensor.radius=60"),
+            "override: sensor.radius: unknown key (see docs/CONFIG.md for the keys of 'sensor')");
+  EXPECT_EQ(override_error("sensor.p_false=0.6"), "override 'sensor.p_false=0.6': sensor.p_false = 0.6: " + kSensorRule);
+  EXPECT_EQ(override_error("planner.horizon=1.5"), "override: planner.horizon: expected an integer, got '1.5'");
+  EXPECT_EQ(override_error("connectivity.mode=star"),
+            "override: connectivity.mode: 'star' is not one of mst | full | none");
+  EXPECT_EQ(override_error("sensor.p_detect="), "override: sensor.p_detect: expected a number, got nothing");
+  EXPECT_EQ(override_error("sensor=5"), "override: sensor: expected a mapping, got '5'");
+  EXPECT_EQ(override_error("team.size=3"),
+            "override 'team.size=3': team.uavs = 4: placement 'table' needs exactly team.size = 3 entries");
+  EXPECT_EQ(override_error("sensor.p_detect=["),
+            "override 'sensor.p_detect=[': value is not valid YAML: yaml-cpp: error at line 1, column 1: end of "
+            "sequence flow not found");
+}
+
+// ------------------------------------------------------------------ to_yaml
+
+TEST(ConfigToYaml, RoundTripOfDefaults) {
+  const std::string text = to_yaml(MissionConfig{});
+  EXPECT_EQ(to_yaml(load_mission_yaml(text)), text);
+  EXPECT_NE(text.find("cells_x: 50"), std::string::npos);
+  EXPECT_NE(text.find("mode: mst"), std::string::npos);
+}
+
+TEST(ConfigToYaml, RoundTripOfAChangedConfig) {
+  MissionConfig cfg;
+  cfg.name = "round trip";
+  cfg.seed = 123456789012345ull;
+  cfg.grid = {30, 20, 25.0};
+  cfg.time = {0.05, 777};
+  cfg.uav.speed_mps = 500.0;  // 25 m per step = one cell
+  cfg.sensor = {100.0, 0.85, 0.15};
+  cfg.comm = {1234.5, 0.1, 2};
+  cfg.maps.fusion = FusionMode::None;
+  cfg.maps.k_eta = 1.0 / 3.0;  // needs all 17 digits to round-trip
+  cfg.pheromone.revisit = false;
+  cfg.pheromone.case2_scope = Case2Scope::All;
+  cfg.planner.horizon = 4;
+  cfg.planner.fov_once = true;
+  cfg.connectivity.mode = ConnectivityMode::None;
+  cfg.runtime.realtime = true;
+  cfg.team.size = 3;
+  cfg.team.placement = Placement::Random;
+  cfg.team.uavs = {{1, 2, 0}, {3, 4, 90}};
+  cfg.targets = {2, Placement::Table, {{7, 8}, {9, 10}}};
+  ASSERT_NO_THROW(cfg.validate());
+  const std::string text = to_yaml(cfg);
+  const MissionConfig back = load_mission_yaml(text);
+  EXPECT_EQ(to_yaml(back), text);
+  EXPECT_EQ(back.name, "round trip");
+  EXPECT_EQ(back.seed, 123456789012345ull);
+  EXPECT_EQ(back.maps.k_eta, 1.0 / 3.0);  // bit-exact
+  EXPECT_EQ(back.time.dt_s, 0.05);
+  EXPECT_EQ(back.connectivity.mode, ConnectivityMode::None);
+  EXPECT_EQ(back.team.placement, Placement::Random);
+  ASSERT_EQ(back.team.uavs.size(), 2u);
+  EXPECT_EQ(back.team.uavs[1].heading_deg, 90);
+  ASSERT_EQ(back.targets.cells.size(), 2u);
+  EXPECT_EQ(back.targets.cells[1].m, 9);
+}
+
+TEST(ConfigNames, EnumStrings) {
+  EXPECT_STREQ(to_string(FusionMode::Consensus), "consensus");
+  EXPECT_STREQ(to_string(FusionMode::None), "none");
+  EXPECT_STREQ(to_string(Case2Scope::Uncertain), "uncertain");
+  EXPECT_STREQ(to_string(Case2Scope::All), "all");
+  EXPECT_STREQ(to_string(ConnectivityMode::Mst), "mst");
+  EXPECT_STREQ(to_string(ConnectivityMode::Full), "full");
+  EXPECT_STREQ(to_string(ConnectivityMode::None), "none");
+  EXPECT_STREQ(to_string(Placement::Table), "table");
+  EXPECT_STREQ(to_string(Placement::Random), "random");
+}
+
+}  // namespace
+}  // namespace swarm
