@@ -34,3 +34,6 @@ if(benchmark_FOUND)
 endif()
 
 add_subdirectory(integration)
+
+# End-to-end checks of swarm-sim.
+add_subdirectory(sim)

@@ -49,7 +49,7 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const MissionConfig& 
   if (ec) throw std::runtime_error("cannot create the run folder " + dir_.string() + ": " + ec.message());
   {
     auto c = open_or_throw(dir_ / "config.yaml");
-    c << "# Fully resolved mission; rerun with: swarm sim " << (dir_ / "config.yaml").string() << "\n";
+    c << "# Fully resolved mission; rerun it with: swarm sim config.yaml\n";
     c << to_yaml(cfg);
   }
   metrics_ = open_or_throw(dir_ / "metrics.csv");

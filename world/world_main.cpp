@@ -54,27 +54,28 @@ std::string join_ids(const std::vector<int>& ids) {
 
 class WorldNode {
  public:
-  WorldNode(swarm::World& world, int domain, std::shared_ptr<spdlog::logger> log)
+  WorldNode(swarm::World& world, int domain, const std::string& world_id, std::shared_ptr<spdlog::logger> log)
       : world_(world),
         n_(world.config().team.size),
         log_(std::move(log)),
         config_yaml_(swarm::to_yaml(world.config())),
         mission_hash_(dds::text_hash(config_yaml_)),
-        world_id_(make_world_id()),
+        world_id_(world_id.empty() ? make_world_id() : world_id),
         node_(domain, "swarm-world"),
         mission_w_(node_, dds::topic::kMission, dds::profile::kStateWriter, wake()),
         status_w_(node_, dds::topic::kStatus, dds::profile::kStateWriter, wake()),
         truth_w_(node_, dds::topic::kGroundTruth, dds::profile::kTruthWriter, wake()),
         status_r_(node_, dds::topic::kStatus, dds::profile::kStateReader,
-                  [this](idl::Status&& s, const auto&) { on_status(s); }, wake()),
+                  [this](idl::Status&& s, const auto& info) { on_status(s, info); }, wake()),
         share_r_(node_, dds::topic::kShare, dds::profile::kStepReader,
-                 [this](idl::Share&& s, const auto&) { push(shares_, dds::from_idl(std::move(s))); }, wake()),
+                 [this](idl::Share&& s, const auto& info) { push(shares_, dds::from_idl(std::move(s)), info); }, wake()),
         command_r_(node_, dds::topic::kCommand, dds::profile::kStepReader,
-                   [this](idl::Command&& c, const auto&) { push(commands_, dds::from_idl(c)); }, wake()),
+                   [this](idl::Command&& c, const auto& info) { push(commands_, dds::from_idl(c), info); }, wake()),
         telemetry_r_(node_, dds::topic::kTelemetry, dds::profile::kStepReader,
-                     [this](idl::MapTelemetry&& m, const auto&) { push(telemetry_, dds::from_idl(std::move(m))); },
+                     [this](idl::MapTelemetry&& m, const auto& info) { push(telemetry_, dds::from_idl(std::move(m)), info); },
                      wake()) {
     ready_.assign(n_ + 1, 0);
+    keys_.assign(n_ + 1, dds::ParticipantKey{});
     for (int id = 1; id <= n_; ++id) {
       sensor_w_.push_back(std::make_unique<SensorWriter>(node_, dds::topic::sensor(id), dds::profile::kStepWriter, wake()));
       inbox_w_.push_back(std::make_unique<InboxWriter>(node_, dds::topic::inbox(id), dds::profile::kStepWriter, wake()));
@@ -121,17 +122,14 @@ class WorldNode {
       std::vector<int> not_ready, unmatched;
       for (int id = 1; id <= n_; ++id) {
         if (!ready_[id]) not_ready.push_back(id);
-        else if (sensor_w_[id - 1]->matched() < 1 || inbox_w_[id - 1]->matched() < 1) unmatched.push_back(id);
+        else if (!matched(id)) unmatched.push_back(id);
       }
       if (!not_ready.empty())
         log_->error("handshake timeout after {} s: no READY from agent(s) {} on domain {}", timeout_s,
                     join_ids(not_ready), node_.domain());
       if (!unmatched.empty())
-        log_->error("handshake timeout: agent(s) {} READY but the world's writers did not match them",
+        log_->error("handshake timeout: agent(s) {} READY but the world's endpoints did not match theirs",
                     join_ids(unmatched));
-      if (not_ready.empty() && unmatched.empty())
-        log_->error("handshake timeout: the world's readers matched only share {}, command {}, telemetry {} of {} agents",
-                    share_r_.matched(), command_r_.matched(), telemetry_r_.matched(), n_);
       return false;
     }
     ready_events_.clear();  // the initial READYs are not rejoins
@@ -234,14 +232,22 @@ class WorldNode {
       cv_.notify_all();
     };
   }
-  template <class T> void push(std::vector<T>& queue, T&& item) {
+  /// Queues a step message if it was written by the process that announced READY for
+  /// its id in this mission; anything else (another mission on the domain, a stale
+  /// process) is dropped and counted.
+  template <class T> void push(std::vector<T>& queue, T&& item, const eprosima::fastdds::dds::SampleInfo& info) {
     {
       std::lock_guard<std::mutex> lock(m_);
+      const int id = id_of(item);
+      if (id < 1 || id > n_ || !ready_[id] || keys_[id] != dds::participant_of(info)) {
+        ++foreign_samples_;
+        return;
+      }
       queue.push_back(std::move(item));
     }
     cv_.notify_all();
   }
-  void on_status(const idl::Status& s) {
+  void on_status(const idl::Status& s, const eprosima::fastdds::dds::SampleInfo& info) {
     if (s.agent() == 0) return;  // our own
     const int id = static_cast<int>(s.agent());
     {
@@ -254,6 +260,7 @@ class WorldNode {
         bad_ready_.push_back("agent " + std::to_string(id) + " READY for another mission (" + s.world_id() + ")");
       } else {
         ready_[id] = 1;
+        keys_[id] = dds::participant_of(info);
         ready_events_.push_back(id);
       }
     }
@@ -263,10 +270,14 @@ class WorldNode {
   std::vector<int> missing() const {
     std::vector<int> ids;
     for (int id = 1; id <= n_; ++id)
-      if (!ready_[id] || sensor_w_[id - 1]->matched() < 1 || inbox_w_[id - 1]->matched() < 1) ids.push_back(id);
-    if (ids.empty() && (share_r_.matched() < n_ || command_r_.matched() < n_ || telemetry_r_.matched() < n_))
-      ids.push_back(0);
+      if (!ready_[id] || !matched(id)) ids.push_back(id);
     return ids;
+  }
+  /// The world's endpoints matched those of the process that announced READY for id.
+  bool matched(int id) const {
+    const auto& k = keys_[id];
+    return sensor_w_[id - 1]->matched_with(k) && inbox_w_[id - 1]->matched_with(k) && share_r_.matched_with(k) &&
+           command_r_.matched_with(k) && telemetry_r_.matched_with(k);
   }
   /// Moves everything received into `out` once every expected id sent one for step k,
   /// or at the deadline (then logs who missed it). Messages of other steps are passed on
@@ -291,6 +302,11 @@ class WorldNode {
     for (auto& s : bad_ready_) log_->warn("ignored: {}", s);
     bad_ready_.clear();
     for (int id : std::exchange(stopping_, {})) log_->warn("agent {} is stopping", id);
+    if (foreign_samples_ && !foreign_logged_) {
+      log_->warn("ignoring step messages not written by this mission's agents (another mission on domain {}?); "
+                 "logged once", node_.domain());
+      foreign_logged_ = true;
+    }
     out = std::exchange(queue, {});
     return true;
   }
@@ -372,6 +388,9 @@ class WorldNode {
   std::condition_variable cv_;
   bool stop_ = false;
   std::vector<std::uint8_t> ready_;
+  std::vector<dds::ParticipantKey> keys_;  // participant of each agent's latest READY
+  std::uint64_t foreign_samples_ = 0;
+  bool foreign_logged_ = false;
   std::vector<int> ready_events_, stopping_;
   std::vector<std::string> bad_ready_;
   std::vector<swarm::Share> shares_;
@@ -415,6 +434,10 @@ int main(int argc, char** argv) {
   app.add_option("--wait-timeout", wait_s, "seconds to wait for every agent's READY before failing")
       ->check(CLI::PositiveNumber);
   app.add_flag("--quiet,-q", quiet, "no progress line and no summary table");
+  std::string world_id;
+  app.add_option("--world-id", world_id,
+                 "this world's id in the mission announcement (default host-pid-time); agents started with the "
+                 "same --world-id accept only this world");
   bool print_plan = false;
   app.add_flag("--print-plan", print_plan,
                "print 'team_size N' and 'run_dir DIR' for the resolved config and exit (used by launch/run_mission.sh)");
@@ -455,7 +478,7 @@ int main(int argc, char** argv) {
     log->info("scenario {} seed {}: {} agents, domain {}, {} mode, QoS {}", cfg.name, cfg.seed, cfg.team.size, domain,
               cfg.runtime.realtime ? "realtime" : "lockstep", swarm::dds::load_qos_profiles());
 
-    WorldNode node(world, domain, log);
+    WorldNode node(world, domain, world_id, log);
     signals.set_handler([&node, log](int sig) {
       log->warn("signal {}: stopping (the run folder is still written)", sig);
       node.stop();

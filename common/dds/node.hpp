@@ -3,11 +3,13 @@
 // common/dds and the two executables' main files include Fast DDS headers.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -80,17 +82,41 @@ std::string load_qos_profiles();
 /// FNV-1a 64 of a text, as 16 hex digits (the mission hash of config_yaml).
 std::string text_hash(const std::string& text);
 
-/// Counts matched remote endpoints of one reader or writer.
+/// The GUID prefix of the participant that wrote a sample: tells which process sent it,
+/// so a world and its agents ignore samples of another mission on the same domain.
+using ParticipantKey = std::array<std::uint8_t, 12>;
+inline ParticipantKey participant_of(const eprosima::fastdds::dds::SampleInfo& info) {
+  ParticipantKey k{};
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = info.publication_handle.value[i];
+  return k;
+}
+
+/// Counts matched remote endpoints of one reader or writer, and remembers which
+/// participants they belong to.
 class MatchCount {
  public:
   int current() const { return current_.load(); }
   int total() const { return total_.load(); }
-  void update(int current, int total_count) {
+  /// True while an endpoint of that participant is matched.
+  bool with(const ParticipantKey& p) const {
+    std::lock_guard<std::mutex> lock(m_);
+    auto it = peers_.find(p);
+    return it != peers_.end() && it->second > 0;
+  }
+  void update(int current, int total_count, int change, const eprosima::fastrtps::rtps::InstanceHandle_t& remote) {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      ParticipantKey k{};
+      for (std::size_t i = 0; i < k.size(); ++i) k[i] = remote.value[i];
+      if (change != 0 && (peers_[k] += change) <= 0) peers_.erase(k);
+    }
     current_.store(current);
     total_.store(total_count);
   }
 
  private:
+  mutable std::mutex m_;
+  std::map<ParticipantKey, int> peers_;
   std::atomic<int> current_{0};
   std::atomic<int> total_{0};
 };
@@ -139,6 +165,7 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
   /// Returns false when the middleware refused the sample (logged by the caller).
   bool write(T& sample) { return writer_->write(&sample); }
   int matched() const { return matches_.current(); }
+  bool matched_with(const ParticipantKey& p) const { return matches_.with(p); }
   eprosima::fastdds::dds::DataWriter* get() { return writer_; }
   /// Waits until every matched reader acknowledged what was written (shutdown).
   bool wait_acked(double seconds) {
@@ -148,7 +175,7 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
 
   void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
-    matches_.update(s.current_count, s.total_count);
+    matches_.update(s.current_count, s.total_count, s.current_count_change, s.last_subscription_handle);
     if (on_change_) on_change_();
   }
 
@@ -170,6 +197,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   }
   int matched() const { return matches_.current(); }
   int matched_total() const { return matches_.total(); }
+  bool matched_with(const ParticipantKey& p) const { return matches_.with(p); }
   eprosima::fastdds::dds::DataReader* get() { return reader_; }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* r) override {
@@ -182,7 +210,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   }
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
-    matches_.update(s.current_count, s.total_count);
+    matches_.update(s.current_count, s.total_count, s.current_count_change, s.last_publication_handle);
     if (on_change_) on_change_();
   }
 

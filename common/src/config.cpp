@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -220,10 +222,17 @@ class Reader {
         // Parse strictly: "12abc" or "1.5" for an integer is an error, not a truncation.
         std::istringstream is(s);
         if constexpr (std::is_integral_v<T>) {
-          long long v = 0;
-          if (!(is >> v) || !(is >> std::ws).eof()) fail(field, "expected an integer, got '" + s + "'");
-          if (std::is_unsigned_v<T> && v < 0) fail(field, "expected a non-negative integer, got '" + s + "'");
-          out = static_cast<T>(v);
+          // from_chars parses the whole text in T's own range: no silent truncation.
+          T v{};
+          const char* end = s.data() + s.size();
+          const auto [ptr, ec] = std::from_chars(s.data(), end, v);
+          if (ec == std::errc::result_out_of_range)
+            fail(field, "'" + s + "' is out of range [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+                            std::to_string(std::numeric_limits<T>::max()) + "]");
+          if (ec != std::errc() || ptr != end)
+            fail(field, std::string(std::is_unsigned_v<T> ? "expected a non-negative integer" : "expected an integer") +
+                            ", got '" + s + "'");
+          out = v;
         } else {
           double v = 0;
           if (!(is >> v) || !(is >> std::ws).eof() || !std::isfinite(v))
@@ -442,12 +451,15 @@ void apply_override(MissionConfig& cfg, const std::string& assignment) {
     parent[*it] = root;
     root = parent;
   }
-  Reader::read_struct(root, "", "override", cfg);
+  // Work on a copy: a rejected override leaves the config as it was.
+  MissionConfig updated = cfg;
+  Reader::read_struct(root, "", "override", updated);
   try {
-    cfg.validate();
+    updated.validate();
   } catch (const ConfigError& e) {
     throw ConfigError(std::string("override '") + assignment + "': " + e.what());
   }
+  cfg = std::move(updated);
 }
 
 std::string to_yaml(const MissionConfig& cfg) {

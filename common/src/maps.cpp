@@ -93,7 +93,7 @@ void PheromoneField::step(std::span<double> s, std::span<const std::uint8_t> rel
   for (std::size_t c = 0; c < n_cells; ++c) {
     const double r = s[c] + (release[c] ? d_s : 0.0);
     s[c] = r;
-    scratch_[c] = g_s * r / count_[c];
+    scratch_[c] = count_[c] == 0 ? 0.0 : g_s * r / count_[c];  // a 1x1 grid has no neighbours
   }
   const double keep = 1 - g_s;
   const double survive = 1 - e_s;

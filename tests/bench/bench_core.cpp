@@ -7,14 +7,15 @@
 //   2. BM_FuseConsensus, BM_PheromoneStep, BM_Plan: the three heavy parts alone.
 //   3. BM_Scenario1Mission: a whole Scenario 1 mission in the embedded engine, no recorder.
 //
-// The realistic state: an EmbeddedEngine runs kWarmupSteps lock-step rounds, then the
+// The realistic state: an EmbeddedEngine runs T_0/dt + 100 lock-step rounds, then the
 // world senses once more and every agent produces its Share from a copy, and the world
 // relays them. The benchmarks replay agent 1's reading and inbox on a copy of agent 1,
-// so each iteration is the same step k = kWarmupSteps.
+// so each iteration is the same step k.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -44,10 +45,15 @@ using swarm::MissionConfig;
 using swarm::SensorReading;
 using swarm::Share;
 
-// 20 s of mission time: past T_0 = 10 s, so Case 2 releases are on, and maps, pheromone
-// and positions are those of a mission in progress (Scenario 1 ends near step 1150).
-constexpr int kWarmupSteps = 200;
+// The warm-up runs 10 s of mission time past T_0 (pheromone.t0_s), so revisit Case 2 is
+// active, and maps, pheromone and positions are those of a mission in progress. With the
+// defaults (T_0 = 60 s, dt = 0.1 s) that is 700 steps; Scenario 1 ends near step 1000.
+constexpr int kWarmupPastT0Steps = 100;
 constexpr int kAgent = 1;
+
+int warmup_steps(const MissionConfig& cfg) {
+  return static_cast<int>(std::lround(cfg.pheromone.t0_s / cfg.time.dt_s)) + kWarmupPastT0Steps;
+}
 
 /// Scenario 1 defaults on an L x L grid with horizon T. The Scenario 1 UAV table (row 1,
 /// m = 10..40) is valid on any grid of at least 40 x 2 cells and keeps all four UAVs
@@ -68,9 +74,12 @@ MissionConfig bench_config(int cells, int horizon) {
 
 struct WarmState {
   explicit WarmState(const MissionConfig& c) : cfg(c), engine(c) {
-    for (int k = 0; k < kWarmupSteps; ++k) {
+    const int steps = warmup_steps(c);
+    for (int k = 0; k < steps; ++k) {
       engine.step();
-      if (engine.world().done()) throw std::runtime_error("bench: mission ended during warm-up");
+      if (engine.world().done())
+        throw std::runtime_error("bench: the mission ended during the warm-up of " + std::to_string(steps) +
+                                 " steps (T_0 / dt + " + std::to_string(kWarmupPastT0Steps) + ")");
     }
     base = std::make_unique<Agent>(engine.agent(kAgent));  // state before sensing step k
     readings = engine.world().sense();

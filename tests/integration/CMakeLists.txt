@@ -18,3 +18,16 @@ endfunction()
 swarm_equivalence_test(scenario1 ${_scenarios}/scenario1.yaml 101)
 # Scenario 2 (Sec. 5.2): R_c = 1000 m, range-limited relaying and connectivity control.
 swarm_equivalence_test(scenario2 ${_scenarios}/scenario1.yaml 102 --set comm.range_m=1000)
+
+# Ctrl-C to the launcher: exit 130, run folder written, nothing left behind.
+add_test(NAME integration.interrupt
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh ${_run_mission} ${_scenarios}/scenario1.yaml 103
+          ${CMAKE_CURRENT_BINARY_DIR}/interrupt)
+# A killed agent becomes LOST; restarted, it rejoins.
+add_test(NAME integration.rejoin
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rejoin_test.sh ${CMAKE_BINARY_DIR} ${_scenarios}/scenario1.yaml 104
+          ${CMAKE_CURRENT_BINARY_DIR}/rejoin)
+set_tests_properties(integration.interrupt integration.rejoin PROPERTIES
+  TIMEOUT 120
+  LABELS integration
+  ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_QOS_FILE=${PROJECT_SOURCE_DIR}/common/dds/swarm_qos.xml")

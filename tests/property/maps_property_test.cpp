@@ -155,9 +155,6 @@ struct RandomField {
 RandomField random_field() {
   const int lx = *rc::gen::inRange(1, 13);
   const int ly = *rc::gen::inRange(1, 13);
-  // 1 x 1 is excluded: the lone cell has no neighbour and step() divides by |N(c)| = 0
-  // (core bug, see DISABLED_SingleCellGridHasNoNeighboursAndStaysFinite).
-  RC_PRE(lx * ly >= 2);
   RandomField f{lx, ly, std::vector<double>(static_cast<std::size_t>(lx * ly))};
   for (auto& v : f.s) v = *rc::gen::inRange(0, 4) == 0 ? 0.0 : uniform(0.0, 100.0);  // some exact zeros
   return f;
@@ -181,6 +178,8 @@ RC_GTEST_PROP(PheromoneProperty, StaysNonNegative, ()) {
 
 RC_GTEST_PROP(PheromoneProperty, MassConservedWithoutEvaporationOrRelease, ()) {
   auto f = random_field();
+  // A lone cell has no neighbour to give its G_s share to: (18) loses it there.
+  RC_PRE(f.lx * f.ly >= 2);
   const Grid grid(f.lx, f.ly, 40.0, 400.0, 0.1, 60.0);
   PheromoneField field(grid);
   const double g_s = uniform(0.01, 0.99);

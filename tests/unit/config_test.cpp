@@ -181,21 +181,20 @@ TEST(ConfigErrors, OriginPrefixesMessages) {
             "/nonexistent/dir/mission.yaml: cannot open the file");
 }
 
-// Integers are parsed as long long and then cast: 4294967297 = 2^32 + 1 becomes int 1,
-// a valid max_steps, instead of an error. Disabled: core bug, see the report.
-TEST(ConfigErrors, DISABLED_IntegerOutOfRangeIsAnErrorNotATruncation) {
-  EXPECT_NE(load_error("time: {max_steps: 4294967297}"), "<no error>");  // today: accepted as max_steps = 1
-  EXPECT_NE(load_error("grid: {cells_x: 4294967346}"), "<no error>");    // 2^32 + 50: accepted as 50
+// 4294967297 = 2^32 + 1 must not wrap to int 1 (a valid max_steps).
+TEST(ConfigErrors, IntegerOutOfRangeIsAnErrorNotATruncation) {
+  EXPECT_EQ(load_error("time: {max_steps: 4294967297}"),
+            "config: time.max_steps: '4294967297' is out of range [-2147483648, 2147483647]");
+  EXPECT_NE(load_error("grid: {cells_x: 4294967346}"), "<no error>");  // 2^32 + 50 must not become 50
 }
 
-// seed is a std::uint64_t, but the loader reads every integer as long long, so seeds at
-// or above 2^63 (which to_yaml writes) cannot be read back. Disabled: core bug, see the report.
-TEST(ConfigLoad, DISABLED_FullRangeSeedRoundTrips) {
+// seed is a std::uint64_t: every value to_yaml writes must load back.
+TEST(ConfigLoad, FullRangeSeedRoundTrips) {
   MissionConfig cfg;
   cfg.seed = std::numeric_limits<std::uint64_t>::max();
   const std::string text = to_yaml(cfg);  // writes seed: 18446744073709551615
   MissionConfig back;
-  EXPECT_EQ(error_of([&] { back = load_mission_yaml(text); }), "<no error>");  // today: "expected an integer"
+  EXPECT_EQ(error_of([&] { back = load_mission_yaml(text); }), "<no error>");
   EXPECT_EQ(back.seed, cfg.seed);
 }
 

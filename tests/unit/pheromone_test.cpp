@@ -133,9 +133,8 @@ TEST(PheromoneStep18, EvaporatesToZero) {
 }
 
 // A 1x1 grid is a legal Grid (the constructor accepts cells >= 1) but the cell has no
-// neighbours: (19) is an empty sum and (18) gives (1-E)(1-G)(s + k d). The implementation
-// divides by |N(c)| = 0 and returns NaN. Disabled: core bug, see the report.
-TEST(PheromoneStep18, DISABLED_SingleCellGridHasNoNeighboursAndStaysFinite) {
+// neighbours: (19) is an empty sum and (18) gives (1-E)(1-G)(s + k d), not 0/0 = NaN.
+TEST(PheromoneStep18, SingleCellGridHasNoNeighboursAndStaysFinite) {
   const Grid g = grid(1, 1);
   PheromoneField f(g);
   std::vector<double> s = {2.0};

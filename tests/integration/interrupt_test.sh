@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# SIGINT to launch/run_mission.sh stops every child, still writes the run folder
+# (summary.json status "aborted", reason "interrupted") and exits 130; no process of
+# the mission is left behind.
+#
+#   interrupt_test.sh RUN_MISSION SCENARIO DOMAIN WORKDIR
+set -u
+(($# == 4)) || { echo "usage: $0 RUN_MISSION SCENARIO DOMAIN WORKDIR" >&2; exit 2; }
+run_mission=$1 scenario=$2 domain=$3 work=$4
+rm -rf "$work"
+mkdir -p "$work"
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+# Realtime: 10 steps/s, so the mission is still running when the signal comes.
+"$run_mission" "$scenario" --domain "$domain" --realtime --out "$work/run" --quiet &
+pid=$!
+# Wait for the first recorded steps (the handshake is done), at most 30 s.
+for ((t = 0; t < 300; t++)); do
+  [[ -f $work/run/metrics.csv ]] && (($(wc -l <"$work/run/metrics.csv") > 10)) && break
+  kill -0 "$pid" 2>/dev/null || fail "run_mission.sh ended before the signal"
+  sleep 0.1
+done
+kill -INT "$pid"
+wait "$pid"
+rc=$?
+echo "run_mission.sh exit code $rc"
+left=$(pgrep -f -- "swarm-(agent|world) .*--domain $domain( |\$)" || true)
+[[ -z $left ]] || fail "processes left behind: $(ps -o pid=,args= -p $left | tr '\n' ';')"
+((rc == 130)) || fail "expected exit code 130, got $rc"
+grep -q '"status": "aborted"' "$work/run/summary.json" || fail "summary.json does not say aborted"
+grep -q '"reason": "interrupted"' "$work/run/summary.json" || fail "summary.json does not say interrupted"
+steps=$(($(wc -l <"$work/run/metrics.csv") - 1))
+((steps > 10)) || fail "only $steps steps recorded"
+for i in 1 2 3 4; do
+  [[ -s $work/run/agent-$i.log ]] || fail "no log of agent $i"
+done
+echo "PASS ($steps steps recorded before the interrupt)"

@@ -1,0 +1,10 @@
+# End-to-end checks of swarm-sim (one process, no DDS).
+add_test(NAME sim.scenario1_complete_and_deterministic
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim_scenario1_test.sh $<TARGET_FILE:swarm-sim>
+          ${PROJECT_SOURCE_DIR}/launch/scenarios/scenario1.yaml)
+set_tests_properties(sim.scenario1_complete_and_deterministic PROPERTIES TIMEOUT 120)
+
+add_test(NAME sim.bad_config_is_rejected
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim_bad_input_test.sh $<TARGET_FILE:swarm-sim>
+          ${PROJECT_SOURCE_DIR}/launch/scenarios/scenario1.yaml)
+set_tests_properties(sim.bad_config_is_rejected PROPERTIES TIMEOUT 60)
