@@ -194,6 +194,7 @@ RC_GTEST_PROP(PheromoneProperty, MassConservedWithoutEvaporationOrRelease, ()) {
 RC_GTEST_PROP(PheromoneProperty, ReleaseAddsExactlyDsPerSwitchWithoutEvaporation, ()) {
   // With E_s = 0 the total grows by d_s per open switch (propagation only moves mass).
   auto f = random_field();
+  RC_PRE(f.lx * f.ly >= 2);  // a lone cell loses its G_s share, see above
   const Grid grid(f.lx, f.ly, 40.0, 400.0, 0.1, 60.0);
   PheromoneField field(grid);
   const double d_s = uniform(0.0, 10.0);
