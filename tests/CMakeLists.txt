@@ -12,6 +12,7 @@ add_executable(swarm_unit_tests
   unit/pheromone_test.cpp
   unit/planner_test.cpp
   unit/scenario_test.cpp
+  unit/world_test.cpp
 )
 target_link_libraries(swarm_unit_tests PRIVATE swarm::engine GTest::gtest_main GTest::gmock)
 gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

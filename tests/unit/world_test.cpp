@@ -1,0 +1,170 @@
+// World and Agent together, with scripted turns: the radio delivers a share only inside
+// R_c, and the fusion deviation (35) grows while the UAVs are out of range and falls
+// back when they meet again. Also the World's refusal of malformed or spoofed samples.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "agent.hpp"
+#include "world.hpp"
+
+namespace swarm {
+namespace {
+
+MissionConfig two_uavs_apart() {
+  MissionConfig cfg;
+  cfg.grid = {40, 20, 40.0};
+  cfg.comm.range_m = 300;  // 7.5 cells
+  cfg.connectivity.mode = ConnectivityMode::None;
+  cfg.team.size = 2;
+  cfg.team.uavs = {{18, 10, 180}, {22, 10, 0}};  // back to back, 4 cells = 160 m apart
+  cfg.targets.count = 0;
+  cfg.targets.cells = {};
+  cfg.time.max_steps = 1000;
+  cfg.validate();
+  return cfg;
+}
+
+struct Step {
+  MetricsRow metrics;
+  double distance;
+};
+
+// Runs one step with the agents' own fusion but scripted turns.
+Step scripted_step(World& world, Agent& a1, Agent& a2, Turn t1, Turn t2) {
+  std::vector<Share> shares;
+  for (const auto& r : world.sense()) shares.push_back((r.agent == 1 ? a1 : a2).sense(r));
+  std::vector<Command> commands;
+  std::vector<MapTelemetry> telemetry;
+  for (const auto& box : world.relay(shares)) {
+    auto out = (box.dst == 1 ? a1 : a2).act(box);
+    out.command.turn = box.dst == 1 ? t1 : t2;
+    commands.push_back(out.command);
+    telemetry.push_back(out.telemetry);
+  }
+  const Vec2 p1 = world.grid().centre(world.pose(1).cell), p2 = world.grid().centre(world.pose(2).cell);
+  const double d = std::hypot(p1.x - p2.x, p1.y - p2.y);
+  return {world.finish_step(commands, telemetry).metrics, d};
+}
+
+TEST(RangeLimit, SharesOnlyInsideRcAndDeviationFollowsTheLinks) {
+  const MissionConfig cfg = two_uavs_apart();
+  World world(cfg);
+  Agent a1(world.config(), 1), a2(world.config(), 2);
+  std::vector<Step> steps;
+  // Fly apart 8 steps, U-turn (4 lefts each), fly back 10 steps.
+  for (int k = 0; k < 8; ++k) steps.push_back(scripted_step(world, a1, a2, Turn::Straight, Turn::Straight));
+  for (int k = 0; k < 4; ++k) steps.push_back(scripted_step(world, a1, a2, Turn::Left, Turn::Left));
+  for (int k = 0; k < 12; ++k) steps.push_back(scripted_step(world, a1, a2, Turn::Straight, Turn::Straight));
+
+  bool saw_apart = false, saw_rejoined = false;
+  double deviation_apart_max = 0;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const auto& s = steps[k];
+    ASSERT_EQ(s.metrics.messages_sent, 2u) << "step " << k;
+    // Delivered exactly when within R_c (both directions share the distance).
+    EXPECT_EQ(s.metrics.messages_dropped, s.distance <= cfg.comm.range_m ? 0u : 2u) << "step " << k;
+    EXPECT_EQ(s.metrics.links, s.distance <= cfg.comm.range_m ? 1 : 0) << "step " << k;
+    if (s.distance > cfg.comm.range_m) {
+      saw_apart = true;
+      deviation_apart_max = std::max(deviation_apart_max, s.metrics.deviation);
+      if (k > 0 && steps[k - 1].distance > cfg.comm.range_m)
+        EXPECT_GE(s.metrics.deviation, steps[k - 1].metrics.deviation) << "deviation must not fall while apart";
+    } else if (saw_apart) {
+      saw_rejoined = true;
+      // N = 2: w_ii = w_ij = 1/2, so both fuse to the same map: no deviation at all.
+      EXPECT_NEAR(s.metrics.deviation, 0.0, 1e-7) << "step " << k;
+    }
+  }
+  EXPECT_TRUE(saw_apart);
+  EXPECT_TRUE(saw_rejoined);
+  EXPECT_GT(deviation_apart_max, 0.01);
+  EXPECT_NEAR(steps.front().metrics.deviation, 0.0, 1e-7);  // in range from the start
+}
+
+TEST(WorldValidation, RejectsMalformedAndSpoofedSamplesAndCountsThem) {
+  MissionConfig cfg = two_uavs_apart();
+  cfg.comm.range_m = 4000;
+  World world(cfg);
+  Agent a1(world.config(), 1), a2(world.config(), 2);
+  std::vector<Share> shares;
+  for (const auto& r : world.sense()) shares.push_back((r.agent == 1 ? a1 : a2).sense(r));
+  Share unknown = shares[0];
+  unknown.src = 9;
+  Share duplicate = shares[0];
+  Share wrong_step = shares[1];
+  wrong_step.step = 5;
+  Share bad_size = shares[1];
+  bad_size.h.resize(3);
+  Share nan = shares[1];
+  nan.h[7] = std::nanf("");
+  Share spoofed_pose = shares[1];
+  spoofed_pose.pose.cell.m += 3;
+  std::vector<Share> all = {shares[0], unknown, duplicate, wrong_step, bad_size, nan, spoofed_pose, shares[1]};
+  const auto boxes = world.relay(all);
+  ASSERT_EQ(boxes.size(), 2u);
+  // Only the genuine shares got through, one to each agent.
+  EXPECT_EQ(boxes[0].shares.size(), 1u);
+  EXPECT_EQ(boxes[0].shares[0].src, 2u);
+  EXPECT_EQ(boxes[1].shares.size(), 1u);
+  EXPECT_EQ(boxes[1].shares[0].src, 1u);
+  const auto& counts = world.rejection_counts();
+  EXPECT_EQ(counts.at("share.unknown_id"), 1u);
+  EXPECT_EQ(counts.at("share.duplicate"), 1u);
+  EXPECT_EQ(counts.at("share.wrong_step"), 1u);
+  EXPECT_EQ(counts.at("share.bad_size"), 1u);
+  EXPECT_EQ(counts.at("share.non_finite"), 1u);
+  EXPECT_EQ(counts.at("share.bad_pose"), 1u);
+  EXPECT_EQ(world.take_new_rejections().size(), 6u);
+  EXPECT_TRUE(world.take_new_rejections().empty());
+
+  // Commands: a wrong step and an unknown id are refused; the agent without a valid
+  // command flies autopilot (straight).
+  auto out1 = a1.act(boxes[0]);
+  auto out2 = a2.act(boxes[1]);
+  Command bad = out2.command;
+  bad.step = 3;
+  MapTelemetry bad_tel = out2.telemetry;
+  bad_tel.q.pop_back();
+  const Pose before = world.pose(2);
+  world.finish_step({out1.command, bad}, {out1.telemetry, bad_tel});
+  EXPECT_EQ(world.rejection_counts().at("command.wrong_step"), 1u);
+  EXPECT_EQ(world.rejection_counts().at("telemetry.bad_size"), 1u);
+  EXPECT_EQ(world.pose(2), world.grid().advance(before, Turn::Straight));
+}
+
+TEST(WorldLost, AgentWithoutCommandsIsLostThenRejoins) {
+  MissionConfig cfg = two_uavs_apart();
+  cfg.comm.range_m = 4000;
+  cfg.runtime.lost_after = 3;
+  World world(cfg);
+  Agent a1(world.config(), 1);
+  int lost_step = -1, rejoin_step = -1;
+  for (int k = 0; k < 8; ++k) {
+    std::vector<Share> shares;
+    for (const auto& r : world.sense())
+      if (r.agent == 1) shares.push_back(a1.sense(r));
+    std::vector<Command> cmds;
+    std::vector<MapTelemetry> tel;
+    for (const auto& box : world.relay(shares))
+      if (box.dst == 1) {
+        auto out = a1.act(box);
+        cmds.push_back(out.command);
+        tel.push_back(out.telemetry);
+      }
+    if (k == 5) world.rejoin(2);
+    for (const auto& e : world.finish_step(cmds, tel).events) {
+      if (e.type == EventType::Lost && e.agent == 2) lost_step = k;
+      if (e.type == EventType::Rejoin && e.agent == 2) rejoin_step = k;
+    }
+    if (k >= 2 && k <= 4) {  // LOST from the end of step 2 until the rejoin at the end of step 5
+      EXPECT_FALSE(world.active(2)) << k;
+    }
+  }
+  EXPECT_EQ(lost_step, 2);  // missed steps 0, 1, 2 -> LOST at the third
+  EXPECT_EQ(rejoin_step, 5);
+  EXPECT_TRUE(world.active(2));
+}
+
+}  // namespace
+}  // namespace swarm
