@@ -1,0 +1,336 @@
+#!/usr/bin/python3
+"""swarm plot: figures in the style of the paper's Section 5, as PNGs in DIR/plots/.
+
+    plot.py DIR [--times T1,T2,...] [--dpi 90] [--out PLOTDIR]
+
+DIR is either
+  - a run folder (swarm sim / swarm run / one run of an experiment):
+      snapshots.png   the grid with the targets, the UAV paths so far, the UAVs and the
+                      communication links at chosen times (default: when each target was
+                      confirmed, else the end), like Figures 11-13, 15-17, 21-23, 25-27.
+                      Links: every pair within comm.range_m of config.yaml (dotted), and
+                      the minimum spanning tree of those links (green dashed, the MST
+                      topology of Sec. 4.3.4).
+      timeseries.png  global average uncertainty (33), uncertainty deviation (35),
+                      revisited rate (32), aggregated coverage (34), lambda_2 and the
+                      minimum pairwise distance (Figures 14, 18-20, 24, 28-30).
+  - an experiment folder (swarm experiment; also docs/results/<experiment>/):
+      bars.png        mean of each metric of plots.bars per group with its 95% CI
+                      (the AMCT figures 31-34); step-limited runs are marked
+      series_<col>.png  the mean time series per group with the 95% CI band
+                      (Figures 35-38), one per column of plots.series
+Only summary.json and series.csv of an experiment are read, so committed results plot too.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import swarmstats as st  # noqa: E402
+
+SERIES_LABELS = {
+    "avg_uncertainty": ("global average uncertainty (33)", "η̄ (-)"),
+    "deviation": ("uncertainty deviation (35)", "Δη̄ (-)"),
+    "coverage": ("aggregated coverage (34)", "coverage (%)"),
+    "revisited_rate": ("global average revisited rate (32)", "revisited rate (%)"),
+    "lambda2": ("second smallest Laplacian eigenvalue", "λ₂ (-)"),
+    "min_distance_m": ("minimum distance between UAVs", "distance (m)"),
+    "maintained_links": ("maintained links", "links (-)"),
+    "links": ("links in range", "links (-)"),
+}
+PERCENT = {"coverage", "revisited_rate"}
+
+
+def metric_label(name):
+    """'t_eta_0.1_s' -> 'time to η̄ ≤ 0.1 (s)' and so on, with the unit."""
+    import re
+    unit = st.metric_unit(name)
+    fixed = {"mission_time_s": "mission completion time", "last_confirmation_s": "last target confirmed",
+             "deviation_mean": "mean uncertainty deviation (35)", "deviation_max": "max uncertainty deviation (35)",
+             "final_coverage": "final coverage", "revisited_rate_mean": "mean revisited rate (32)",
+             "unconfirmed_targets": "unconfirmed targets", "eta_auc_60s": "∫η̄ dt over 60 s"}
+    pats = [(r"t_eta_(.+)_s", "time to η̄ ≤ {}"), (r"t_dev_(.+)_s", "time to Δη̄ ≤ {} after its peak"),
+            (r"coverage_at_(.+)s", "coverage at t = {} s"), (r"deviation_at_(.+)s", "Δη̄ at t = {} s"),
+            (r"uncertainty_at_(.+)s", "η̄ at t = {} s"), (r"confirm_T(\d+)_s", "confirmation of T{}")]
+    pretty = fixed.get(name)
+    if pretty is None:
+        pretty = name
+        for pat, txt in pats:
+            mt = re.fullmatch(pat, name)
+            if mt:
+                pretty = txt.format(mt.group(1))
+                break
+    return f"{pretty} ({unit})" if unit else pretty
+
+
+# --------------------------------------------------------------------------- run folder
+
+
+def read_csv(path):
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def mst_edges(points, r_c):
+    """Kruskal on the edges within range, lengths as weights."""
+    n = len(points)
+    edges = sorted((math.dist(points[i], points[j]), i, j) for i in range(n) for j in range(i + 1, n)
+                   if math.dist(points[i], points[j]) <= r_c)
+    parent = list(range(n))
+
+    def find(a):
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+    out = []
+    for _, i, j in edges:
+        a, b = find(i), find(j)
+        if a != b:
+            parent[a] = b
+            out.append((i, j))
+    return out, [(i, j) for _, i, j in edges]
+
+
+def plot_run(run_dir, out_dir, times, dpi):
+    cfg = st.load_yaml(os.path.join(run_dir, "config.yaml"))
+    summary = st.read_summary(run_dir)
+    traj = read_csv(os.path.join(run_dir, "trajectories.csv"))
+    metrics = st.read_metrics_csv(run_dir)
+    lx, ly, cs = cfg["grid"]["cells_x"], cfg["grid"]["cells_y"], float(cfg["grid"]["cell_size_m"])
+    r_c = float(cfg["comm"]["range_m"])
+    w, h = lx * cs, ly * cs
+    dt = float(cfg["time"]["dt_s"])
+    by_step = {}
+    for r in traj:
+        by_step.setdefault(int(r["step"]), []).append((int(r["agent"]), float(r["x_m"]), float(r["y_m"]),
+                                                       float(r["heading_deg"])))
+    last_step = max(by_step) if by_step else 0
+    if not times:
+        times = sorted({t["confirmed_s"] for t in summary.get("targets", []) if t.get("confirmed_s") is not None})
+        times = times[:4] or [last_step * dt]
+    files = []
+    k = len(times)
+    fig, axes = plt.subplots(1, k, figsize=(3.6 * k, 3.9), squeeze=False)
+    agents = sorted({a for rows in by_step.values() for a, *_ in rows})
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, t in zip(axes[0], times):
+        step = min(last_step, int(round(t / dt)))
+        paths = {a: ([], []) for a in agents}
+        for s in range(0, step + 1):
+            for a, x, y, _ in by_step.get(s, []):
+                paths[a][0].append(x)
+                paths[a][1].append(y)
+        ax.set_xlim(-w / 2, w / 2)
+        ax.set_ylim(-h / 2, h / 2)
+        ax.set_aspect("equal")
+        if lx <= 60:
+            ax.set_xticks([-w / 2 + i * cs for i in range(0, lx + 1, 5)], minor=False)
+            ax.set_yticks([-h / 2 + i * cs for i in range(0, ly + 1, 5)], minor=False)
+        ax.grid(True, lw=0.3, alpha=0.4)
+        for a in agents:
+            c = colors[(a - 1) % len(colors)]
+            ax.plot(paths[a][0], paths[a][1], "-", lw=0.8, color=c, label=f"A{a}")
+        now = sorted(by_step.get(step, []))
+        pts = [(x, y) for _, x, y, _ in now]
+        tree, in_range = mst_edges(pts, r_c)
+        for i, j in in_range:
+            if (i, j) not in tree:
+                ax.plot([pts[i][0], pts[j][0]], [pts[i][1], pts[j][1]], ":", color="0.6", lw=0.7)
+        for n_e, (i, j) in enumerate(tree):
+            ax.plot([pts[i][0], pts[j][0]], [pts[i][1], pts[j][1]], "--", color="green", lw=1.0,
+                    label="MST link" if n_e == 0 else None)
+        for a, x, y, hd in now:
+            c = colors[(a - 1) % len(colors)]
+            ax.plot(x, y, "o", color=c, ms=5)
+            ax.annotate("", xy=(x + 1.2 * cs * math.cos(math.radians(hd)), y + 1.2 * cs * math.sin(math.radians(hd))),
+                        xytext=(x, y), arrowprops=dict(arrowstyle="->", color=c, lw=1))
+        for tg in summary.get("targets", []):
+            tx = -w / 2 + (tg["m"] - 0.5) * cs
+            ty = -h / 2 + (tg["n"] - 0.5) * cs
+            conf = tg.get("confirmed_s") is not None and tg["confirmed_s"] <= t + 1e-9
+            ax.plot(tx, ty, "s", ms=7, mfc="red" if conf else "none", mec="red")
+            ax.annotate(f"T{tg['id']}", (tx, ty), textcoords="offset points", xytext=(4, 4), fontsize=7, color="red")
+        ax.set_title(f"t = {step * dt:.1f} s", fontsize=9)
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.tick_params(labelsize=6)
+    axes[0][0].legend(fontsize=6, loc="upper right")
+    fig.suptitle(f"{summary.get('name')} seed {summary.get('seed')}: paths, targets (filled = confirmed), "
+                 f"links within R_c = {r_c:g} m", fontsize=9)
+    fig.tight_layout()
+    p = os.path.join(out_dir, "snapshots.png")
+    fig.savefig(p, dpi=dpi)
+    plt.close(fig)
+    files.append(p)
+
+    cols = ["avg_uncertainty", "deviation", "revisited_rate", "coverage", "lambda2", "min_distance_m"]
+    fig, axes = plt.subplots(3, 2, figsize=(9, 7.5))
+    ts = metrics["t_s"]
+    for ax, c in zip(axes.flat, cols):
+        ys = metrics.get(c, [])
+        if c in PERCENT:
+            ys = [100 * y for y in ys]
+        ax.plot(ts, ys, lw=1)
+        title, ylab = SERIES_LABELS[c]
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel(ylab)
+        ax.grid(True, lw=0.3)
+        if c == "min_distance_m":
+            ax.axhline(cs, color="red", ls="--", lw=0.8, label=f"collision distance {cs:g} m")
+            ax.legend(fontsize=7)
+        if c == "avg_uncertainty":
+            thr = float(cfg["mission"]["stop_uncertainty"])
+            ax.axhline(thr, color="gray", ls=":", lw=0.8, label=f"stop at η̄ ≤ {thr:g}")
+            ax.legend(fontsize=7)
+    fig.suptitle(f"{summary.get('name')} seed {summary.get('seed')}: {summary.get('status')} at "
+                 f"{summary.get('mission_time_s')} s", fontsize=10)
+    fig.tight_layout()
+    p = os.path.join(out_dir, "timeseries.png")
+    fig.savefig(p, dpi=dpi)
+    plt.close(fig)
+    files.append(p)
+    return files
+
+
+# --------------------------------------------------------------------------- experiment folder
+
+
+def plot_experiment(exp_dir, out_dir, dpi):
+    with open(os.path.join(exp_dir, "summary.json"), encoding="utf-8") as f:
+        doc = json.load(f)
+    exp, groups = doc["experiment"], doc["groups"]
+    plots = exp.get("plots") or {}
+    bars = plots.get("bars") or ["mission_time_s"]
+    series_cols = plots.get("series") or exp.get("series") or []
+    files = []
+    name = exp["name"]
+    title = exp.get("title") or name
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    params = [list(g.get("params") or {}) for g in groups]
+    two_way = bool(groups) and all(len(p) == 2 for p in params) and params.count(params[0]) == len(params)
+
+    bars = [b for b in bars if b in groups[0]["metrics"]]
+    if bars:
+        fig, axes = plt.subplots(1, len(bars), figsize=(max(4.0, 0.75 * len(groups) + 2) * len(bars) ** 0.8 + 1, 3.8),
+                                 squeeze=False)
+        for ax, m in zip(axes[0], bars):
+            if two_way:  # grouped bars: first parameter on the axis, second as colours (Figure 33)
+                k1, k2 = params[0]
+                v1 = list(dict.fromkeys(g["params"][k1] for g in groups))
+                v2 = list(dict.fromkeys(g["params"][k2] for g in groups))
+                width = 0.8 / len(v2)
+                for j, b in enumerate(v2):
+                    xs, ys, es = [], [], []
+                    for i, a in enumerate(v1):
+                        g = next(g for g in groups if g["params"][k1] == a and g["params"][k2] == b)
+                        d = g["metrics"][m]
+                        xs.append(i - 0.4 + width * (j + 0.5))
+                        ys.append(d["mean"] if d["mean"] is not None else 0)
+                        es.append(d["half_width"] or 0)
+                        if g["status"].get("step_limit"):
+                            ax.annotate(f"{g['status']['step_limit']}×lim", (xs[-1], ys[-1] + es[-1]),
+                                        ha="center", va="bottom", fontsize=6, color="red")
+                    ax.bar(xs, ys, width, yerr=es, capsize=3, color=colors[j % len(colors)], label=f"{k2} = {b}")
+                ax.set_xticks(range(len(v1)))
+                ax.set_xticklabels([f"{k1} = {a}" for a in v1], fontsize=8)
+                ax.legend(fontsize=7)
+            else:
+                ys = [g["metrics"][m]["mean"] if g["metrics"][m]["mean"] is not None else 0 for g in groups]
+                es = [g["metrics"][m]["half_width"] or 0 for g in groups]
+                ax.bar(range(len(groups)), ys, 0.6, yerr=es, capsize=4,
+                       color=[colors[i % len(colors)] for i in range(len(groups))])
+                ax.set_xticks(range(len(groups)))
+                ax.set_xticklabels([g["label"] for g in groups], fontsize=8, rotation=20 if len(groups) > 4 else 0)
+                for i, g in enumerate(groups):
+                    lim = g["status"].get("step_limit")
+                    if lim:
+                        ax.annotate(f"{lim} step-limited", (i, ys[i] + es[i]), ha="center", va="bottom",
+                                    fontsize=7, color="red")
+            ax.set_ylabel(metric_label(m), fontsize=8)
+            ax.set_title(metric_label(m).split(" (")[0], fontsize=9)
+            ax.grid(True, axis="y", lw=0.3)
+        fig.suptitle(f"{title}: mean and 95% CI over {groups[0]['runs']} runs per group", fontsize=9)
+        fig.tight_layout()
+        p = os.path.join(out_dir, "bars.png")
+        fig.savefig(p, dpi=dpi)
+        plt.close(fig)
+        files.append(p)
+
+    series_path = os.path.join(exp_dir, "series.csv")
+    if series_cols and os.path.exists(series_path):
+        rows = read_csv(series_path)
+        for c in series_cols:
+            if f"{c}_mean" not in rows[0]:
+                continue
+            fig, ax = plt.subplots(figsize=(6.4, 4.0))
+            for i, g in enumerate(groups):
+                gr = [r for r in rows if r["group"] == g["id"] and r[f"{c}_mean"] != ""]
+                t = [float(r["t_s"]) for r in gr]
+                scale = 100.0 if c in PERCENT else 1.0
+                mu = [scale * float(r[f"{c}_mean"]) for r in gr]
+                sd = [scale * float(r[f"{c}_sd"] or 0) for r in gr]
+                n = max(1, g["runs"])
+                q = st.t_quantile(0.975, n - 1) / math.sqrt(n) if n > 1 else 0.0
+                col = colors[i % len(colors)]
+                ax.plot(t, mu, lw=1.1, color=col, label=g["label"])
+                ax.fill_between(t, [m - q * s for m, s in zip(mu, sd)], [m + q * s for m, s in zip(mu, sd)],
+                                color=col, alpha=0.2, lw=0)
+            ttl, ylab = SERIES_LABELS.get(c, (c, c))
+            ax.set_xlabel("t (s)")
+            ax.set_ylabel(ylab)
+            ax.set_title(f"{title}\n{ttl}: mean over {groups[0]['runs']} runs, 95% CI band", fontsize=9)
+            if c in ("avg_uncertainty", "deviation"):
+                ax.set_yscale("log")
+            ax.grid(True, lw=0.3)
+            ax.legend(fontsize=7)
+            fig.tight_layout()
+            p = os.path.join(out_dir, f"series_{c}.png")
+            fig.savefig(p, dpi=dpi)
+            plt.close(fig)
+            files.append(p)
+    return files
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="swarm plot", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("dir", help="a run folder or an experiment folder")
+    ap.add_argument("--times", help="snapshot times in s, comma separated (run folders; default: confirmations)")
+    ap.add_argument("--dpi", type=int, default=90)
+    ap.add_argument("--out", help="where the PNGs go (default DIR/plots)")
+    a = ap.parse_args(argv)
+    d = a.dir
+    out = a.out or os.path.join(d, "plots")
+    summary_path = os.path.join(d, "summary.json")
+    if not os.path.exists(summary_path):
+        sys.stderr.write(f"plot: {d}: no summary.json (not a run or experiment folder)\n")
+        return 2
+    os.makedirs(out, exist_ok=True)
+    with open(summary_path, encoding="utf-8") as f:
+        doc = json.load(f)
+    try:
+        if "experiment" in doc:
+            files = plot_experiment(d, out, a.dpi)
+        else:
+            times = [float(x) for x in a.times.split(",")] if a.times else None
+            files = plot_run(d, out, times, a.dpi)
+    except (OSError, KeyError, ValueError) as e:
+        sys.stderr.write(f"plot: {d}: {e}\n")
+        return 1
+    for p in files:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
