@@ -38,3 +38,4 @@ add_subdirectory(integration)
 
 # End-to-end checks of swarm-sim.
 add_subdirectory(sim)
+add_subdirectory(tools)

@@ -155,6 +155,9 @@ def load_yaml_text(text):
         if pos >= len(lines):
             return None
         ind, txt = lines[pos]
+        if not (txt.startswith("- ") or txt == "-") and (_split_key(txt) is None or txt.startswith(("[", "{"))):
+            pos += 1  # a value on the line after its key
+            return _value(txt)
         if txt.startswith("- ") or txt == "-":
             seq = []
             while pos < len(lines) and lines[pos][0] == ind and (lines[pos][1].startswith("- ") or lines[pos][1] == "-"):
