@@ -14,7 +14,8 @@ sweep:
 sweep_names: {sensor.p_detect: p_d, sensor.p_false: p_f}
 metrics: [mission_time_s, last_confirmation_s, unconfirmed_targets, t_eta_0.1_s, false_confirmations]
 series: [avg_uncertainty]
-series_dt_s: 2.0
+series_dt_s: 5.0
+series_until_s: 1500
 plots:
   bars: [mission_time_s]
   series: [avg_uncertainty]

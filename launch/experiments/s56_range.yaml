@@ -10,7 +10,7 @@ set: [team.size=4, mission.stop_uncertainty=0.1, time.max_steps=10000]
 sweep:
   comm.range_m: [800, 1000, 1200, 1500, 1800]
 sweep_names: {comm.range_m: R_c}
-metrics: [mission_time_s, t_eta_0.5_s, deviation_mean, deviation_max, deviation_at_20s, deviation_at_40s,
+metrics: [mission_time_s, t_eta_0.5_s, deviation_mean, deviation_max, final_deviation, deviation_at_20s, deviation_at_40s,
           t_dev_0.01_s, last_confirmation_s, unconfirmed_targets, min_lambda2, steps_disconnected, collisions]
 series: [avg_uncertainty, deviation, coverage]
 plots:

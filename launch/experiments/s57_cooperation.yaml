@@ -12,7 +12,7 @@ groups:
     scenario: launch/scenarios/scenario7_uncooperative.yaml
   - label: B cooperative
     scenario: launch/scenarios/scenario7.yaml
-metrics: [mission_time_s, t_eta_0.5_s, uncertainty_at_20s, uncertainty_at_60s, deviation_mean, deviation_max,
+metrics: [mission_time_s, t_eta_0.5_s, uncertainty_at_20s, uncertainty_at_60s, deviation_mean, deviation_max, final_deviation,
           deviation_at_20s, deviation_at_60s, t_dev_0.01_s, last_confirmation_s, unconfirmed_targets,
           false_confirmations]
 series: [avg_uncertainty, deviation, coverage]

@@ -345,6 +345,7 @@ METRIC_HELP = {
     "revisited_rate_mean": "global average revisited rate (32) averaged over the run's steps, in %",
     "revisited_rate_mean_<T>s": "revisited rate (32) averaged over the first T s, in %",
     "deviation_mean": "uncertainty deviation (35) averaged over the run's steps",
+    "final_deviation": "uncertainty deviation (35) at the end of the run",
     "deviation_max": "largest uncertainty deviation (35) of the run",
     "eta_auc_<T>s": "integral of the global average uncertainty over the first T s, in s",
     "min_lambda2": "smallest lambda_2 of the communication graph over the run",
@@ -427,6 +428,8 @@ def run_metrics_from(s, m, names):
             v = 100.0 * math.fsum(rev[:k]) / len(rev[:k]) if rev else math.nan
         elif name == "deviation_mean":
             v = math.fsum(dev) / len(dev) if dev else math.nan
+        elif name == "final_deviation":
+            v = dev[-1] if dev else math.nan
         elif name == "deviation_max":
             v = max(dev) if dev else math.nan
         elif name.startswith("eta_auc_"):
@@ -449,7 +452,7 @@ def check_metric_name(name):
     patterns = [r"mission_time_s", r"completed", r"last_confirmation_s", r"unconfirmed_targets",
                 r"(confirm|detect)_T\d+_s", r"t_eta_[0-9.eE-]+_s", r"t_dev_[0-9.eE-]+_s",
                 r"(coverage|uncertainty|deviation)_at_[0-9.]+s", r"final_coverage", r"revisited_rate_mean",
-                r"revisited_rate_mean_[0-9.]+s", r"deviation_mean", r"deviation_max", r"eta_auc_[0-9.]+s",
+                r"revisited_rate_mean_[0-9.]+s", r"deviation_mean", r"final_deviation", r"deviation_max", r"eta_auc_[0-9.]+s",
                 r"min_lambda2", r"steps_disconnected", r"collisions", r"false_confirmations", r"min_distance_m"]
     return any(re.fullmatch(p, name) for p in patterns)
 
