@@ -241,7 +241,7 @@ class Runner:
 
     def command(self, group, seed, run_dir):
         if self.args.distributed:
-            domain = self.args.domain_base + (self.domain_counter % 100)
+            domain = self.args.domain_base + (self.domain_counter % (233 - self.args.domain_base))
             self.domain_counter += 1
             cmd = ["bash", os.path.join(ROOT, "launch", "run_mission.sh"), group["scenario_path"],
                    "--seed", str(seed), "--out", run_dir, "--domain", str(domain), "--quiet"]
@@ -453,7 +453,8 @@ def main(argv=None):
     ap.add_argument("--distributed", action="store_true",
                     help="run launch/run_mission.sh (world + N agent processes over DDS) instead of swarm-sim")
     ap.add_argument("--domain-base", type=int, default=120,
-                    help="with --distributed: run k uses DDS domain base + k mod 100 (default 120)")
+                    help="with --distributed: the k-th launched run uses DDS domain base + k mod (233 - base), "
+                         "so consecutive and concurrent runs never share a domain (default 120)")
     ap.add_argument("--sim", help="swarm-sim executable (default $SWARM_BIN_DIR/world/swarm-sim)")
     ap.add_argument("--nice", type=int, default=10, help="niceness of the runs (default 10; 0 = do not renice)")
     ap.add_argument("--list", action="store_true", help="print the expanded groups and exit")
@@ -470,8 +471,8 @@ def main(argv=None):
             args.jobs = 1 if args.distributed else 2
         if args.jobs < 1:
             raise ExperimentError("--jobs must be >= 1")
-        if args.distributed and not 0 <= args.domain_base <= 133:
-            raise ExperimentError("--domain-base must be in 0..133 (domains base..base+99 must be valid)")
+        if args.distributed and not (0 <= args.domain_base <= 232 and 233 - args.domain_base >= args.jobs):
+            raise ExperimentError("--domain-base must be in 0..232 and leave at least --jobs domains up to 232")
         exp["seeds"] = list(range(exp["seed_start"], exp["seed_start"] + exp["runs"]))
         if args.list:
             for g in exp["groups"]:

@@ -11,3 +11,13 @@ foreach(_case StatsTest ResumeTest DeterminismTest PlotTest)
     LABELS tools
     ENVIRONMENT "SWARM_SIM=$<TARGET_FILE:swarm-sim>;SWARM_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/${_case}")
 endforeach()
+
+# --distributed: run_mission.sh (swarm-world + swarm-agent over DDS, domains 140..) against swarm-sim.
+if(TARGET swarm-world AND TARGET swarm-agent)
+  add_test(NAME tools.DistributedTest
+    COMMAND ${_py} -W ignore::ResourceWarning ${_script} DistributedTest)
+  set_tests_properties(tools.DistributedTest PROPERTIES
+    TIMEOUT 300
+    LABELS "tools;integration"
+    ENVIRONMENT "SWARM_SIM=$<TARGET_FILE:swarm-sim>;SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_TEST_DOMAIN=140;SWARM_QOS_FILE=${PROJECT_SOURCE_DIR}/common/dds/swarm_qos.xml;SWARM_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/DistributedTest")
+endif()

@@ -252,5 +252,25 @@ class PlotTest(unittest.TestCase):
         self.assertIn("bars.png", p.stdout)
 
 
+class DistributedTest(unittest.TestCase):
+    """--distributed: world + agent processes over DDS give the same runs.csv as swarm-sim."""
+
+    def test_distributed_equals_embedded(self):
+        bin_dir = os.environ.get("SWARM_BIN_DIR")
+        if not bin_dir or not os.path.exists(os.path.join(bin_dir, "world", "swarm-world")):
+            self.skipTest("no swarm-world in SWARM_BIN_DIR")
+        d = fresh("distributed")
+        exp = tiny_experiment(d, runs=2)
+        run_tool(exp, "--out", os.path.join(d, "emb"))
+        p = subprocess.run([PY, os.path.join(TOOLS, "experiment.py"), exp, "--out", os.path.join(d, "dds"),
+                            "--distributed", "--domain-base", os.environ.get("SWARM_TEST_DOMAIN", "140")],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=240)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(len(launches(os.path.join(d, "dds"))), 4)
+        for f in ("runs.csv", "summary.csv"):
+            self.assertEqual(open(os.path.join(d, "emb", f)).read(), open(os.path.join(d, "dds", f)).read(), f)
+        self.assertTrue(os.path.exists(os.path.join(d, "dds", "runs", "A_revisit_on", "seed1", "world.log")))
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
