@@ -283,14 +283,17 @@ def plot_experiment(exp_dir, out_dir, dpi):
                 q = st.t_quantile(0.975, n - 1) / math.sqrt(n) if n > 1 else 0.0
                 col = colors[i % len(colors)]
                 ax.plot(t, mu, lw=1.1, color=col, label=g["label"])
-                ax.fill_between(t, [m - q * s for m, s in zip(mu, sd)], [m + q * s for m, s in zip(mu, sd)],
-                                color=col, alpha=0.2, lw=0)
+                logy = c == "avg_uncertainty"
+                lo = [max(m - q * s, m / 10 if logy else 0.0) for m, s in zip(mu, sd)]
+                ax.fill_between(t, lo, [m + q * s for m, s in zip(mu, sd)], color=col, alpha=0.2, lw=0)
             ttl, ylab = SERIES_LABELS.get(c, (c, c))
             ax.set_xlabel("t (s)")
             ax.set_ylabel(ylab)
             ax.set_title(f"{title}\n{ttl}: mean over {groups[0]['runs']} runs, 95% CI band", fontsize=9)
-            if c in ("avg_uncertainty", "deviation"):
+            if c == "avg_uncertainty":
                 ax.set_yscale("log")
+            else:
+                ax.set_ylim(bottom=0)
             ax.grid(True, lw=0.3)
             ax.legend(fontsize=7)
             fig.tight_layout()
