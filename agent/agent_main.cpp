@@ -42,19 +42,20 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 class AgentNode {
  public:
-  AgentNode(int id, int domain, double wait_s, std::shared_ptr<spdlog::logger> log)
+  AgentNode(int id, int domain, double wait_s, std::string world_filter, std::shared_ptr<spdlog::logger> log)
       : id_(id),
         wait_s_(wait_s),
+        world_filter_(std::move(world_filter)),
         log_(std::move(log)),
         node_(domain, "swarm-agent-" + std::to_string(id)),
         mission_r_(node_, dds::topic::kMission, dds::profile::kStateReader,
-                   [this](idl::MissionAnnouncement&& m, const auto&) { on_mission(std::move(m)); }, wake()),
+                   [this](idl::MissionAnnouncement&& m, const auto& info) { on_mission(std::move(m), info); }, wake()),
         status_r_(node_, dds::topic::kStatus, dds::profile::kStateReader,
                   [this](idl::Status&& s, const auto&) { on_status(std::move(s)); }, wake()),
         sensor_r_(node_, dds::topic::sensor(id), dds::profile::kStepReader,
-                  [this](idl::SensorReading&& r, const auto&) { on_reading(r); }, wake()),
+                  [this](idl::SensorReading&& r, const auto& info) { on_reading(r, info); }, wake()),
         inbox_r_(node_, dds::topic::inbox(id), dds::profile::kStepReader,
-                 [this](idl::Inbox&& b, const auto&) { on_inbox(b); }, wake()),
+                 [this](idl::Inbox&& b, const auto& info) { on_inbox(b, info); }, wake()),
         share_w_(node_, dds::topic::kShare, dds::profile::kStepWriter, wake()),
         command_w_(node_, dds::topic::kCommand, dds::profile::kStepWriter, wake()),
         telemetry_w_(node_, dds::topic::kTelemetry, dds::profile::kStepWriter, wake()),
@@ -80,13 +81,23 @@ class AgentNode {
     };
   }
 
-  void on_mission(idl::MissionAnnouncement&& m) {
+  void on_mission(idl::MissionAnnouncement&& m, const eprosima::fastdds::dds::SampleInfo& info) {
     {
       std::lock_guard<std::mutex> lock(m_);
-      if (!mission_) mission_ = std::move(m);
-      else if (m.world_id() != mission_->world_id()) other_missions_.insert(m.world_id());
+      if (!mission_ && (world_filter_.empty() || m.world_id() == world_filter_)) {
+        world_key_ = dds::participant_of(info);
+        mission_ = std::move(m);
+      } else if (!mission_ || m.world_id() != mission_->world_id()) {
+        other_missions_.insert(m.world_id());
+      }
     }
     cv_.notify_all();
+  }
+  /// Called with m_ held: true for samples written by our world's participant.
+  bool from_our_world(const eprosima::fastdds::dds::SampleInfo& info) {
+    if (world_key_ && dds::participant_of(info) == *world_key_) return true;
+    ++foreign_samples_;
+    return false;
   }
   void on_status(idl::Status&& s) {
     if (s.agent() != 0) return;  // other agents' READY
@@ -96,28 +107,32 @@ class AgentNode {
     }
     cv_.notify_all();
   }
-  void on_reading(const idl::SensorReading& r) {
+  void on_reading(const idl::SensorReading& r, const eprosima::fastdds::dds::SampleInfo& info) {
     auto core = dds::from_idl(r);
     {
       std::lock_guard<std::mutex> lock(m_);
+      if (!from_our_world(info)) return;
       last_sample_ = Clock::now();
       readings_[core.step] = std::move(core);
     }
     cv_.notify_all();
   }
-  void on_inbox(const idl::Inbox& b) {
+  void on_inbox(const idl::Inbox& b, const eprosima::fastdds::dds::SampleInfo& info) {
     auto core = dds::from_idl(b);
     {
       std::lock_guard<std::mutex> lock(m_);
+      if (!from_our_world(info)) return;
       last_sample_ = Clock::now();
       inboxes_[core.step] = std::move(core);
     }
     cv_.notify_all();
   }
 
+  /// Our readers and writers matched those of our world's participant (m_ held).
   bool matched() const {
-    return sensor_r_.matched() >= 1 && inbox_r_.matched() >= 1 && share_w_.matched() >= 1 &&
-           command_w_.matched() >= 1 && telemetry_w_.matched() >= 1 && mission_r_.matched() >= 1;
+    const auto& w = *world_key_;
+    return sensor_r_.matched_with(w) && inbox_r_.matched_with(w) && share_w_.matched_with(w) &&
+           command_w_.matched_with(w) && telemetry_w_.matched_with(w) && mission_r_.matched_with(w);
   }
   void announce(const char* state, std::uint32_t step, const std::string& detail = {}) {
     idl::Status s;
@@ -135,12 +150,15 @@ class AgentNode {
 
   int id_;
   double wait_s_;
+  std::string world_filter_;  // --world-id: accept only this world's mission ("" = the first)
   std::shared_ptr<spdlog::logger> log_;
 
   std::mutex m_;
   std::condition_variable cv_;
   bool stop_ = false;
   std::optional<idl::MissionAnnouncement> mission_;
+  std::optional<dds::ParticipantKey> world_key_;  // the participant that published it
+  std::uint64_t foreign_samples_ = 0, foreign_logged_ = 0;
   std::set<std::string> other_missions_;
   std::vector<idl::Status> done_;
   std::map<std::uint32_t, swarm::SensorReading> readings_;
@@ -198,9 +216,11 @@ int AgentNode::run() {
   lock.lock();
   if (!cv_.wait_until(lock, Clock::now() + std::chrono::duration<double>(wait_s_),
                       [&] { return stop_ || matched(); })) {
-    log_->error("world endpoints not matched within {} s (sensor {}, inbox {}, share {}, command {}, telemetry {})",
-                wait_s_, sensor_r_.matched(), inbox_r_.matched(), share_w_.matched(), command_w_.matched(),
-                telemetry_w_.matched());
+    const auto& w = *world_key_;
+    log_->error("the world's endpoints did not match within {} s (sensor {}, inbox {}, share {}, command {}, "
+                "telemetry {}, mission {})",
+                wait_s_, sensor_r_.matched_with(w), inbox_r_.matched_with(w), share_w_.matched_with(w),
+                command_w_.matched_with(w), telemetry_w_.matched_with(w), mission_r_.matched_with(w));
     return kExitFailure;
   }
   if (stop_) return kExitInterrupted;
@@ -220,7 +240,7 @@ int AgentNode::run() {
   for (;;) {
     cv_.wait_until(lock, Clock::now() + std::chrono::milliseconds(500), [&] {
       return stop_ || !done_.empty() || !readings_.empty() || inboxes_.count(static_cast<std::uint32_t>(sensed)) ||
-             !other_missions_.empty() || mission_r_.matched() == 0;
+             !other_missions_.empty() || !mission_r_.matched_with(*world_key_);
     });
     if (stop_) {
       lock.unlock();
@@ -243,7 +263,13 @@ int AgentNode::run() {
     done_.clear();
     for (const auto& w : other_missions_) warn_once("mission:" + w, "ignoring a mission from another world " + w);
     other_missions_.clear();
-    if (mission_r_.matched() == 0) {
+    if (foreign_samples_ != foreign_logged_) {
+      if (foreign_logged_ == 0)
+        log_->warn("ignoring readings/inboxes written by a participant other than our world (another mission on "
+                   "this domain?); logged once");
+      foreign_logged_ = foreign_samples_;
+    }
+    if (!mission_r_.matched_with(*world_key_)) {
       lock.unlock();
       log_->error("the world disappeared (its mission writer is gone) without announcing DONE");
       return kExitFailure;
@@ -337,6 +363,9 @@ int main(int argc, char** argv) {
   app.add_option("--id", id, "agent id, 1..team.size")->required()->check(CLI::PositiveNumber);
   app.add_option("--domain", domain_cli, "DDS domain id 0..232 (default $SWARM_DOMAIN_ID or 42)");
   app.add_option("--log-dir", log_dir, "also log to DIR/agent-<id>.log");
+  std::string world_filter;
+  app.add_option("--world-id", world_filter,
+                 "accept only the mission of the swarm-world started with this --world-id (default: the first)");
   app.add_option("--wait-timeout", wait_s, "seconds to wait for the mission / the world before giving up")
       ->check(CLI::PositiveNumber);
   try {
@@ -372,7 +401,7 @@ int main(int argc, char** argv) {
   swarm::dds::SignalWatcher signals(nullptr);
   try {
     log->info("starting on domain {} ({})", domain, swarm::dds::load_qos_profiles());
-    AgentNode node(id, domain, wait_s, log);
+    AgentNode node(id, domain, wait_s, world_filter, log);
     signals.set_handler([&node, log](int sig) {
       log->info("signal {}: stopping", sig);
       node.stop();

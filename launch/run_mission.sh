@@ -90,8 +90,12 @@ out=$(awk '$1 == "run_dir" {sub(/^run_dir /, ""); print}' <<<"$plan")
 [[ $team =~ ^[0-9]+$ && -n $out ]] || { echo "$prog: unexpected answer from swarm-world --print-plan: $plan" >&2; exit 1; }
 mkdir -p "$out" || exit 1
 
+# The agents accept only this world's mission, and the world only their step messages,
+# so another mission on the same domain (a parallel test run) cannot interfere.
+world_id="run-$(hostname)-$$-$(date +%s%N)"
+
 set -m  # every background job in its own process group
-"$world_bin" "$scenario" "${world_opts[@]}" --out "$out" "${domain_opts[@]}" &
+"$world_bin" "$scenario" "${world_opts[@]}" --out "$out" "${domain_opts[@]}" --world-id "$world_id" &
 world_pid=$!
 
 # All agents in one process group, watched by a subshell that reports every agent
@@ -102,7 +106,7 @@ world_pid=$!
   trap 'shutting=1' TERM INT
   declare -A ids=()
   for ((i = 1; i <= team; i++)); do
-    "$agent_bin" --id "$i" "${domain_opts[@]}" --log-dir "$out" >/dev/null 2>"$out/agent-$i.stderr" &
+    "$agent_bin" --id "$i" "${domain_opts[@]}" --world-id "$world_id" --log-dir "$out" >/dev/null 2>"$out/agent-$i.stderr" &
     ids[$!]=$i
   done
   while ((${#ids[@]})); do

@@ -23,6 +23,11 @@ sigset_t watched() {
 SignalWatcher::SignalWatcher(std::function<void(int)> on_signal) : on_signal_(std::move(on_signal)) {
   const sigset_t set = watched();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // A signal ignored at exec (a background job of a non-interactive shell has SIGINT
+  // ignored) would be discarded, not queued for sigwait: restore the default action
+  // (harmless while blocked).
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   thread_ = std::thread([this] {
     const sigset_t set = watched();
     int count = 0;

@@ -14,15 +14,20 @@ fail() {
   exit 1
 }
 
+# Job control: the launcher gets its own process group, and SIGINT is not ignored as
+# it would be for a background command of a non-interactive shell.
+set -m
 # Realtime: 10 steps/s, so the mission is still running when the signal comes.
 "$run_mission" "$scenario" --domain "$domain" --realtime --out "$work/run" --quiet &
 pid=$!
-# Wait for the first recorded steps (the handshake is done), at most 30 s.
+# Wait until the handshake is done (at most 30 s), then let a few steps run.
 for ((t = 0; t < 300; t++)); do
-  [[ -f $work/run/metrics.csv ]] && (($(wc -l <"$work/run/metrics.csv") > 10)) && break
+  grep -q "agents READY" "$work/run/world.log" 2>/dev/null && break
   kill -0 "$pid" 2>/dev/null || fail "run_mission.sh ended before the signal"
   sleep 0.1
 done
+grep -q "agents READY" "$work/run/world.log" || fail "the handshake did not complete within 30 s"
+sleep 2
 kill -INT "$pid"
 wait "$pid"
 rc=$?

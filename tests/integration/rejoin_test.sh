@@ -41,10 +41,11 @@ done
 wait_for 30 "$work/run/world.log" "all 4 agents READY" || fail "handshake did not complete"
 sleep 1
 kill -KILL "$victim"
-wait_for 20 "$work/run/events.csv" ",lost,2," || fail "agent 2 was not reported LOST"
+# world.log, not events.csv: the CSVs are buffered until the run ends.
+wait_for 20 "$work/run/world.log" "agent 2 lost" || fail "agent 2 was not reported LOST"
 "$bin/agent/swarm-agent" --id 2 --domain "$domain" --world-id "$wid" --log-dir "$work/logs2" >/dev/null 2>&1 &
 pids+=($!)
-wait_for 20 "$work/run/events.csv" ",rejoin,2," || fail "agent 2 did not REJOIN"
+wait_for 20 "$work/run/world.log" "agent 2 rejoin" || fail "agent 2 did not REJOIN"
 sleep 1  # a few steps with the rejoined agent
 kill -INT "$world"
 wait "$world"
