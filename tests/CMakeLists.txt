@@ -39,3 +39,6 @@ add_subdirectory(integration)
 # End-to-end checks of swarm-sim.
 add_subdirectory(sim)
 add_subdirectory(tools)
+
+# Across namespaces and containers (root; skipped otherwise).
+add_subdirectory(netns)
