@@ -51,6 +51,9 @@ Share Agent::sense(const SensorReading& reading) {
   share.pose = pose_;
   share.h = h_;
   share.links.assign(links_.begin(), links_.end());
+  own_obs_ = std::move(obs);
+  // Only evidence fusion needs the observations; the literal modes keep shares small.
+  if (cfg_.maps.fusion == FusionMode::Evidence) share.observations = reading.observations;
   return share;
 }
 
@@ -66,6 +69,8 @@ AgentOutput Agent::act(const Inbox& inbox) {
                     s.h.size() == q_.size() && grid_.contains(s.pose.cell) && s.pose.heading >= 0 &&
                     s.pose.heading < kHeadings &&
                     std::all_of(s.h.begin(), s.h.end(), [](float v) { return std::isfinite(v); }) &&
+                    std::all_of(s.observations.begin(), s.observations.end(),
+                                [&](const CellObservation& o) { return o.cell_index < q_.size(); }) &&
                     std::none_of(shares.begin(), shares.end(), [&](const Share* o) { return o->src == s.src; });
     if (ok) shares.push_back(&s);
     else ++rejected;
@@ -73,13 +78,25 @@ AgentOutput Agent::act(const Inbox& inbox) {
   rejected_total_ += rejected;
   std::sort(shares.begin(), shares.end(), [](const Share* a, const Share* b) { return a->src < b->src; });
 
-  // Fusion (13), or the uncooperative update of Scenario 7.
-  if (cfg_.maps.fusion == FusionMode::Consensus) {
-    std::vector<std::span<const float>> hs;
-    for (const Share* s : shares) hs.emplace_back(s->h);
-    fuse_consensus(h_, hs, cfg_.team.size, cfg_.maps.q_max, q_);
-  } else {
-    for (std::size_t c = 0; c < q_.size(); ++c) q_[c] = h_[c];
+  // Fusion (13), the evidence-preserving variant, or the uncooperative update of Scenario 7.
+  std::vector<std::span<const float>> hs;
+  for (const Share* s : shares) hs.emplace_back(s->h);
+  switch (cfg_.maps.fusion) {
+    case FusionMode::Consensus: fuse_consensus(h_, hs, cfg_.team.size, cfg_.maps.q_max, q_); break;
+    case FusionMode::Evidence: {
+      std::vector<std::vector<Observation>> obs(shares.size());
+      std::vector<std::span<const Observation>> spans;
+      for (std::size_t j = 0; j < shares.size(); ++j) {
+        for (const auto& o : shares[j]->observations) obs[j].push_back({static_cast<int>(o.cell_index), o.detected});
+        spans.emplace_back(obs[j]);
+      }
+      fuse_evidence(h_, own_obs_, hs, spans, cfg_.team.size, cfg_.sensor.p_detect, cfg_.sensor.p_false,
+                    cfg_.maps.q_max, q_);
+      break;
+    }
+    case FusionMode::None:
+      for (std::size_t c = 0; c < q_.size(); ++c) q_[c] = h_[c];
+      break;
   }
   // Neighbours' FoVs count as revisits of those cells (their poses are in the shares).
   for (const Share* s : shares) mark_seen(s->pose.cell, t);

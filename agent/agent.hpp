@@ -52,6 +52,7 @@ class Agent {
   bool sensed_ = false;
   std::vector<double> q_;          // fused Q_{i,c,k} (8)
   std::vector<float> h_;           // H_{i,c,k} (12) as shared
+  std::vector<Observation> own_obs_;  // this step's observations behind h_
   std::vector<double> eta_;        // uncertainty map (16)
   std::vector<double> pheromone_;  // DPM (17)
   std::vector<std::uint8_t> release_;  // k_i(c, k)

@@ -42,3 +42,4 @@ add_subdirectory(tools)
 
 # Across namespaces and containers (root; skipped otherwise).
 add_subdirectory(netns)
+add_subdirectory(container)

@@ -113,8 +113,8 @@ template <class V> void visit(V& v, MissionConfig& c) {
 
 template <class E> struct EnumNames;
 template <> struct EnumNames<FusionMode> {
-  static constexpr std::pair<FusionMode, const char*> table[] = {{FusionMode::Consensus, "consensus"},
-                                                                  {FusionMode::None, "none"}};
+  static constexpr std::pair<FusionMode, const char*> table[] = {
+      {FusionMode::Consensus, "consensus"}, {FusionMode::Evidence, "evidence"}, {FusionMode::None, "none"}};
 };
 template <> struct EnumNames<Case2Scope> {
   static constexpr std::pair<Case2Scope, const char*> table[] = {{Case2Scope::Uncertain, "uncertain"},

@@ -49,6 +49,27 @@ void fuse_consensus(std::span<const float> own_h, const std::vector<std::span<co
   for (std::size_t c = 0; c < n; ++c) q_out[c] = clamp_log_odds(q_out[c], q_max);
 }
 
+void fuse_evidence(std::span<const float> own_h, std::span<const Observation> own_obs,
+                   const std::vector<std::span<const float>>& neighbour_h,
+                   const std::vector<std::span<const Observation>>& neighbour_obs, int team_size, double p_detect,
+                   double p_false, double q_max, std::span<double> q_out) {
+  if (neighbour_h.size() != neighbour_obs.size()) throw std::invalid_argument("fuse_evidence: one obs list per map");
+  const auto w = consensus_weights(static_cast<int>(neighbour_h.size()), team_size);
+  const std::size_t n = q_out.size();
+  for (std::size_t c = 0; c < n; ++c) q_out[c] = w.self * own_h[c];
+  for (const auto& hj : neighbour_h)
+    for (std::size_t c = 0; c < n; ++c) q_out[c] += w.neighbour * hj[c];
+  // sum_j w_ij (H_j - v_j) + sum_j v_j = sum_j w_ij H_j + sum_j (1 - w_ij) v_j
+  const auto add = [&](std::span<const Observation> obs, double weight) {
+    for (const auto& o : obs)
+      q_out[static_cast<std::size_t>(o.cell_index)] +=
+          (1 - weight) * observation_increment(o.detected, p_detect, p_false);
+  };
+  add(own_obs, w.self);
+  for (const auto& obs : neighbour_obs) add(obs, w.neighbour);
+  for (std::size_t c = 0; c < n; ++c) q_out[c] = clamp_log_odds(q_out[c], q_max);
+}
+
 double uncertainty(double q, double k_eta) { return std::exp(-k_eta * std::abs(q)); }
 
 double expected_increment_target(double p_detect, double p_false) {

@@ -105,7 +105,7 @@ TEST(ConfigErrors, WrongType) {
   EXPECT_EQ(load_error("pheromone: {revisit: yes}"), "config: pheromone.revisit: expected true or false, got 'yes'");
   EXPECT_EQ(load_error("connectivity: {mode: star}"), "config: connectivity.mode: 'star' is not one of mst | full | none");
   EXPECT_EQ(load_error("maps: {fusion: {a: 1}}"),
-            "config: maps.fusion: expected one of consensus | none, got a mapping");
+            "config: maps.fusion: expected one of consensus | evidence | none, got a mapping");
   EXPECT_EQ(load_error("seed: -1"), "config: seed: expected a non-negative integer, got '-1'");
   EXPECT_EQ(load_error("name: [a]"), "config: name: expected a string, got a list");
 }

@@ -328,5 +328,42 @@ TEST(RevisitCase2, ScopeAllIsTheLiteralRule) {
   EXPECT_TRUE(revisit_case2(true, 20.0, 0.0, 10.0, 0.5, 0.1, 0.9, Case2Scope::All));
 }
 
+// ------------------------------------------------------- evidence-preserving fusion
+
+// Fully connected N = 3, all priors Q = 0.5 on cell 0 and 0 on cell 1. A_1 saw a hit on
+// cell 0, A_2 a miss on cell 0, A_3 nothing. H_1[0] = 0.5 + ln(1/3), H_2[0] = 0.5 + ln 7.
+// Evidence fusion: 1/3 (H_1 + H_2 + H_3 - v_1 - v_2) + v_1 + v_2 = 0.5 + ln(1/3) + ln 7
+// = 0.5 - 1.098612 + 1.945910 = 1.347298 (centralised Bayes); cell 1 stays 0.
+TEST(FuseEvidence, FullyConnectedTeamIsCentralisedBayes) {
+  const double hit = std::log(0.3 / 0.9), miss = std::log(0.7 / 0.1);
+  const std::vector<float> h1 = {static_cast<float>(0.5 + hit), 0.f}, h2 = {static_cast<float>(0.5 + miss), 0.f},
+                           h3 = {0.5f, 0.f};
+  const std::vector<Observation> o1 = {{0, true}}, o2 = {{0, false}}, o3 = {};
+  std::vector<double> q(2);
+  fuse_evidence(h1, o1, {std::span<const float>(h2), std::span<const float>(h3)},
+                {std::span<const Observation>(o2), std::span<const Observation>(o3)}, 3, 0.9, 0.3, 6.0, q);
+  EXPECT_NEAR(q[0], 1.347298, 1e-6);
+  EXPECT_NEAR(q[1], 0.0, 1e-12);
+}
+
+// Alone (no neighbours, w_ii = 1) evidence fusion is the own update (12): Q = H.
+TEST(FuseEvidence, AloneItIsTheOwnUpdate) {
+  const std::vector<float> h = {1.25f, -0.5f};
+  const std::vector<Observation> o = {{1, true}};
+  std::vector<double> q(2);
+  fuse_evidence(h, o, {}, {}, 4, 0.9, 0.3, 6.0, q);
+  EXPECT_NEAR(q[0], 1.25, 1e-7);
+  EXPECT_NEAR(q[1], -0.5, 1e-7);  // (1 - w_ii) v = 0
+}
+
+TEST(FuseEvidence, ClampsToQmax) {
+  const std::vector<float> h = {5.9f}, hn = {5.9f};
+  const std::vector<Observation> o = {{0, false}}, on = {{0, false}};
+  std::vector<double> q(1);
+  // 1/2 (5.9 + 5.9) + 1/2 ln 7 + 1/2 ln 7 = 5.9 + 1.9459 = 7.8459 -> clamped to 6
+  fuse_evidence(h, o, {std::span<const float>(hn)}, {std::span<const Observation>(on)}, 2, 0.9, 0.3, 6.0, q);
+  EXPECT_DOUBLE_EQ(q[0], 6.0);
+}
+
 }  // namespace
 }  // namespace swarm

@@ -46,7 +46,7 @@ struct CommConfig {
   int delay_steps = 0;         ///< shares delivered this many steps late (0: same step)
 };
 
-enum class FusionMode { Consensus, None };
+enum class FusionMode { Consensus, Evidence, None };
 enum class Case2Scope { Uncertain, All };
 enum class ConnectivityMode { Mst, Full, None };
 
@@ -56,7 +56,7 @@ struct MapConfig {
   double p_min = 0.1;          ///< confirmation of absence
   double q_max = 6.0;          ///< clamp of Q, Sec. 3.1.2
   double k_eta = 2.1;          ///< K_eta of (15): eta(p_max) = eta(p_min) ~ 0.01
-  FusionMode fusion = FusionMode::Consensus;  ///< None: Scenario 7 uncooperative maps
+  FusionMode fusion = FusionMode::Consensus;  ///< (13); Evidence: ours; None: Scenario 7 uncooperative
 };
 
 struct PheromoneConfig {

@@ -47,6 +47,19 @@ FusionWeights consensus_weights(int neighbour_count, int team_size);
 void fuse_consensus(std::span<const float> own_h, const std::vector<std::span<const float>>& neighbour_h,
                     int team_size, double q_max, std::span<double> q_out);
 
+/// Evidence-preserving fusion (ours; `maps.fusion: evidence`). (13) averages the H_j, so on
+/// a fully connected team each observation moves every map by only v/N (Theorem 3).
+/// Here the prior parts Q_j = H_j - v_j are averaged with the weights of (13) and the
+/// increments v_j of this step, of A_i and of each neighbour, are added in full:
+///   Q_i = sum_j w_ij (H_j - v_j) + sum_j v_j   (j over A_i and N_i).
+/// A convex combination of maps keeps each observation's weight <= 1 in every map, so
+/// nothing is counted twice; on a fully connected team this is centralised Bayes (9).
+/// `own_obs` / `neighbour_obs` are the observations behind own_h / neighbour_h.
+void fuse_evidence(std::span<const float> own_h, std::span<const Observation> own_obs,
+                   const std::vector<std::span<const float>>& neighbour_h,
+                   const std::vector<std::span<const Observation>>& neighbour_obs, int team_size, double p_detect,
+                   double p_false, double q_max, std::span<double> q_out);
+
 /// Uncertainty (15): eta = exp(-K_eta |Q|), in (0, 1].
 double uncertainty(double q, double k_eta);
 

@@ -31,6 +31,7 @@ struct Share {
   std::uint32_t src = 0;
   Pose pose;
   std::vector<float> h;                ///< H_{i,c,k}, one per cell; float on the wire
+  std::vector<CellObservation> observations;  ///< this step's Z behind H (fusion: evidence only)
   std::vector<std::uint32_t> links;    ///< neighbour ids A_i maintains (connectivity)
 };
 
