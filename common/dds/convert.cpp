@@ -1,6 +1,7 @@
 #include "convert.hpp"
 
 #include <utility>
+#include <vector>
 
 namespace swarm::dds {
 
@@ -19,18 +20,33 @@ Pose from_idl(const idl::GridPose& p) {
   return o;
 }
 
+namespace {
+std::vector<idl::CellObservation> observations_to_idl(const std::vector<CellObservation>& in) {
+  std::vector<idl::CellObservation> out;
+  out.reserve(in.size());
+  for (const auto& c : in) {
+    idl::CellObservation x;
+    x.cell_index(c.cell_index);
+    x.detected(c.detected);
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::vector<CellObservation> observations_from_idl(const std::vector<idl::CellObservation>& in) {
+  std::vector<CellObservation> out;
+  out.reserve(in.size());
+  for (const auto& c : in) out.push_back({c.cell_index(), c.detected()});
+  return out;
+}
+}  // namespace
+
 idl::SensorReading to_idl(const SensorReading& r) {
   idl::SensorReading o;
   o.step(r.step);
   o.agent(r.agent);
   o.pose(to_idl(r.pose));
-  o.observations().reserve(r.observations.size());
-  for (const auto& c : r.observations) {
-    idl::CellObservation x;
-    x.cell_index(c.cell_index);
-    x.detected(c.detected);
-    o.observations().push_back(x);
-  }
+  o.observations(observations_to_idl(r.observations));
   return o;
 }
 
@@ -39,8 +55,7 @@ SensorReading from_idl(const idl::SensorReading& r) {
   o.step = r.step();
   o.agent = r.agent();
   o.pose = from_idl(r.pose());
-  o.observations.reserve(r.observations().size());
-  for (const auto& c : r.observations()) o.observations.push_back({c.cell_index(), c.detected()});
+  o.observations = observations_from_idl(r.observations());
   return o;
 }
 
@@ -51,6 +66,7 @@ idl::Share to_idl(const Share& s) {
   o.pose(to_idl(s.pose));
   o.h(s.h);
   o.links(s.links);
+  o.observations(observations_to_idl(s.observations));
   return o;
 }
 
@@ -61,6 +77,7 @@ Share from_idl(const idl::Share& s) {
   o.pose = from_idl(s.pose());
   o.h = s.h();
   o.links = s.links();
+  o.observations = observations_from_idl(s.observations());
   return o;
 }
 
@@ -71,6 +88,7 @@ Share from_idl(idl::Share&& s) {
   o.pose = from_idl(s.pose());
   o.h = std::move(s.h());
   o.links = std::move(s.links());
+  o.observations = observations_from_idl(s.observations());
   return o;
 }
 
