@@ -18,8 +18,9 @@ int exit_code_for(MissionStatus s) {
 
 MissionConfig load_with_overrides(const std::string& path, const std::vector<std::string>& sets, long long seed) {
   MissionConfig cfg = load_mission_file(path);
-  if (seed >= 0) apply_override(cfg, "seed=" + std::to_string(seed));
-  for (const auto& s : sets) apply_override(cfg, s);
+  std::vector<std::string> all = sets;
+  if (seed >= 0) all.insert(all.begin(), "seed=" + std::to_string(seed));
+  if (!all.empty()) apply_overrides(cfg, all);
   return cfg;
 }
 

@@ -429,7 +429,11 @@ MissionConfig load_mission_file(const std::string& path) {
   return load_mission_yaml(ss.str(), path);
 }
 
-void apply_override(MissionConfig& cfg, const std::string& assignment) {
+namespace {
+
+// Reads one KEY=VALUE into cfg without validating the whole (a set of overrides may
+// only be valid together, e.g. team.size with a new team.uavs table).
+void read_override(MissionConfig& cfg, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw ConfigError("override '" + assignment + "': expected KEY=VALUE, e.g. sensor.p_detect=0.7");
@@ -451,13 +455,23 @@ void apply_override(MissionConfig& cfg, const std::string& assignment) {
     parent[*it] = root;
     root = parent;
   }
-  // Work on a copy: a rejected override leaves the config as it was.
+  Reader::read_struct(root, "", "override", cfg);
+}
+
+}  // namespace
+
+void apply_override(MissionConfig& cfg, const std::string& assignment) { apply_overrides(cfg, {assignment}); }
+
+void apply_overrides(MissionConfig& cfg, const std::vector<std::string>& assignments) {
+  // Work on a copy: rejected overrides leave the config as it was.
   MissionConfig updated = cfg;
-  Reader::read_struct(root, "", "override", updated);
+  for (const auto& a : assignments) read_override(updated, a);
   try {
     updated.validate();
   } catch (const ConfigError& e) {
-    throw ConfigError(std::string("override '") + assignment + "': " + e.what());
+    std::string list;
+    for (const auto& a : assignments) list += (list.empty() ? "'" : ", '") + a + "'";
+    throw ConfigError(std::string(assignments.size() == 1 ? "override " : "overrides ") + list + ": " + e.what());
   }
   cfg = std::move(updated);
 }

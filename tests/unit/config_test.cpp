@@ -200,6 +200,22 @@ TEST(ConfigLoad, FullRangeSeedRoundTrips) {
 
 // -------------------------------------------------------------- apply_override
 
+// team.size=5 alone breaks the 4-entry table; with placement=random in the same set it
+// is valid: overrides are validated together, and a rejected set changes nothing.
+TEST(ConfigOverride, SetIsValidatedTogetherAndAtomically) {
+  MissionConfig cfg;
+  EXPECT_EQ(error_of([&] { apply_overrides(cfg, {"team.size=5"}); }),
+            "override 'team.size=5': team.uavs = 4: placement 'table' needs exactly team.size = 5 entries");
+  EXPECT_EQ(cfg.team.size, 4);
+  apply_overrides(cfg, {"team.size=5", "team.placement=random"});
+  EXPECT_EQ(cfg.team.size, 5);
+  EXPECT_EQ(cfg.team.placement, Placement::Random);
+  EXPECT_EQ(error_of([&] { apply_overrides(cfg, {"sensor.p_detect=0.8", "sensor.p_false=0.9"}); }),
+            "overrides 'sensor.p_detect=0.8', 'sensor.p_false=0.9': sensor.p_false = 0.9: must satisfy "
+            "0 < p_false < 0.5 < p_detect < 1 (Theorem 1)");
+  EXPECT_DOUBLE_EQ(cfg.sensor.p_detect, 0.9);  // unchanged
+}
+
 TEST(ConfigOverride, HappyPath) {
   MissionConfig cfg;
   apply_override(cfg, "sensor.p_detect=0.7");

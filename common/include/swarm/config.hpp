@@ -152,6 +152,9 @@ MissionConfig load_mission_file(const std::string& path);
 /// Applies "a.b.c=value" overrides (command lines, experiment sweeps) with the same
 /// strictness as the file, then validates.
 void apply_override(MissionConfig& cfg, const std::string& assignment);
+/// Applies several overrides, then validates once: a set may only be valid together
+/// (team.size=5 with a five-entry team.uavs). All or nothing.
+void apply_overrides(MissionConfig& cfg, const std::vector<std::string>& assignments);
 
 /// The fully resolved configuration as YAML (written to a run's config.yaml).
 std::string to_yaml(const MissionConfig& cfg);
