@@ -175,11 +175,20 @@ def claims(data):
         w = welch(M(data, e, a, "revisited_rate_mean"), M(data, e, b, "revisited_rate_mean"))
         add("5.1", "The revisited rate (32) is higher with the revisit (Fig. 19)",
             f"mean over the mission, on − off = {diff_text(w, '%')}", VERDICT[direction(w, +1)])
-        c = sum((M(data, e, g, "collisions") or {"mean": 0})["mean"] for g in (a, b))
+        parts, total = [], 0
+        for ex, gs in ((e, (a, b)), ("s52_topology", ("A_MST", "B_full"))):
+            for g in gs:
+                d = M(data, ex, g, "collisions")
+                if d is None:
+                    continue
+                n = data[ex]["groups"][g]["runs"]
+                k = round(d["mean"] * n)
+                total += k
+                parts.append(f"{data[ex]['groups'][g]['label']} ({'S1' if ex == e else 'S2'}): {k} in {n} runs")
         dmin = min((M(data, e, g, "min_distance_m") or {"mean": 0})["mean"] for g in (a, b))
-        add("5.1", "No collisions: the minimum distance never drops below the 40 m cell (Figs. 14, 18)",
-            f"collisions: {fmt(c)} per run; smallest distance over all runs ≥ {fmt(dmin)} m (mean of per-run minima)",
-            "**holds**" if c == 0 else "**does not hold**")
+        add("5.1", "Collision avoidance: two UAVs are never in the same cell (Figs. 14, 18)",
+            "collision events: " + "; ".join(parts) + f". Scenario 1 mean per-run minimum distance ≥ {fmt(dmin)} m",
+            "**holds**" if total == 0 else "**does not hold** in every run (see the counts)")
     e = "s52_topology"
     if e in data:
         a, b = "A_MST", "B_full"
@@ -303,7 +312,7 @@ STUDY_METRICS = {
     "s51_revisit": ["confirm_T1_s", "confirm_T2_s", "confirm_T3_s", "unconfirmed_targets", "last_confirmation_s",
                     "mission_time_s", "t_eta_0.1_s", "revisited_rate_mean", "collisions"],
     "s52_topology": ["coverage_at_20s", "coverage_at_40s", "coverage_at_60s", "last_confirmation_s",
-                     "mission_time_s", "steps_disconnected", "min_lambda2"],
+                     "mission_time_s", "steps_disconnected", "min_lambda2", "collisions"],
     "s53_uavs": ["mission_time_s", "last_confirmation_s", "t_eta_0.1_s"],
     "s54_sensing": ["mission_time_s", "last_confirmation_s", "t_eta_0.5_s"],
     "s55_sensor": ["mission_time_s", "last_confirmation_s", "t_eta_0.1_s", "false_confirmations"],
@@ -427,9 +436,34 @@ to cells with 0.5 < p < p_max (Case 1) and to stale uncertain cells (Case 2). Th
 what confirms the targets sooner. The same flight time is not spent on never-seen cells,
 and after a false alarm (p_f = 0.3) many empty cells qualify for Case 1 for a while, so
 the global average uncertainty (33) falls *slower* with the revisit than without: the
-claim of Fig. 20 does not hold with our defaults. We report this as measured and did
+claim of Fig. 20 does not hold with our defaults (both the time to η̄ ≤ 0.1 and the
+mission time are significantly longer with the revisit), while the claim of Figs. 11-17
+(targets confirmed sooner, and far fewer left unconfirmed at the end) holds clearly. The
+revisited-rate claim (Fig. 19) holds trivially: with the revisit off no cell is ever
+switched on, so the rate is 0 by construction. We report this as measured and did
 not tune λ_B, G_s, E_s, d_s or T_0 to make it hold (the paper gives none of them; our
 values are in docs/CONFIG.md).
+
+**Collisions in Scenario 2, full topology.** The planner's first-move rule and the
+pairwise safety game (docs/CONFIG.md) avoid every collision in Scenario 1 and with MST,
+but the fully connected topology at R_c = 1000 m keeps all four UAVs inside the
+intersection of six link disks; there, a few runs end up with two UAVs in one cell (see
+the collision row). The game is pairwise, and a move that stays in all disks and avoids
+every neighbour does not always exist; the planner then takes the least-violating move
+and reports `infeasible` (seed 29 of Group B: A_2 and A_4 meet in the corner cell
+(50, 47) at t = 66.4 s, both with `infeasible` plans in the steps before). The paper
+shows its collision claim for Scenario 1 only (Figs. 14, 18).
+
+**Communication range (Sec. 5.6).** The AMCT falls with R_c at every step, by less and
+less, but the last step (1500 → 1800 m) is still significant with 100 runs: the region's
+diagonal is 2.83 km, so at 1800 m the range still binds in some runs (the start graph and
+λ₂ show it), and the curve has not fully flattened where the paper sees it flat.
+
+**Uncooperative maps (Sec. 5.7).** Without fusion each map moves by the full v per
+observation instead of v/N, so a map confirms cells after fewer looks of its own UAV, and
+false alarms confirm empty cells in individual maps far more often (the false
+confirmation count of Group A). The mission still ends later, because each of the N maps
+has to see the whole region itself.
 
 **Revisited rate (32).** Our rate is small on average (around 1%) with spikes, where
 the paper's Fig. 19 shows values near 100% at moments: ε_{i,k} counts every switched-on
