@@ -40,9 +40,9 @@ Share Agent::sense(const SensorReading& reading) {
     if (o.cell_index >= q_.size()) throw std::invalid_argument("Agent::sense: observation outside the map");
     obs.push_back({static_cast<int>(o.cell_index), o.detected});
   }
-  std::vector<double> h(q_);
-  apply_observations(h, obs, cfg_.sensor.p_detect, cfg_.sensor.p_false, cfg_.maps.q_max);  // (12)
-  for (std::size_t c = 0; c < h.size(); ++c) h_[c] = static_cast<float>(h[c]);
+  h_work_.assign(q_.begin(), q_.end());  // reuses its buffer: no allocation per step
+  apply_observations(h_work_, obs, cfg_.sensor.p_detect, cfg_.sensor.p_false, cfg_.maps.q_max);  // (12)
+  for (std::size_t c = 0; c < h_work_.size(); ++c) h_[c] = static_cast<float>(h_work_[c]);
   mark_seen(pose_.cell, step_ * cfg_.time.dt_s);
 
   Share share;

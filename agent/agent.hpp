@@ -51,6 +51,7 @@ class Agent {
   std::uint32_t step_ = 0;
   bool sensed_ = false;
   std::vector<double> q_;          // fused Q_{i,c,k} (8)
+  std::vector<double> h_work_;     // H before rounding to float
   std::vector<float> h_;           // H_{i,c,k} (12) as shared
   std::vector<Observation> own_obs_;  // this step's observations behind h_
   std::vector<double> eta_;        // uncertainty map (16)

@@ -1,5 +1,7 @@
 #include "run_options.hpp"
 
+#include <malloc.h>
+
 #include <ctime>
 
 #include <fmt/format.h>
@@ -22,6 +24,11 @@ MissionConfig load_with_overrides(const std::string& path, const std::vector<std
   if (seed >= 0) all.insert(all.begin(), "seed=" + std::to_string(seed));
   if (!all.empty()) apply_overrides(cfg, all);
   return cfg;
+}
+
+void tune_allocator() {
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
 }
 
 std::string default_run_dir(const MissionConfig& cfg) {

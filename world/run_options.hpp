@@ -24,6 +24,11 @@ int exit_code_for(MissionStatus s);
 /// Loads the scenario file, applies --seed and --set overrides; throws ConfigError.
 MissionConfig load_with_overrides(const std::string& path, const std::vector<std::string>& sets, long long seed);
 
+/// Keeps freed memory in the process: every step frees and reallocates map-sized
+/// buffers, and glibc's default trimming returned them to the kernel each time, so page
+/// faults cost more than the algorithm (measured in docs/PERFORMANCE.md).
+void tune_allocator();
+
 /// runs/<name>-seed<seed>-<UTC timestamp> when no --out is given.
 std::string default_run_dir(const MissionConfig& cfg);
 

@@ -20,6 +20,7 @@ void on_signal(int) { g_stop.store(true); }
 }  // namespace
 
 int main(int argc, char** argv) {
+  swarm::tune_allocator();
   CLI::App app{"swarm-sim: run a cooperative search mission in one process (embedded engine)"};
   std::string scenario;
   std::string out_dir;

@@ -203,13 +203,16 @@ StepRecord World::finish_step(const std::vector<Command>& commands, const std::v
   }
 
   // Metrics of step k over the maps received.
-  std::vector<std::vector<double>> eta;
+  std::vector<std::vector<double>>& eta = eta_buffer_;  // reused: no per-step allocation
+  std::size_t maps = 0;
   std::vector<RevisitCounts> revisit;
   const double q_confirm = log_odds(cfg_.maps.p_max);  // p >= p_max  <=>  Q <= q_confirm
   for (int id = 1; id <= n; ++id) {
     const MapTelemetry* m = tel[id - 1];
     if (!m) continue;
-    std::vector<double> e(cells);
+    if (eta.size() <= maps) eta.emplace_back();
+    std::vector<double>& e = eta[maps++];
+    e.resize(cells);
     for (std::size_t c = 0; c < cells; ++c) {
       e[c] = uncertainty(m->q[c], cfg_.maps.k_eta);
       if (m->q[c] <= q_confirm) {
@@ -226,10 +229,10 @@ StepRecord World::finish_step(const std::vector<Command>& commands, const std::v
         }
       }
     }
-    eta.push_back(std::move(e));
     if (cmd[id - 1]) revisit.push_back({cmd[id - 1]->stats.revisit_needed, cmd[id - 1]->stats.revisit_now});
   }
 
+  eta.resize(maps);
   std::vector<Node> nodes;
   std::vector<Vec2> positions;
   for (int id : active_agents()) {

@@ -143,6 +143,7 @@ class World {
   std::map<std::string, std::uint64_t> rejection_counts_;
   std::vector<Rejection> new_rejections_;
   std::vector<Event> pending_events_;
+  std::vector<std::vector<double>> eta_buffer_;  // per-agent uncertainty maps of the step
 };
 
 }  // namespace swarm
