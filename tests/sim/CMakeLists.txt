@@ -8,3 +8,8 @@ add_test(NAME sim.bad_config_is_rejected
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim_bad_input_test.sh $<TARGET_FILE:swarm-sim>
           ${PROJECT_SOURCE_DIR}/launch/scenarios/scenario1.yaml)
 set_tests_properties(sim.bad_config_is_rejected PROPERTIES TIMEOUT 60)
+
+add_test(NAME sim.scenario2_mst_connected_30_seeds
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenario2_connectivity_test.sh $<TARGET_FILE:swarm-sim>
+          ${PROJECT_SOURCE_DIR}/launch/scenarios/scenario2.yaml 30)
+set_tests_properties(sim.scenario2_mst_connected_30_seeds PROPERTIES TIMEOUT 600)

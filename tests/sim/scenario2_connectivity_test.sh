@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Scenario 2 (R_c = 1000 m, connectivity: mst) over 30 seeds: lambda_2 > 0 at every step
+# of every run (no step with a disconnected communication graph), and no collision.
+set -euo pipefail
+sim=$1 scenario=$2 seeds=${3:-30}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+for s in $(seq 1 "$seeds"); do
+  "$sim" "$scenario" --seed "$s" --out "$work/s$s" -q
+done
+python3 - "$work" "$seeds" <<'PY'
+import csv, json, sys
+work, seeds = sys.argv[1], int(sys.argv[2])
+bad = []
+min_l2 = float("inf")
+for s in range(1, seeds + 1):
+    rows = list(csv.DictReader(open(f"{work}/s{s}/metrics.csv")))
+    summary = json.load(open(f"{work}/s{s}/summary.json"))
+    for r in rows:
+        l2 = float(r["lambda2"])
+        min_l2 = min(min_l2, l2)
+        if not l2 > 0:
+            bad.append(f"seed {s} step {r['step']}: lambda2 = {l2}")
+    if summary["collisions"]:
+        bad.append(f"seed {s}: {summary['collisions']} collisions")
+if bad:
+    print("FAIL:", *bad[:20], sep="\n  ")
+    sys.exit(1)
+print(f"ok: {seeds} seeds, lambda2 > 0 at every step, smallest {min_l2:.3g}, no collision")
+PY
