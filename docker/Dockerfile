@@ -35,6 +35,7 @@ RUN set -e; p=/opt/swarmsearch; mkdir -p $p/bin $p/share/swarmsearch; \
     strip $p/bin/*; \
     cp common/dds/swarm_qos.xml $p/share/swarmsearch/; \
     cp -r common/dds/profiles launch/scenarios $p/share/swarmsearch/
+LABEL swarmsearch.stage=build
 
 FROM ${BASE_IMAGE} AS runtime
 RUN apt-get update \
@@ -49,5 +50,6 @@ ENV PATH=/opt/swarmsearch/bin:$PATH \
     SWARM_PROFILES=/opt/swarmsearch/share/swarmsearch/profiles
 USER swarm
 WORKDIR /results
+LABEL swarmsearch.stage=runtime
 # No entrypoint: the command is swarm-world, swarm-agent or swarm-sim (see compose.yaml).
 CMD ["swarm-sim", "--help"]

@@ -14,8 +14,7 @@
 # Exit 77 (ctest SKIP) with the reason when this cannot work here (not root, apt-get
 # or debootstrap impossible, podman cannot run containers).
 #
-# Environment: SWARM_TEST_IMAGE (default localhost/swarmsearch:ctest; the build stage is
-#              kept as SWARM_TEST_IMAGE-build for the layer cache),
+# Environment: SWARM_TEST_IMAGE (default localhost/swarmsearch:ctest),
 #              SWARM_TEST_BUILD_JOBS (default 1: the machine's cores are shared).
 set -u
 (($# == 4)) || { echo "usage: $0 SOURCE_DIR SWARM_SIM DOMAIN WORKDIR" >&2; exit 2; }
@@ -104,23 +103,17 @@ fi
 
 # 4. The image.
 phase "podman build -f docker/Dockerfile --build-arg BASE_IMAGE=$base -t $image (BUILD_JOBS=$jobs)"
-# The build stage is tagged too (IMAGE-build), so that the layer cache of the last build
-# survives and the images of earlier builds can be removed by id (not a global prune).
-build_image=$image-build
-image_id() { podman image inspect -f '{{.Id}}' "$1" 2>/dev/null; }
-old_ids="$(image_id "$build_image") $(image_id "$image")"
-for target in build runtime; do
-  tag=$image
-  [[ $target == build ]] && tag=$build_image
-  (cd "$src" && nice podman build --build-arg BASE_IMAGE="$base" --build-arg BUILD_JOBS="$jobs" \
-    --target "$target" -t "$tag" -f docker/Dockerfile . >>"$work/build.log" 2>&1) || {
-    tail -n 20 "$work/build.log" >&2
-    fail "podman build --target $target failed (see $work/build.log)"
-  }
-done
-new_ids=" $(image_id "$build_image") $(image_id "$image") "
-for id in $old_ids; do
-  [[ $new_ids == *" $id "* ]] || podman rmi "$id" >/dev/null 2>&1 || true
+(cd "$src" && nice podman build --build-arg BASE_IMAGE="$base" --build-arg BUILD_JOBS="$jobs" \
+  -t "$image" -f docker/Dockerfile . >"$work/build.log" 2>&1) || {
+  tail -n 20 "$work/build.log" >&2
+  fail "podman build failed (see $work/build.log)"
+}
+# Images of earlier builds of docker/Dockerfile (label swarmsearch.stage) that no tag
+# holds any more are removed by id; the newest build stage stays as the layer cache.
+# (No global prune: other images on this machine are not ours.)
+newest_build=$(podman images --filter label=swarmsearch.stage=build --format '{{.CreatedAt}}|{{.ID}}' | sort -r | head -n 1)
+for id in $(podman images --filter label=swarmsearch.stage --filter dangling=true --format '{{.ID}}'); do
+  [[ $id == "${newest_build#*|}" ]] || podman rmi "$id" >/dev/null 2>&1 || true
 done
 podman image inspect -f '{{.Id}} {{.Size}}' "$image" | awk '{printf "   image %.12s, %.0f MB\n", $1, $2 / 1e6}'
 
