@@ -12,6 +12,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -39,6 +40,17 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitInterrupted = 130;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// A line of /proc/self/status such as "VmHWM:   23456 kB" (peak resident memory).
+std::string proc_status(const std::string& key) {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key + ":", 0) == 0) {
+      const auto p = line.find_first_not_of(" \t", key.size() + 1);
+      return p == std::string::npos ? "" : line.substr(p);
+    }
+  return "?";
+}
 
 class AgentNode {
  public:
@@ -407,6 +419,7 @@ int main(int argc, char** argv) {
       node.stop();
     });
     const int rc = node.run();
+    log->info("exit {}: peak resident memory VmHWM {}", rc, proc_status("VmHWM"));
     signals.set_handler(nullptr);
     return rc;
   } catch (const std::exception& e) {

@@ -11,6 +11,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -61,6 +64,7 @@ class WorldNode {
         config_yaml_(swarm::to_yaml(world.config())),
         mission_hash_(dds::text_hash(config_yaml_)),
         world_id_(world_id.empty() ? make_world_id() : world_id),
+        cells_(world.grid().cell_count()),
         node_(domain, "swarm-world"),
         mission_w_(node_, dds::topic::kMission, dds::profile::kStateWriter, wake()),
         status_w_(node_, dds::topic::kStatus, dds::profile::kStateWriter, wake()),
@@ -68,14 +72,26 @@ class WorldNode {
         status_r_(node_, dds::topic::kStatus, dds::profile::kStateReader,
                   [this](idl::Status&& s, const auto& info) { on_status(s, info); }, wake()),
         share_r_(node_, dds::topic::kShare, dds::profile::kStepReader,
-                 [this](idl::Share&& s, const auto& info) { push(shares_, dds::from_idl(std::move(s)), info); }, wake()),
+                 [this](idl::Share&& s, const auto& info) {
+                   const auto bytes = idl::Share::getCdrSerializedSize(s);
+                   push(shares_, dds::from_idl(std::move(s)), info, bytes);
+                 },
+                 wake()),
         command_r_(node_, dds::topic::kCommand, dds::profile::kStepReader,
-                   [this](idl::Command&& c, const auto& info) { push(commands_, dds::from_idl(c), info); }, wake()),
+                   [this](idl::Command&& c, const auto& info) {
+                     push(commands_, dds::from_idl(c), info, idl::Command::getCdrSerializedSize(c));
+                   },
+                   wake()),
         telemetry_r_(node_, dds::topic::kTelemetry, dds::profile::kStepReader,
-                     [this](idl::MapTelemetry&& m, const auto& info) { push(telemetry_, dds::from_idl(std::move(m)), info); },
+                     [this](idl::MapTelemetry&& m, const auto& info) {
+                       const auto bytes = idl::MapTelemetry::getCdrSerializedSize(m);
+                       push(telemetry_, dds::from_idl(std::move(m)), info, bytes);
+                     },
                      wake()) {
     ready_.assign(n_ + 1, 0);
+    lost_.assign(n_ + 1, 0);
     keys_.assign(n_ + 1, dds::ParticipantKey{});
+    for (auto& v : last_step_) v.assign(n_ + 1, -1);
     for (int id = 1; id <= n_; ++id) {
       sensor_w_.push_back(std::make_unique<SensorWriter>(node_, dds::topic::sensor(id), dds::profile::kStepWriter, wake()));
       inbox_w_.push_back(std::make_unique<InboxWriter>(node_, dds::topic::inbox(id), dds::profile::kStepWriter, wake()));
@@ -154,10 +170,15 @@ class WorldNode {
           cv_.wait_until(lock, next_start, [&] { return stop_; });
           next_start = std::max(next_start, Clock::now()) + dt;
         }
+        if (pace_ > Clock::duration::zero()) {
+          cv_.wait_until(lock, next_start, [&] { return stop_; });
+          next_start = std::max(next_start, Clock::now()) + pace_;
+        }
         if (stop_) {
           world_.abort("interrupted");
           break;
         }
+        current_step_ = k;
         for (int id : std::exchange(ready_events_, {}))
           if (!world_.active(id)) {
             log_->info("agent {} announced READY again: rejoins at step {}", id, k);
@@ -170,6 +191,7 @@ class WorldNode {
       std::vector<int> expected;
       for (const auto& r : readings) {
         auto msg = dds::to_idl(r);
+        bytes_out_ += idl::SensorReading::getCdrSerializedSize(msg);
         if (!sensor_w_[r.agent - 1]->write(msg)) log_->warn("step {}: could not publish the reading of agent {}", k, r.agent);
         expected.push_back(static_cast<int>(r.agent));
       }
@@ -184,6 +206,7 @@ class WorldNode {
       std::vector<int> receivers;
       for (const auto& b : inboxes) {
         auto msg = dds::to_idl(b);
+        bytes_out_ += idl::Inbox::getCdrSerializedSize(msg);
         if (!inbox_w_[b.dst - 1]->write(msg)) log_->warn("step {}: could not publish the inbox of agent {}", k, b.dst);
         receivers.push_back(static_cast<int>(b.dst));
       }
@@ -201,8 +224,11 @@ class WorldNode {
         if (logged_rejections_.insert(rej.kind + "." + rej.reason + "." + std::to_string(rej.agent)).second)
           log_->warn("step {}: rejected a {} from agent {}: {} (logged once)", k, rej.kind, rej.agent, rej.reason);
       for (const auto& e : rec.events)
-        if (e.type == swarm::EventType::Lost || e.type == swarm::EventType::Rejoin)
+        if (e.type == swarm::EventType::Lost || e.type == swarm::EventType::Rejoin) {
           log_->warn("step {}: agent {} {} {}", e.step, e.agent, swarm::to_string(e.type), e.detail);
+          std::lock_guard<std::mutex> lock(m_);
+          lost_[e.agent] = e.type == swarm::EventType::Lost;
+        }
       recorder.record(rec);
       publish_truth(rec);
       if (on_step) on_step(rec);
@@ -213,6 +239,23 @@ class WorldNode {
   }
 
   double steps_per_s() const { return steps_per_s_; }
+  /// Paces the lock-step loop at one step per `s` seconds of wall clock (0: as fast as
+  /// possible); unlike --realtime it does not depend on time.dt_s (tests, demos).
+  void set_pace(double s) { pace_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); }
+
+  /// World's rejections plus those made by this shell before World (summary.json).
+  std::map<std::string, std::uint64_t> rejections() {
+    auto all = world_.rejection_counts();
+    std::lock_guard<std::mutex> lock(m_);
+    for (const auto& [k, v] : shell_rejections_) all[k] += v;
+    return all;
+  }
+  /// CDR payload bytes of the step samples: world -> agents (readings, inboxes) and
+  /// agents -> world (accepted shares, commands, telemetry).
+  std::pair<std::uint64_t, std::uint64_t> payload_bytes() {
+    std::lock_guard<std::mutex> lock(m_);
+    return {bytes_out_, bytes_in_};
+  }
 
   /// DONE with the reason; waits (bounded) until the agents acknowledged it.
   void announce_done() {
@@ -232,37 +275,104 @@ class WorldNode {
       cv_.notify_all();
     };
   }
+  static const char* kind_of(const swarm::Share&) { return "share"; }
+  static const char* kind_of(const swarm::Command&) { return "command"; }
+  static const char* kind_of(const swarm::MapTelemetry&) { return "telemetry"; }
+  static int slot_of(const swarm::Share&) { return 0; }
+  static int slot_of(const swarm::Command&) { return 1; }
+  static int slot_of(const swarm::MapTelemetry&) { return 2; }
+
+  static std::string hex(const dds::ParticipantKey& k) {
+    static const char* digits = "0123456789abcdef";
+    std::string s;
+    for (auto b : k) {
+      s += digits[b >> 4];
+      s += digits[b & 15];
+    }
+    return s;
+  }
+  /// Counts a rejection made by this shell (before World sees the sample) under
+  /// "kind.reason" in summary.json, and logs it once per kind, reason, claimed id and
+  /// source participant. Called with m_ held.
+  void refuse(const std::string& kind, const std::string& reason, long long id, const dds::ParticipantKey& from,
+              const std::string& detail = {}) {
+    ++shell_rejections_[kind + "." + reason];
+    if (logged_rejections_.insert(kind + "." + reason + "." + std::to_string(id) + "." + hex(from)).second)
+      log_->warn("rejected {} claiming agent {} from participant {}: {}{}{} (logged once)", kind, id, hex(from), reason,
+                 detail.empty() ? "" : ": ", detail);
+  }
+  /// Content checks of one sample from the right participant; "" when well formed.
+  const char* malformed(const swarm::Share& s) const {
+    if (static_cast<int>(s.h.size()) != cells_) return "bad_size";
+    if (!std::all_of(s.h.begin(), s.h.end(), [](float v) { return std::isfinite(v); })) return "non_finite";
+    for (const auto& o : s.observations)
+      if (o.cell_index >= static_cast<std::uint32_t>(cells_)) return "bad_observation";
+    return "";
+  }
+  const char* malformed(const swarm::Command& c) const { return static_cast<int>(c.turn) > 2 ? "bad_turn" : ""; }
+  const char* malformed(const swarm::MapTelemetry& m) const {
+    if (static_cast<int>(m.q.size()) != cells_) return "bad_size";
+    if (!std::all_of(m.q.begin(), m.q.end(), [](float v) { return std::isfinite(v); })) return "non_finite";
+    return "";
+  }
   /// Queues a step message if it was written by the process that announced READY for
-  /// its id in this mission; anything else (another mission on the domain, a stale
-  /// process) is dropped and counted.
-  template <class T> void push(std::vector<T>& queue, T&& item, const eprosima::fastdds::dds::SampleInfo& info) {
+  /// its id in this mission, is for the current step, is the first for that id and step,
+  /// and is well formed. Anything else (another mission on the domain, a stale or rogue
+  /// process, a malformed sample) is refused here, counted and logged once: World only
+  /// ever sees samples that could have come from a correct agent, so the mission is the
+  /// same as without them.
+  template <class T>
+  void push(std::vector<T>& queue, T&& item, const eprosima::fastdds::dds::SampleInfo& info, std::size_t bytes) {
     {
       std::lock_guard<std::mutex> lock(m_);
+      const char* kind = kind_of(item);
       const int id = id_of(item);
-      if (id < 1 || id > n_ || !ready_[id] || keys_[id] != dds::participant_of(info)) {
-        ++foreign_samples_;
-        return;
+      const auto from = dds::participant_of(info);
+      if (id < 1 || id > n_) return refuse(kind, "unknown_id", id, from);
+      if (!ready_[id] || keys_[id] != from) {
+        if (other_world_.count(from)) return refuse(kind, "foreign_world", id, from);
+        return refuse(kind, "foreign_participant", id, from, "not the process that announced READY for this id");
       }
+      // A second sample for a step already queued is a duplicate, also when it comes late.
+      auto& last = last_step_[slot_of(item)][id];
+      if (last == static_cast<std::int64_t>(item.step)) return refuse(kind, "duplicate", id, from);
+      if (item.step != current_step_)
+        return refuse(kind, "wrong_step", id, from,
+                      "step " + std::to_string(item.step) + " during step " + std::to_string(current_step_));
+      if (const char* why = malformed(item); *why) return refuse(kind, why, id, from);
+      last = item.step;
+      bytes_in_ += bytes;
       queue.push_back(std::move(item));
     }
     cv_.notify_all();
   }
   void on_status(const idl::Status& s, const eprosima::fastdds::dds::SampleInfo& info) {
-    if (s.agent() == 0) return;  // our own
-    const int id = static_cast<int>(s.agent());
+    if (s.agent() == 0) return;  // a world (ours or another)
+    const long long id = s.agent();
+    const auto from = dds::participant_of(info);
     {
       std::lock_guard<std::mutex> lock(m_);
+      if (s.world_id() != world_id_) other_world_.insert(from);
       if (s.state() != dds::state::kReady) {
-        if (s.state() == dds::state::kStopping) stopping_.push_back(id);
-      } else if (id < 1 || id > n_) {
-        bad_ready_.push_back("agent " + std::to_string(id) + " is not in the team");
-      } else if (s.world_id() != world_id_ || s.mission_hash() != mission_hash_) {
-        bad_ready_.push_back("agent " + std::to_string(id) + " READY for another mission (" + s.world_id() + ")");
-      } else {
-        ready_[id] = 1;
-        keys_[id] = dds::participant_of(info);
-        ready_events_.push_back(id);
+        if (s.state() == dds::state::kStopping && s.world_id() == world_id_ && id >= 1 && id <= n_ &&
+            keys_[id] == from)
+          stopping_.push_back(static_cast<int>(id));
+        return;
       }
+      if (id < 1 || id > n_) return refuse("ready", "unknown_id", id, from, "not in the team");
+      if (s.world_id() != world_id_)
+        return refuse("ready", "foreign_world", id, from, "READY for world " + s.world_id());
+      if (s.mission_hash() != mission_hash_)
+        return refuse("ready", "wrong_mission", id, from,
+                      "mission hash " + s.mission_hash() + ", ours is " + mission_hash_);
+      // A second process claiming an id that a live, active agent holds is refused; a
+      // restarted agent replaces the old process once that one is LOST or gone.
+      if (ready_[id] && keys_[id] != from && !lost_[id] && share_r_.matched_with(keys_[id]))
+        return refuse("ready", "duplicate_id", id, from, "agent " + std::to_string(id) + " is held by " +
+                                                              hex(keys_[id]));
+      ready_[id] = 1;
+      keys_[id] = from;
+      ready_events_.push_back(static_cast<int>(id));
     }
     cv_.notify_all();
   }
@@ -299,14 +409,7 @@ class WorldNode {
       log_->warn("step {}: no {} from agent(s) {} within {} s", k, what, join_ids(late),
                  world_.config().runtime.step_timeout_s);
     }
-    for (auto& s : bad_ready_) log_->warn("ignored: {}", s);
-    bad_ready_.clear();
     for (int id : std::exchange(stopping_, {})) log_->warn("agent {} is stopping", id);
-    if (foreign_samples_ && !foreign_logged_) {
-      log_->warn("ignoring step messages not written by this mission's agents (another mission on domain {}?); "
-                 "logged once", node_.domain());
-      foreign_logged_ = true;
-    }
     out = std::exchange(queue, {});
     return true;
   }
@@ -389,16 +492,21 @@ class WorldNode {
   bool stop_ = false;
   std::vector<std::uint8_t> ready_;
   std::vector<dds::ParticipantKey> keys_;  // participant of each agent's latest READY
-  std::uint64_t foreign_samples_ = 0;
-  bool foreign_logged_ = false;
+  std::vector<std::uint8_t> lost_;                  // mirror of World::active, for on_status
+  std::uint32_t current_step_ = 0;
+  std::array<std::vector<std::int64_t>, 3> last_step_;  // per kind and id: step of the last queued sample
+  std::set<dds::ParticipantKey> other_world_;       // participants that announced for another world
+  std::map<std::string, std::uint64_t> shell_rejections_;
+  std::uint64_t bytes_in_ = 0, bytes_out_ = 0;       // CDR payload received / written to agents
+  int cells_ = 0;
   std::vector<int> ready_events_, stopping_;
-  std::vector<std::string> bad_ready_;
   std::vector<swarm::Share> shares_;
   std::vector<swarm::Command> commands_;
   std::vector<swarm::MapTelemetry> telemetry_;
   std::set<std::string> logged_rejections_;
   std::set<int> detected_, confirmed_;
   double steps_per_s_ = 0;
+  Clock::duration pace_{};
 
   // DDS entities last: constructed after, closed before, the state their callbacks touch.
   dds::Node node_;
@@ -438,6 +546,9 @@ int main(int argc, char** argv) {
   app.add_option("--world-id", world_id,
                  "this world's id in the mission announcement (default host-pid-time); agents started with the "
                  "same --world-id accept only this world");
+  double pace_s = 0;
+  app.add_option("--pace", pace_s, "start a step every S seconds of wall clock (0: lock-step as fast as possible)")
+      ->check(CLI::NonNegativeNumber);
   bool print_plan = false;
   app.add_flag("--print-plan", print_plan,
                "print 'team_size N' and 'run_dir DIR' for the resolved config and exit (used by launch/run_mission.sh)");
@@ -479,6 +590,7 @@ int main(int argc, char** argv) {
               cfg.runtime.realtime ? "realtime" : "lockstep", swarm::dds::load_qos_profiles());
 
     WorldNode node(world, domain, world_id, log);
+    node.set_pace(pace_s);
     signals.set_handler([&node, log](int sig) {
       log->warn("signal {}: stopping (the run folder is still written)", sig);
       node.stop();
@@ -488,7 +600,7 @@ int main(int argc, char** argv) {
       if (node.stopped()) world.abort("interrupted");
       else world.abort("handshake timeout: not every agent became READY");
       node.announce_done();
-      recorder.finish(swarm::to_string(world.status()), world.abort_reason(), world.rejection_counts());
+      recorder.finish(swarm::to_string(world.status()), world.abort_reason(), node.rejections());
       signals.set_handler(nullptr);
       return node.stopped() ? swarm::kExitInterrupted : swarm::kExitFailure;
     }
@@ -507,7 +619,11 @@ int main(int argc, char** argv) {
     node.announce_done();
     recorder.summary().extra["wall_time_s"] = wall;
     recorder.summary().extra["steps_per_s"] = node.steps_per_s();
-    recorder.finish(swarm::to_string(status), world.abort_reason(), world.rejection_counts());
+    const auto [bytes_out, bytes_in] = node.payload_bytes();
+    const double steps = std::max<std::uint32_t>(world.step(), 1);
+    recorder.summary().extra["payload_bytes_to_agents_per_step"] = bytes_out / steps;
+    recorder.summary().extra["payload_bytes_from_agents_per_step"] = bytes_in / steps;
+    recorder.finish(swarm::to_string(status), world.abort_reason(), node.rejections());
     log->info("mission {} after {} steps, {:.1f} steps/s, wall {:.2f} s", swarm::to_string(status), world.step(),
               node.steps_per_s(), wall);
     if (!quiet) {

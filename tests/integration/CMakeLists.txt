@@ -23,7 +23,8 @@ swarm_equivalence_test(scenario2 ${_scenarios}/scenario1.yaml 102 --set comm.ran
 add_test(NAME integration.interrupt
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh ${_run_mission} ${_scenarios}/scenario1.yaml 103
           ${CMAKE_CURRENT_BINARY_DIR}/interrupt)
-# A killed agent becomes LOST; restarted, it rejoins.
+# A killed agent (SIGKILL) becomes LOST, the mission completes; restarted, it rejoins
+# and its map re-converges.
 add_test(NAME integration.rejoin
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rejoin_test.sh ${CMAKE_BINARY_DIR} ${_scenarios}/scenario1.yaml 104
           ${CMAKE_CURRENT_BINARY_DIR}/rejoin)
@@ -31,3 +32,27 @@ set_tests_properties(integration.interrupt integration.rejoin PROPERTIES
   TIMEOUT 120
   LABELS integration
   ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_QOS_FILE=${PROJECT_SOURCE_DIR}/common/dds/swarm_qos.xml")
+
+# Test-only executables (this directory is built only with BUILD_TESTING).
+add_executable(swarm-spoof spoof_main.cpp)
+target_link_libraries(swarm-spoof PRIVATE swarm::agent swarm::dds CLI11::CLI11)
+add_executable(swarm-ddsping ddsping_main.cpp)
+target_link_libraries(swarm-ddsping PRIVATE swarm::dds CLI11::CLI11)
+
+set(_env "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_QOS_FILE=${PROJECT_SOURCE_DIR}/common/dds/swarm_qos.xml")
+# Bad DDS input (swarm-spoof): refused, counted, logged once; the run equals swarm-sim.
+add_test(NAME integration.spoof
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/spoof_test.sh ${CMAKE_BINARY_DIR} $<TARGET_FILE:swarm-sim>
+          ${_scenarios}/scenario1.yaml 105 ${CMAKE_CURRENT_BINARY_DIR}/spoof)
+# Two missions on one domain: each refuses the other's samples and equals swarm-sim.
+add_test(NAME integration.two_worlds
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_worlds_test.sh ${CMAKE_BINARY_DIR} $<TARGET_FILE:swarm-sim>
+          ${_scenarios}/scenario1.yaml 106 ${CMAKE_CURRENT_BINARY_DIR}/two_worlds)
+# Range limit over DDS: R_c = 600 m, no connectivity control, 600 steps.
+add_test(NAME integration.range
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/range_test.sh ${_run_mission} $<TARGET_FILE:swarm-sim>
+          ${_scenarios}/scenario1.yaml 107 ${CMAKE_CURRENT_BINARY_DIR}/range 600 600)
+set_tests_properties(integration.spoof integration.two_worlds integration.range PROPERTIES
+  TIMEOUT 180
+  LABELS integration
+  ENVIRONMENT "${_env}")
