@@ -67,7 +67,7 @@ class AgentNode {
         sensor_r_(node_, dds::topic::sensor(id), dds::profile::kStepReader,
                   [this](idl::SensorReading&& r, const auto& info) { on_reading(r, info); }, wake()),
         inbox_r_(node_, dds::topic::inbox(id), dds::profile::kStepReader,
-                 [this](idl::Inbox&& b, const auto& info) { on_inbox(b, info); }, wake()),
+                 [this](idl::Inbox&& b, const auto& info) { on_inbox(std::move(b), info); }, wake()),
         share_w_(node_, dds::topic::kShare, dds::profile::kStepWriter, wake()),
         command_w_(node_, dds::topic::kCommand, dds::profile::kStepWriter, wake()),
         telemetry_w_(node_, dds::topic::kTelemetry, dds::profile::kStepWriter, wake()),
@@ -129,8 +129,13 @@ class AgentNode {
     }
     cv_.notify_all();
   }
-  void on_inbox(const idl::Inbox& b, const eprosima::fastdds::dds::SampleInfo& info) {
-    auto core = dds::from_idl(b);
+  void on_inbox(idl::Inbox&& b, const eprosima::fastdds::dds::SampleInfo& info) {
+    // As dds::from_idl(const idl::Inbox&), but moving the maps instead of copying them.
+    swarm::Inbox core;
+    core.step = b.step();
+    core.dst = b.dst();
+    core.shares.reserve(b.shares().size());
+    for (auto& s : b.shares()) core.shares.push_back(dds::from_idl(std::move(s)));
     {
       std::lock_guard<std::mutex> lock(m_);
       if (!from_our_world(info)) return;

@@ -55,6 +55,32 @@ std::string join_ids(const std::vector<int>& ids) {
   return s;
 }
 
+/// As dds::to_idl(const swarm::Inbox&), but moving the maps instead of copying them.
+idl::Inbox inbox_to_idl(swarm::Inbox&& b) {
+  idl::Inbox o;
+  o.step(b.step);
+  o.dst(b.dst);
+  o.shares().reserve(b.shares.size());
+  for (auto& s : b.shares) {
+    std::vector<swarm::CellObservation> obs = std::move(s.observations);
+    s.observations.clear();
+    std::vector<float> h = std::move(s.h);
+    s.h.clear();
+    idl::Share x = dds::to_idl(s);  // the small fields (observations converted below)
+    x.h(std::move(h));
+    x.links(std::move(s.links));
+    x.observations().reserve(obs.size());
+    for (const auto& c : obs) {
+      idl::CellObservation y;
+      y.cell_index(c.cell_index);
+      y.detected(c.detected);
+      x.observations().push_back(y);
+    }
+    o.shares().push_back(std::move(x));
+  }
+  return o;
+}
+
 class WorldNode {
  public:
   WorldNode(swarm::World& world, int domain, const std::string& world_id, std::shared_ptr<spdlog::logger> log)
@@ -65,7 +91,9 @@ class WorldNode {
         mission_hash_(dds::text_hash(config_yaml_)),
         world_id_(world_id.empty() ? make_world_id() : world_id),
         cells_(world.grid().cell_count()),
-        node_(domain, "swarm-world"),
+        // Room for two steps of inboxes (N of N - 1 float maps) in shared memory.
+        node_(domain, "swarm-world",
+              2 * static_cast<std::size_t>(n_) * n_ * world.grid().cell_count() * sizeof(float) + (1u << 20)),
         mission_w_(node_, dds::topic::kMission, dds::profile::kStateWriter, wake()),
         status_w_(node_, dds::topic::kStatus, dds::profile::kStateWriter, wake()),
         truth_w_(node_, dds::topic::kGroundTruth, dds::profile::kTruthWriter, wake()),
@@ -187,6 +215,12 @@ class WorldNode {
       }
 
       // 1. sense
+      auto tp = Clock::now();
+      auto lap = [&](int phase) {
+        const auto now = Clock::now();
+        phase_s_[phase] += std::chrono::duration<double>(now - tp).count();
+        tp = now;
+      };
       const auto readings = world_.sense();
       std::vector<int> expected;
       for (const auto& r : readings) {
@@ -195,21 +229,25 @@ class WorldNode {
         if (!sensor_w_[r.agent - 1]->write(msg)) log_->warn("step {}: could not publish the reading of agent {}", k, r.agent);
         expected.push_back(static_cast<int>(r.agent));
       }
+      lap(0);
       // 2. share
       std::vector<swarm::Share> shares;
       if (!collect(shares_, shares, expected, k, Clock::now() + timeout, "share")) {
         world_.abort("interrupted");
         break;
       }
+      lap(1);
       // 3. relay
-      const auto inboxes = world_.relay(shares);
+      auto inboxes = world_.relay(shares);
+      lap(2);
       std::vector<int> receivers;
-      for (const auto& b : inboxes) {
-        auto msg = dds::to_idl(b);
+      for (auto& b : inboxes) {
+        auto msg = inbox_to_idl(std::move(b));
         bytes_out_ += idl::Inbox::getCdrSerializedSize(msg);
         if (!inbox_w_[b.dst - 1]->write(msg)) log_->warn("step {}: could not publish the inbox of agent {}", k, b.dst);
         receivers.push_back(static_cast<int>(b.dst));
       }
+      lap(3);
       // 4. act
       std::vector<swarm::Command> commands;
       std::vector<swarm::MapTelemetry> telemetry;
@@ -219,6 +257,7 @@ class WorldNode {
         world_.abort("interrupted");
         break;
       }
+      lap(4);
       const swarm::StepRecord rec = world_.finish_step(commands, telemetry);
       for (const auto& rej : world_.take_new_rejections())
         if (logged_rejections_.insert(rej.kind + "." + rej.reason + "." + std::to_string(rej.agent)).second)
@@ -232,9 +271,17 @@ class WorldNode {
       recorder.record(rec);
       publish_truth(rec);
       if (on_step) on_step(rec);
+      lap(5);
     }
     const double wall = seconds_since(t_start);
     steps_per_s_ = wall > 0 ? world_.step() / wall : 0;
+    if (world_.step() > 0) {
+      const double ms = 1000.0 / world_.step();
+      log_->info("per step (ms): sense+publish readings {:.3f}, wait shares {:.3f}, relay {:.3f}, publish inboxes "
+                 "{:.3f}, wait commands+telemetry {:.3f}, finish+record+truth {:.3f}",
+                 phase_s_[0] * ms, phase_s_[1] * ms, phase_s_[2] * ms, phase_s_[3] * ms, phase_s_[4] * ms,
+                 phase_s_[5] * ms);
+    }
     return world_.status();
   }
 
@@ -507,6 +554,7 @@ class WorldNode {
   std::set<int> detected_, confirmed_;
   double steps_per_s_ = 0;
   Clock::duration pace_{};
+  std::array<double, 6> phase_s_{};  // wall time per phase of the loop (timing log at the end)
 
   // DDS entities last: constructed after, closed before, the state their callbacks touch.
   dds::Node node_;

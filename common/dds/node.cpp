@@ -1,5 +1,6 @@
 #include "node.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -9,6 +10,8 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #ifndef SWARM_QOS_SOURCE_PATH
 #define SWARM_QOS_SOURCE_PATH ""
@@ -104,13 +107,33 @@ std::string load_qos_profiles() {
   return loaded;
 }
 
-Node::Node(int domain, const std::string& name) : domain_(domain) {
+void set_shm_segment(fdds::DomainParticipantQos& pqos, std::size_t segment_bytes) {
+  auto& t = pqos.transport();
+  if (!t.use_builtin_transports || !t.user_transports.empty()) return;  // the profile chose its transports
+  if (const char* env = std::getenv("SWARM_SHM_SEGMENT_MB"); env && *env) {
+    char* end = nullptr;
+    const long v = std::strtol(env, &end, 10);
+    if (*end != '\0' || v < 0 || v > 1024)
+      throw DdsError(std::string("SWARM_SHM_SEGMENT_MB=") + env + ": expected 0..1024 (0: Fast DDS default)");
+    segment_bytes = static_cast<std::size_t>(v) << 20;
+  }
+  if (segment_bytes <= (512u << 10)) return;
+  segment_bytes = std::min<std::size_t>(segment_bytes, std::size_t{1} << 30);
+  auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+  shm->segment_size(static_cast<std::uint32_t>(segment_bytes));
+  t.user_transports.push_back(shm);  // shared memory first, then UDPv4, as the builtin ones
+  t.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  t.use_builtin_transports = false;
+}
+
+Node::Node(int domain, const std::string& name, std::size_t shm_segment_bytes) : domain_(domain) {
   load_qos_profiles();
   auto* factory = DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pqos;
   if (factory->get_participant_qos_from_profile(profile::kParticipant, pqos) != ReturnCode_t::RETCODE_OK)
     throw DdsError(std::string("QoS profile '") + profile::kParticipant + "' not found");
   pqos.name(name);
+  set_shm_segment(pqos, shm_segment_bytes);
   participant_ = factory->create_participant(domain, pqos);
   if (!participant_) throw DdsError("cannot create a DomainParticipant on domain " + std::to_string(domain));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

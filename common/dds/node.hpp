@@ -16,6 +16,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -73,6 +74,15 @@ inline constexpr const char* kDone = "DONE";
 inline constexpr const char* kStopping = "STOPPING";
 }  // namespace state
 
+/// Shared-memory segment of a participant that keeps Fast DDS's builtin transports
+/// (UDPv4 + shared memory): the builtin segment is 512 KB, and a sample that finds no
+/// free buffer in it is lost and repaired only after a heartbeat (50 ms), which stalls
+/// the lock-step loop when the world writes N inboxes of N - 1 maps each in one step.
+/// `segment_bytes` > 512 KB replaces the builtin transports by the same two with that
+/// segment; $SWARM_SHM_SEGMENT_MB (0..1024, 0 = builtin) overrides it. A profile that
+/// configures its own transports is left alone.
+void set_shm_segment(eprosima::fastdds::dds::DomainParticipantQos& pqos, std::size_t segment_bytes);
+
 /// Loads the QoS profiles once per process: nothing when FASTRTPS_DEFAULT_PROFILES_FILE
 /// is set (Fast DDS loads it), else $SWARM_QOS_FILE, else swarm_qos.xml next to the
 /// executable, in ../share/swarmsearch/, or in the source tree. Returns a description
@@ -127,7 +137,8 @@ class MatchCount {
 /// arrives, so the owner can wake its condition variable.
 class Node {
  public:
-  Node(int domain, const std::string& name);
+  /// `shm_segment_bytes`: see set_shm_segment (0: Fast DDS's builtin transports).
+  Node(int domain, const std::string& name, std::size_t shm_segment_bytes = 0);
   ~Node();
   /// Deletes every entity (idempotent). Owners call it first in their destructor, so no
   /// listener callback runs while the listeners and what they touch are destroyed.

@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Benchmark of the distributed system on this machine, in one run (docs/PERFORMANCE.md):
+#   * steps/s of the lock-step DDS system (launch/run_mission.sh) and of swarm-sim for
+#     N = 4, 8, 16 agents on 50 x 50 and 100 x 100 cells (Scenario 1 with
+#     team.placement=random, time.max_steps=STEPS, stop_uncertainty 1e-9 so no run ends
+#     early), with the world's per-phase timing;
+#   * CDR payload bytes per step (world -> agents, agents -> world; from the world's
+#     summary.json, computed from the serialized sizes of the samples it wrote/accepted);
+#   * peak resident memory (VmHWM, logged by each swarm-agent at exit) of agent 1;
+#   * DDS round-trip time between two processes (swarm-ddsping, swarm step QoS,
+#     RELIABLE) with 10 KB and 160 KB samples: median and p99.
+#
+#   bench_dds.sh OUT.md [STEPS]      (env: SWARM_BIN_DIR = build dir, default build/;
+#                                     BENCH_DOMAIN, default 160)
+set -u
+(($# >= 1)) || { echo "usage: $0 OUT.md [STEPS]" >&2; exit 2; }
+out=$1
+steps=${2:-300}
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+bin=${SWARM_BIN_DIR:-$root/build}
+bin=$(cd "$bin" && pwd)
+export SWARM_BIN_DIR=$bin
+export SWARM_QOS_FILE=${SWARM_QOS_FILE:-$root/common/dds/swarm_qos.xml}
+domain=${BENCH_DOMAIN:-160}
+scenario=$root/launch/scenarios/scenario1.yaml
+work=$(mktemp -d /tmp/bench_dds.XXXXXX)
+ping_bin=$bin/tests/integration/swarm-ddsping
+[[ -x $ping_bin && -x $bin/world/swarm-world && -x $bin/world/swarm-sim ]] ||
+  { echo "bench_dds: build first (swarm-world, swarm-sim, swarm-ddsping in $bin)" >&2; exit 2; }
+pong=""
+trap '[[ -n $pong ]] && kill "$pong" 2>/dev/null; wait 2>/dev/null' EXIT
+
+load_before=$(cut -d' ' -f1-3 /proc/loadavg)
+start=$(date -u +%Y-%m-%dT%H:%M:%SZ)
+rows=()
+for grid in 50 100; do
+  for n in 4 8 16; do
+    sets=(--set team.placement=random --set "team.size=$n" --set "time.max_steps=$steps"
+          --set mission.stop_uncertainty=1e-9 --set "grid.cells_x=$grid" --set "grid.cells_y=$grid")
+    run=$work/dds-$grid-$n
+    "$root/launch/run_mission.sh" "$scenario" --domain "$domain" --out "$run" --quiet "${sets[@]}" >/dev/null 2>&1
+    rc=$?
+    "$bin/world/swarm-sim" "$scenario" --out "$work/sim-$grid-$n" --quiet "${sets[@]}" >/dev/null 2>&1
+    row=$(python3 - "$run" "$work/sim-$grid-$n" "$grid" "$n" "$rc" <<'EOF'
+import json, re, sys
+run, sim, grid, n, rc = sys.argv[1:]
+s = json.load(open(f"{run}/summary.json"))
+p = s.get("process", {})
+w = json.load(open(f"{sim}/summary.json")).get("process", {}).get("wall_time_s", 0)
+sim_sps = s["steps"] / w if w else 0
+hwm = "?"
+for line in open(f"{run}/agent-1.log"):
+    m = re.search(r"VmHWM (\d+) kB", line)
+    if m: hwm = f"{int(m.group(1)) / 1024:.1f}"
+phases = "?"
+for line in open(f"{run}/world.log"):
+    m = re.search(r"per step \(ms\): (.*)", line)
+    if m: phases = ", ".join(x.split()[-1] for x in m.group(1).split(", "))
+same = all(open(f"{run}/{f}").read() == open(f"{sim}/{f}").read()
+           for f in ("trajectories.csv", "metrics.csv", "events.csv"))
+print(f"| {grid}x{grid} | {n} | {p.get('steps_per_s', 0):.0f} | {sim_sps:.0f} | "
+      f"{p.get('steps_per_s', 0) / sim_sps if sim_sps else 0:.2f} | "
+      f"{p.get('payload_bytes_to_agents_per_step', 0) / 1024:.0f} | "
+      f"{p.get('payload_bytes_from_agents_per_step', 0) / 1024:.0f} | {hwm} | {phases} | "
+      f"{'yes' if same else 'NO'} (exit {rc}) |")
+EOF
+)
+    echo "$row"
+    rows+=("$row")
+  done
+done
+
+"$ping_bin" --domain "$domain" --pong --timeout 300 >/dev/null 2>&1 &
+pong=$!
+sleep 0.5
+ping_rows=()
+for bytes in 10240 163840; do
+  count=2000
+  ((bytes > 100000)) && count=500
+  line=$("$ping_bin" --domain "$domain" --ping --bytes "$bytes" --count "$count" 2>&1 | tail -n 1)
+  echo "$line"
+  ping_rows+=("$(echo "$line" | awk '{printf "| %d KB | %d | %s | %s | %s |", $2/1024, $4, $6, $8, $10}')")
+done
+kill "$pong" 2>/dev/null
+wait "$pong" 2>/dev/null
+pong=""
+load_after=$(cut -d' ' -f1-3 /proc/loadavg)
+
+{
+  echo "Run $start on $(hostname): nproc $(nproc), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'),"
+  echo "load average (1, 5, 15 min) before $load_before, after $load_after. Command:"
+  echo "\`tests/integration/bench_dds.sh OUT.md $steps\` (SWARM_BIN_DIR=$bin, Release)."
+  echo
+  echo "| grid | N | DDS steps/s | swarm-sim steps/s | DDS / sim | payload to agents KB/step | payload from agents KB/step | agent 1 VmHWM MB | world ms/step: readings, wait shares, relay, inboxes, wait acts, finish | DDS == sim |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
+  printf '%s\n' "${rows[@]}"
+  echo
+  echo "DDS round trip (swarm-ddsping, swarm_step_writer/reader QoS, two processes):"
+  echo
+  echo "| sample | round trips | median us | p99 us | mean us |"
+  echo "|---|---|---|---|---|"
+  printf '%s\n' "${ping_rows[@]}"
+} >"$out"
+rm -rf "$work"
+echo "written $out"
