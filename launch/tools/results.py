@@ -356,6 +356,17 @@ def write_report(docs):
         L.append(f"- **total wall time of the reproduction: {fmt_duration(tot)}** "
                  f"(per experiment: " + ", ".join(f"{k} {fmt_duration(v)}" for k, v in
                                                    repro.get("wall_time_s", {}).items()) + ")")
+        walls = repro.get("wall_time_s", {})
+        if isinstance(runs, dict) and any(v != 100 for v in runs.values()):
+            est = sum(w * 100.0 / runs.get(k, 100) for k, w in walls.items())
+            fewer = ", ".join(f"{k} ({v} runs)" for k, v in runs.items() if v != 100)
+            L.append(f"- not every study has 100 runs per group: {fewer}, because the whole 100-run "
+                     f"reproduction does not fit the session on this shared machine. Linear extrapolation "
+                     f"of the measured times to 100 runs everywhere: **about {fmt_duration(est)}** with "
+                     f"`--jobs 2`. Rerunning `reproduce.sh` with 100 runs resumes: the finished runs are kept.")
+        L.append("- the runs' own wall times (`sum_run_wall_time_s` in each `timing.json`) add up to about "
+                 "`--jobs` × the experiment's wall time: the tool itself costs next to nothing; the time is "
+                 "the engine's, slowed by the other builds sharing the two cores.")
         L.append("")
     L.append("Commands (from the checkout, after `launch/swarm setup`):\n")
     L.append("```sh\nlaunch/tools/reproduce.sh runs/repro 100 2     # all experiments: OUT, runs per group, jobs\n"
