@@ -290,7 +290,10 @@ def group_table(data, e, metrics):
         cells = [g["label"], str(g["runs"]), str(g["status"].get("step_limit", 0))]
         for m in metrics:
             d = g["metrics"].get(m)
-            cells.append(mci(d, st.metric_unit(m)) + (f" (n={d['n']})" if d and d["n"] != g["runs"] else ""))
+            if not d or d["n"] == 0:
+                cells.append("never reached (n = 0)")
+            else:
+                cells.append(mci(d, st.metric_unit(m)) + (f" (n={d['n']})" if d["n"] != g["runs"] else ""))
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -440,7 +443,11 @@ Scenario 1 confirmation of T1 after 1.4 s (14 steps, one pass of A_1 over the ce
 consistent with the single-UAV bound of Theorem 2, not with the fused one; we cannot
 reproduce confirmation times that short with the literal fusion, and our confirmations
 come tens of seconds later. All absolute times (confirmations, AMCT) are therefore
-longer than the paper's; the comparisons between groups are what we test.
+longer than the paper's; the comparisons between groups are what we test. The
+evidence-preserving option `maps.fusion: evidence` (docs/CONFIG.md; ours, added to the
+engine after the revision measured here) removes the factor N. This reproduction uses
+the paper's literal (13); measuring the option is one more group in an experiment file
+(`set: [maps.fusion=evidence]`).
 
 **Revisit vs global uncertainty (Sec. 5.1).** The revisit mechanism pulls the UAVs back
 to cells with 0.5 < p < p_max (Case 1) and to stale uncertain cells (Case 2). That is
