@@ -51,7 +51,15 @@ sleep 2
 kill -KILL "$victim"
 # world.log, not events.csv: the CSVs are buffered until the run ends.
 wait_for 20 "$work/run/world.log" "agent 2 lost" || fail "agent 2 was not reported LOST"
-"$bin/agent/swarm-agent" --id 2 --domain "$domain" --world-id "$wid" --log-dir "$work/logs2" >/dev/null 2>&1 &
+# Restarted over UDP only: after a SIGKILL, Fast DDS 2.9 can leave the dead process's
+# shared-memory port a zombie that the new process (same participant id, same port)
+# reopens while the world keeps writing to the old segment, so the new agent would never
+# get the mission (Fast-DDS#2811, #5053, fixed upstream by #4728; seen here ~1 run in 5).
+# A UDP-only participant offers no shared-memory locator, so the world uses UDP to it.
+udp_qos=$(dirname "${SWARM_QOS_FILE:-$bin/swarm_qos.xml}")/profiles/udp.xml
+[[ -f $udp_qos ]] || udp_qos=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/common/dds/profiles/udp.xml
+SWARM_QOS_FILE=$udp_qos "$bin/agent/swarm-agent" --id 2 --domain "$domain" --world-id "$wid" --log-dir "$work/logs2" \
+  >/dev/null 2>&1 &
 pids+=($!)
 wait_for 20 "$work/run/world.log" "agent 2 rejoin" || fail "agent 2 did not REJOIN"
 wait "$world"
