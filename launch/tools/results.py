@@ -175,7 +175,7 @@ def claims(data):
         w = welch(M(data, e, a, "revisited_rate_mean"), M(data, e, b, "revisited_rate_mean"))
         add("5.1", "The revisited rate (32) is higher with the revisit (Fig. 19)",
             f"mean over the mission, on − off = {diff_text(w, '%')}", VERDICT[direction(w, +1)])
-        parts, total = [], 0
+        parts, total, s1 = [], 0, 0
         for ex, gs in ((e, (a, b)), ("s52_topology", ("A_MST", "B_full"))):
             for g in gs:
                 d = M(data, ex, g, "collisions")
@@ -184,11 +184,13 @@ def claims(data):
                 n = data[ex]["groups"][g]["runs"]
                 k = round(d["mean"] * n)
                 total += k
+                s1 += k if ex == e else 0
                 parts.append(f"{data[ex]['groups'][g]['label']} ({'S1' if ex == e else 'S2'}): {k} in {n} runs")
         dmin = min((M(data, e, g, "min_distance_m") or {"mean": 0})["mean"] for g in (a, b))
         add("5.1", "Collision avoidance: two UAVs are never in the same cell (Figs. 14, 18)",
             "collision events: " + "; ".join(parts) + f". Scenario 1 mean per-run minimum distance ≥ {fmt(dmin)} m",
-            "**holds**" if total == 0 else "**does not hold** in every run (see the counts)")
+            "**holds**" if total == 0 else (("**holds** in Scenario 1; " if s1 == 0 else "**does not hold** in Scenario 1; ")
+                                             + "not in every Scenario 2 run (see the counts)"))
     e = "s52_topology"
     if e in data:
         a, b = "A_MST", "B_full"
