@@ -46,6 +46,18 @@ nl_require() {
     nl_skip "cannot create a Linux bridge (no bridge kernel module?)"
   fi
   ip netns del "$probe"
+  # Namespaces of an earlier run of these tests that was killed (e.g. a ctest timeout
+  # sends SIGKILL, so its trap never ran): sw<PID>-* with a dead PID.
+  local ns pid
+  for ns in $(ip netns list | awk '{print $1}' | grep -E '^sw[0-9]+-(br|w|ds|h|[0-9]+|probe)$'); do
+    pid=${ns#sw}
+    pid=${pid%%-*}
+    kill -0 "$pid" 2>/dev/null && continue
+    local p
+    p=$(ip netns pids "$ns" 2>/dev/null)
+    [[ -n $p ]] && kill -KILL $p 2>/dev/null
+    ip netns del "$ns" 2>/dev/null && echo "   removed stale namespace $ns"
+  done
 }
 
 nl_ns() { echo "${NL_TAG}-$1"; }
