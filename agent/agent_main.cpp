@@ -5,6 +5,7 @@
 // DONE of a finished mission (complete or step limit), 130 when interrupted, 1 when the
 // mission was aborted, the world disappears or never comes, 2 on a rejected mission.
 #include <CLI/CLI.hpp>
+#include <malloc.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -414,6 +415,12 @@ int main(int argc, char** argv) {
   log->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
   log->flush_on(spdlog::level::info);
 
+  // Keep freed map-sized buffers in the heap instead of trimming and faulting them in
+  // again every step (docs/PERFORMANCE.md, "Allocator churn"): each step allocates and
+  // frees several maps (inboxes of N - 1 shares, telemetry, eta).
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
   // Before any DDS thread exists, so every thread inherits the blocked signals.
   swarm::dds::SignalWatcher signals(nullptr);
   try {

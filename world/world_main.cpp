@@ -4,6 +4,7 @@
 // deadline per phase, records the run folder exactly as swarm-sim does, publishes the
 // ground truth per step and DONE at the end.
 #include <CLI/CLI.hpp>
+#include <malloc.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -622,6 +623,12 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  // Keep freed map-sized buffers in the heap instead of trimming and faulting them in
+  // again every step (docs/PERFORMANCE.md, "Allocator churn"): each step allocates and
+  // frees several maps (inboxes of N - 1 shares, telemetry, eta).
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
   // Before any DDS thread exists, so every thread inherits the blocked signals.
   swarm::dds::SignalWatcher signals(nullptr);
   std::shared_ptr<spdlog::logger> log;
