@@ -14,12 +14,15 @@
 # Exit 77 (ctest SKIP) with the reason when this cannot work here (not root, apt-get
 # or debootstrap impossible, podman cannot run containers).
 #
-# Environment: SWARM_TEST_IMAGE (default localhost/swarmsearch:ctest),
+# Environment: SWARM_SKIP_CONTAINER_TEST=1 skips it (exit 77);
+#              SWARM_TEST_IMAGE (default localhost/swarmsearch:ctest-<hash of WORKDIR>),
 #              SWARM_TEST_BUILD_JOBS (default 1: the machine's cores are shared).
 set -u
 (($# == 4)) || { echo "usage: $0 SOURCE_DIR SWARM_SIM DOMAIN WORKDIR" >&2; exit 2; }
 src=$1 sim=$2 domain=$3 work=$4
-image=${SWARM_TEST_IMAGE:-localhost/swarmsearch:ctest}
+# One image tag per work directory, so runs from different build trees at the same time
+# never re-tag each other's image.
+image=${SWARM_TEST_IMAGE:-localhost/swarmsearch:ctest-$(printf '%s' "$work" | md5sum | cut -c1-8)}
 jobs=${SWARM_TEST_BUILD_JOBS:-1}
 base=localhost/bookworm
 project="swarmct$$"
@@ -36,6 +39,7 @@ phase() {  # name: prints the time of the previous phase
   echo "== $*"
 }
 
+[[ -z ${SWARM_SKIP_CONTAINER_TEST:-} ]] || skip "SWARM_SKIP_CONTAINER_TEST is set (the image build takes minutes)"
 [[ $(uname -s) == Linux ]] || skip "needs Linux"
 [[ $(id -u) == 0 ]] || skip "needs root (rootful podman, apt-get, debootstrap); run ctest as root"
 [[ -x $sim ]] || fail "$sim not built"
