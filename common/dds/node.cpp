@@ -65,8 +65,13 @@ std::filesystem::path exe_dir() {
 }
 
 std::string do_load() {
-  if (const char* user = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); user && *user)
-    return std::string("FASTRTPS_DEFAULT_PROFILES_FILE=") + user + " (loaded by Fast DDS)";
+  if (const char* user = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); user && *user) {
+    // Fast DDS 2.9 reads this file only when asked: get_participant_qos_from_profile
+    // alone does not load it.
+    if (DomainParticipantFactory::get_instance()->load_profiles() != ReturnCode_t::RETCODE_OK)
+      throw DdsError(std::string("cannot load the QoS profiles of FASTRTPS_DEFAULT_PROFILES_FILE=") + user);
+    return std::string("FASTRTPS_DEFAULT_PROFILES_FILE=") + user;
+  }
   std::vector<std::filesystem::path> candidates;
   if (const char* own = std::getenv("SWARM_QOS_FILE"); own && *own) {
     candidates.push_back(own);
