@@ -446,8 +446,8 @@ consistent with the single-UAV bound of Theorem 2, not with the fused one; we ca
 reproduce confirmation times that short with the literal fusion, and our confirmations
 come tens of seconds later. All absolute times (confirmations, AMCT) are therefore
 longer than the paper's; the comparisons between groups are what we test. The
-evidence-preserving option `maps.fusion: evidence` (docs/CONFIG.md; ours, added to the
-engine after the revision measured here) removes the factor N. This reproduction uses
+evidence-preserving option `maps.fusion: evidence` (docs/CONFIG.md; ours, not the
+paper's) removes the factor N. This reproduction uses
 the paper's literal (13); measuring the option is one more group in an experiment file
 (`set: [maps.fusion=evidence]`).
 
