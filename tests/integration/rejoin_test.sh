@@ -15,17 +15,8 @@ bin=$1 scenario=$2 domain=$3 work=$4
 bound=${REJOIN_BOUND:-150}
 rm -rf "$work"
 mkdir -p "$work"
-pids=()
-cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  wait 2>/dev/null
-}
-trap cleanup EXIT
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
+# shellcheck source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 wait_for() {  # seconds file pattern
   local t
   for ((t = 0; t < $1 * 10; t++)); do

@@ -15,17 +15,8 @@ set -u
 bin=$1 sim=$2 scenario=$3 domain=$4 work=$5
 rm -rf "$work"
 mkdir -p "$work"
-pids=()
-cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  wait 2>/dev/null
-}
-trap cleanup EXIT
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
+# shellcheck source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 wid="spoof-test-$$-$(date +%s%N)"
 # Paced (4 ms a step, ~5 s) so the rogue acts while the mission runs; pacing does not

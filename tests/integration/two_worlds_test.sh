@@ -13,17 +13,8 @@ set -u
 bin=$1 sim=$2 scenario=$3 domain=$4 work=$5
 rm -rf "$work"
 mkdir -p "$work"
-pids=()
-cleanup() {
-  local p
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  wait 2>/dev/null
-}
-trap cleanup EXIT
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
+# shellcheck source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 declare -A world_pid
 for w in A B; do
