@@ -20,6 +20,8 @@ Agent::Agent(const MissionConfig& cfg, int id)
   q_.assign(cells, log_odds(cfg.maps.prior_p));
   h_.assign(cells, static_cast<float>(q_.front()));
   eta_.assign(cells, uncertainty(q_.front(), cfg.maps.k_eta));
+  q_cached_ = q_;
+  p_cached_.assign(cells, probability_from_log_odds(q_.front()));
   pheromone_.assign(cells, 0.0);
   release_.assign(cells, 0);
   last_seen_.assign(cells, -1.0);
@@ -68,7 +70,7 @@ AgentOutput Agent::act(const Inbox& inbox) {
     const bool ok = static_cast<int>(s.src) != id_ && s.src >= 1 && static_cast<int>(s.src) <= cfg_.team.size &&
                     s.h.size() == q_.size() && grid_.contains(s.pose.cell) && s.pose.heading >= 0 &&
                     s.pose.heading < kHeadings &&
-                    std::all_of(s.h.begin(), s.h.end(), [](float v) { return std::isfinite(v); }) &&
+                    all_finite(s.h) &&
                     std::all_of(s.observations.begin(), s.observations.end(),
                                 [&](const CellObservation& o) { return o.cell_index < q_.size(); }) &&
                     std::none_of(shares.begin(), shares.end(), [&](const Share* o) { return o->src == s.src; });
@@ -111,9 +113,13 @@ AgentOutput Agent::act(const Inbox& inbox) {
   const auto& mc = cfg_.maps;
   const auto& pc = cfg_.pheromone;
   for (std::size_t c = 0; c < q_.size(); ++c) {
-    eta_[c] = uncertainty(q_[c], mc.k_eta);
+    if (q_[c] != q_cached_[c]) {  // same Q, same eta and p: the cache is exact
+      q_cached_[c] = q_[c];
+      eta_[c] = uncertainty(q_[c], mc.k_eta);
+      p_cached_[c] = probability_from_log_odds(q_[c]);
+    }
     if (!pc.revisit) continue;
-    const double p = probability_from_log_odds(q_[c]);
+    const double p = p_cached_[c];
     release_[c] = revisit_case1(p, mc.p_max) ||
                   revisit_case2(last_seen_[c] >= 0, t, last_seen_[c], pc.t0_s, p, mc.p_min, mc.p_max, pc.case2_scope);
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "swarm/graph.hpp"
@@ -103,7 +104,7 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
     if (s.step != step_) { reject("share", "wrong_step", id); continue; }
     if (valid[id - 1]) { reject("share", "duplicate", id); continue; }
     if (static_cast<int>(s.h.size()) != grid_.cell_count()) { reject("share", "bad_size", id); continue; }
-    if (!std::all_of(s.h.begin(), s.h.end(), [](float v) { return std::isfinite(v); })) {
+    if (!all_finite(s.h)) {
       reject("share", "non_finite", id);
       continue;
     }
@@ -195,7 +196,7 @@ StepRecord World::finish_step(const std::vector<Command>& commands, const std::v
     if (m.step != step_) { reject("telemetry", "wrong_step", id); continue; }
     if (tel[id - 1]) { reject("telemetry", "duplicate", id); continue; }
     if (m.q.size() != cells) { reject("telemetry", "bad_size", id); continue; }
-    if (!std::all_of(m.q.begin(), m.q.end(), [](float v) { return std::isfinite(v); })) {
+    if (!all_finite(m.q)) {
       reject("telemetry", "non_finite", id);
       continue;
     }
@@ -213,8 +214,22 @@ StepRecord World::finish_step(const std::vector<Command>& commands, const std::v
     if (eta.size() <= maps) eta.emplace_back();
     std::vector<double>& e = eta[maps++];
     e.resize(cells);
+    if (q_seen_.size() < static_cast<std::size_t>(n)) {
+      q_seen_.resize(n);
+      eta_seen_.resize(n);
+    }
+    std::vector<float>& q_seen = q_seen_[id - 1];
+    std::vector<double>& eta_seen = eta_seen_[id - 1];
+    if (q_seen.size() != cells) {
+      q_seen.assign(cells, std::numeric_limits<float>::quiet_NaN());  // NaN != anything: all computed
+      eta_seen.assign(cells, 0.0);
+    }
     for (std::size_t c = 0; c < cells; ++c) {
-      e[c] = uncertainty(m->q[c], cfg_.maps.k_eta);
+      if (m->q[c] != q_seen[c]) {
+        q_seen[c] = m->q[c];
+        eta_seen[c] = uncertainty(m->q[c], cfg_.maps.k_eta);
+      }
+      e[c] = eta_seen[c];
       if (m->q[c] <= q_confirm) {
         if (is_target_[c]) {
           for (std::size_t t = 0; t < resolved_.targets.size(); ++t)

@@ -144,6 +144,10 @@ class World {
   std::vector<Rejection> new_rejections_;
   std::vector<Event> pending_events_;
   std::vector<std::vector<double>> eta_buffer_;  // per-agent uncertainty maps of the step
+  // Per agent id: the telemetry Q and its uncertainty (15) from the last step. Most cells
+  // keep their Q bit for bit, so exp() runs only where a map changed.
+  std::vector<std::vector<float>> q_seen_;
+  std::vector<std::vector<double>> eta_seen_;
 };
 
 }  // namespace swarm

@@ -352,7 +352,7 @@ class WorldNode {
   /// Content checks of one sample from the right participant; "" when well formed.
   const char* malformed(const swarm::Share& s) const {
     if (static_cast<int>(s.h.size()) != cells_) return "bad_size";
-    if (!std::all_of(s.h.begin(), s.h.end(), [](float v) { return std::isfinite(v); })) return "non_finite";
+    if (!swarm::all_finite(s.h)) return "non_finite";
     for (const auto& o : s.observations)
       if (o.cell_index >= static_cast<std::uint32_t>(cells_)) return "bad_observation";
     return "";
@@ -360,7 +360,7 @@ class WorldNode {
   const char* malformed(const swarm::Command& c) const { return static_cast<int>(c.turn) > 2 ? "bad_turn" : ""; }
   const char* malformed(const swarm::MapTelemetry& m) const {
     if (static_cast<int>(m.q.size()) != cells_) return "bad_size";
-    if (!std::all_of(m.q.begin(), m.q.end(), [](float v) { return std::isfinite(v); })) return "non_finite";
+    if (!swarm::all_finite(m.q)) return "non_finite";
     return "";
   }
   /// Queues a step message if it was written by the process that announced READY for

@@ -20,8 +20,6 @@ double observation_increment(bool detected, double p_detect, double p_false) {
   return detected ? std::log(p_false / p_detect) : std::log((1 - p_false) / (1 - p_detect));
 }
 
-double clamp_log_odds(double q, double q_max) { return std::clamp(q, -q_max, q_max); }
-
 void apply_observations(std::span<double> h, std::span<const Observation> obs, double p_detect, double p_false,
                         double q_max) {
   const double v_hit = observation_increment(true, p_detect, p_false);
@@ -88,14 +86,6 @@ double min_observations_empty(double p0, double p_min, double p_detect, double p
   return std::log(p0 * (1 - p_min) / (p_min * (1 - p0))) / expected_increment_empty(p_detect, p_false);
 }
 
-bool revisit_case1(double p, double p_max) { return p > 0.5 && p < p_max; }
-
-bool revisit_case2(bool seen_before, double t_now, double t_last_seen, double t0, double p, double p_min, double p_max,
-                   Case2Scope scope) {
-  if (!seen_before || t_now - t_last_seen <= t0) return false;
-  return scope == Case2Scope::All || (p > p_min && p < p_max);
-}
-
 PheromoneField::PheromoneField(const Grid& grid) : lx_(grid.cells_x()), ly_(grid.cells_y()) {
   count_.resize(static_cast<std::size_t>(lx_) * ly_);
   scratch_.resize(count_.size());
@@ -118,17 +108,44 @@ void PheromoneField::step(std::span<double> s, std::span<const std::uint8_t> rel
   }
   const double keep = 1 - g_s;
   const double survive = 1 - e_s;
-  for (int n = 0; n < ly_; ++n) {
+  const double* give = scratch_.data();
+  const auto border_cell = [&](int m, int n) {
     const int n0 = std::max(n - 1, 0), n1 = std::min(n + 1, ly_ - 1);
-    for (int m = 0; m < lx_; ++m) {
-      const int m0 = std::max(m - 1, 0), m1 = std::min(m + 1, lx_ - 1);
-      double g = 0;
-      for (int nn = n0; nn <= n1; ++nn)
-        for (int mm = m0; mm <= m1; ++mm) g += scratch_[mm + nn * lx_];
-      const int c = m + n * lx_;
-      g -= scratch_[c];  // a cell is not its own neighbour
-      s[c] = survive * (keep * s[c] + g);  // (18)
+    const int m0 = std::max(m - 1, 0), m1 = std::min(m + 1, lx_ - 1);
+    double g = 0;
+    for (int nn = n0; nn <= n1; ++nn)
+      for (int mm = m0; mm <= m1; ++mm) g += give[mm + nn * lx_];
+    const int c = m + n * lx_;
+    g -= give[c];  // a cell is not its own neighbour
+    s[c] = survive * (keep * s[c] + g);  // (18)
+  };
+  for (int n = 0; n < ly_; ++n) {
+    if (n == 0 || n == ly_ - 1 || lx_ < 3) {
+      for (int m = 0; m < lx_; ++m) border_cell(m, n);
+      continue;
     }
+    border_cell(0, n);
+    // Interior: the same sum in the same order as border_cell (results are bit for bit
+    // equal), without bounds, so the compiler vectorises across m.
+    const double* up = give + (n - 1) * lx_;
+    const double* mid = give + n * lx_;
+    const double* down = give + (n + 1) * lx_;
+    double* out = s.data() + n * lx_;
+    for (int m = 1; m < lx_ - 1; ++m) {
+      double g = 0;
+      g += up[m - 1];
+      g += up[m];
+      g += up[m + 1];
+      g += mid[m - 1];
+      g += mid[m];
+      g += mid[m + 1];
+      g += down[m - 1];
+      g += down[m];
+      g += down[m + 1];
+      g -= mid[m];
+      out[m] = survive * (keep * out[m] + g);
+    }
+    border_cell(lx_ - 1, n);
   }
 }
 

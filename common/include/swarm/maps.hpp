@@ -24,7 +24,7 @@ double probability_from_log_odds(double q);
 double observation_increment(bool detected, double p_detect, double p_false);
 
 /// Clamp of Sec. 3.1.2: Q in [-Q_max, Q_max] against overflow.
-double clamp_log_odds(double q, double q_max);
+inline double clamp_log_odds(double q, double q_max) { return q < -q_max ? -q_max : (q > q_max ? q_max : q); }
 
 /// (12): H_{i,c,k} = Q_{i,c,k-1} + v_{i,c,k}, for the observed cells; Q is copied to H
 /// first by the caller. Clamped to [-Q_max, Q_max].
@@ -75,12 +75,15 @@ double min_observations_empty(double p0, double p_min, double p_detect, double p
 
 /// Revisit Case 1 (Sec. 3.3): 0.5 < p < p_max: the team believes in a target but lacks
 /// evidence, so the cell releases pheromone.
-bool revisit_case1(double p, double p_max);
+inline bool revisit_case1(double p, double p_max) { return p > 0.5 && p < p_max; }
 /// Revisit Case 2: a cell seen before and not revisited for longer than T_0. With scope
 /// Uncertain (our default) only cells not yet confirmed (p_min < p < p_max) qualify;
 /// All is the literal rule.
-bool revisit_case2(bool seen_before, double t_now, double t_last_seen, double t0, double p, double p_min, double p_max,
-                   Case2Scope scope);
+inline bool revisit_case2(bool seen_before, double t_now, double t_last_seen, double t0, double p, double p_min, double p_max,
+                   Case2Scope scope) {
+  if (!seen_before || t_now - t_last_seen <= t0) return false;
+  return scope == Case2Scope::All || (p > p_min && p < p_max);
+}
 
 /// Digital pheromone map evolution (18) with propagation (19) over the 8-neighbourhood
 /// N(c). `release` holds k_i(c, k) per cell. Mass-conserving when E_s = 0 and nothing

@@ -3,7 +3,9 @@
 // embedded engine and the distributed system run the same code.
 #pragma once
 
+#include <bit>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,15 @@
 #include "swarm/planner.hpp"
 
 namespace swarm {
+
+/// True when no value is NaN or infinite: the check every received map gets. Tests the
+/// exponent bits with an integer OR so that it vectorises (a branch per float was 5% of
+/// the engine's time).
+inline bool all_finite(std::span<const float> values) {
+  std::uint32_t non_finite = 0;
+  for (float v : values) non_finite |= (std::bit_cast<std::uint32_t>(v) & 0x7f800000u) == 0x7f800000u;
+  return non_finite == 0;
+}
 
 struct CellObservation {
   std::uint32_t cell_index;  ///< 0-based (cell id - 1)
