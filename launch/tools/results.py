@@ -352,8 +352,7 @@ def write_report(docs):
         L.append(f"- commit of the engine: `{repro.get('revision', '?')}`; binary built from that commit "
                  f"(Release)")
         L.append(f"- machine: {m.get('nproc', '?')} CPUs (`nproc`), CPU model `{m.get('cpu_model', '?')}`, "
-                 f"{m.get('platform', '')}; shared with other developers' builds during the run "
-                 f"(load average at the start {repro.get('loadavg_start', '?')}, at the end {repro.get('loadavg_end', '?')})")
+                 f"{m.get('platform', '')} (load average at the start {repro.get('loadavg_start', '?')}, at the end {repro.get('loadavg_end', '?')})")
         runs = repro.get("runs", {})
         runs_txt = ", ".join(f"{k} {v}" for k, v in runs.items()) if isinstance(runs, dict) else str(runs)
         L.append(f"- runs per group: {runs_txt}; `--jobs {repro.get('jobs', '?')}`")
@@ -371,7 +370,8 @@ def write_report(docs):
                      f"`--jobs 2`. Rerunning `reproduce.sh` with 100 runs resumes: the finished runs are kept.")
         L.append("- the runs' own wall times (`sum_run_wall_time_s` in each `timing.json`) add up to about "
                  "`--jobs` × the experiment's wall time: the tool itself costs next to nothing; the time is "
-                 "the engine's, slowed by the other builds sharing the two cores.")
+                 "the engine's. A load average well above 2 means other jobs shared the two cores and "
+                 "slowed the reproduction down.")
         L.append("")
     L.append("Commands (from the checkout, after `launch/swarm setup`):\n")
     L.append("```sh\nlaunch/tools/reproduce.sh runs/repro 100 2     # all experiments: OUT, runs per group, jobs\n"
