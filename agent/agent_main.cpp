@@ -10,6 +10,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
@@ -128,7 +129,7 @@ class AgentNode {
       last_sample_ = Clock::now();
       readings_[core.step] = std::move(core);
     }
-    cv_.notify_all();
+    work_now();
   }
   void on_inbox(idl::Inbox&& b, const eprosima::fastdds::dds::SampleInfo& info) {
     // As dds::from_idl(const idl::Inbox&), but moving the maps instead of copying them.
@@ -143,8 +144,26 @@ class AgentNode {
       last_sample_ = Clock::now();
       inboxes_[core.step] = std::move(core);
     }
-    cv_.notify_all();
+    work_now();
   }
+
+  /// Runs the step work in the calling (DDS listener) thread: handing each sample to the
+  /// main thread cost two context switches, and on this VM those dominated a step. Before
+  /// the step loop starts (no Agent yet) the sample waits for the main thread.
+  void work_now() {
+    std::lock_guard<std::mutex> work(work_m_);
+    std::unique_lock<std::mutex> lock(m_);
+    if (!agent_ || exit_code_) return;
+    if (const int rc = step_work(lock); rc >= 0) {
+      exit_code_ = rc;
+      lock.unlock();
+      cv_.notify_all();
+    }
+  }
+  /// Senses the newest reading and acts on the inbox of the step sensed, whichever is
+  /// there. Called with work_m_ and m_ held (m_ is released around the Agent calls).
+  /// Returns an exit code on a fatal error, else -1.
+  int step_work(std::unique_lock<std::mutex>& lock);
 
   /// Our readers and writers matched those of our world's participant (m_ held).
   bool matched() const {
@@ -183,6 +202,13 @@ class AgentNode {
   std::map<std::uint32_t, swarm::Inbox> inboxes_;
   Clock::time_point last_sample_ = Clock::now();
 
+  std::mutex work_m_;  // serialises step_work between the listener threads and run(); taken before m_
+  std::unique_ptr<swarm::Agent> agent_;  // set when the step loop starts
+  std::optional<int> exit_code_;         // a fatal error in step_work
+  std::int64_t sensed_ = -1;  // last step sensed
+  std::int64_t acted_ = -1;   // last step acted
+  std::atomic<std::uint64_t> steps_ = 0;
+
   std::string mission_hash_, world_id_;
   std::set<std::string> warned_;
 
@@ -197,6 +223,71 @@ class AgentNode {
   dds::Writer<idl::MapTelemetry, idl::MapTelemetryPubSubType> telemetry_w_;
   dds::Writer<idl::Status, idl::StatusPubSubType> status_w_;
 };
+
+int AgentNode::step_work(std::unique_lock<std::mutex>& lock) {
+  // Newest reading first; older unprocessed ones are stale.
+  if (!readings_.empty()) {
+    auto newest = std::prev(readings_.end());
+    swarm::SensorReading reading = std::move(newest->second);
+    readings_.clear();
+    if (static_cast<std::int64_t>(reading.step) <= sensed_) {
+      warn_once("old_reading", "ignoring a reading for an old step " + std::to_string(reading.step));
+    } else if (reading.agent != static_cast<std::uint32_t>(id_)) {
+      warn_once("reading_id", "ignoring a reading for agent " + std::to_string(reading.agent));
+    } else {
+      lock.unlock();
+      if (sensed_ >= 0 && static_cast<std::int64_t>(reading.step) != sensed_ + 1)
+        log_->warn("step {} follows step {}: missed steps in between", reading.step, sensed_);
+      swarm::Share share;
+      try {
+        share = agent_->sense(reading);
+      } catch (const std::exception& e) {
+        log_->error("sense failed at step {}: {}", reading.step, e.what());
+        lock.lock();
+        return kExitFailure;
+      }
+      auto msg = dds::to_idl(share);
+      if (!share_w_.write(msg)) log_->warn("could not publish the share of step {}", reading.step);
+      lock.lock();
+      sensed_ = reading.step;
+    }
+  }
+  // Drop inboxes for steps already handled or older than the last reading.
+  for (auto it = inboxes_.begin(); it != inboxes_.end();) {
+    const auto step = static_cast<std::int64_t>(it->first);
+    if (step < sensed_ || step <= acted_) {
+      warn_once("old_inbox", "ignoring an inbox for an old step " + std::to_string(step));
+      it = inboxes_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  if (auto it = inboxes_.find(static_cast<std::uint32_t>(sensed_)); sensed_ >= 0 && it != inboxes_.end()) {
+    swarm::Inbox inbox = std::move(it->second);
+    inboxes_.erase(it);
+    if (inbox.dst != static_cast<std::uint32_t>(id_)) {
+      warn_once("inbox_id", "ignoring an inbox for agent " + std::to_string(inbox.dst));
+    } else {
+      lock.unlock();
+      swarm::AgentOutput out;
+      try {
+        out = agent_->act(inbox);
+      } catch (const std::exception& e) {
+        log_->error("act failed at step {}: {}", inbox.step, e.what());
+        lock.lock();
+        return kExitFailure;
+      }
+      auto cmd = dds::to_idl(out.command);
+      auto tel = dds::to_idl(out.telemetry);
+      if (!command_w_.write(cmd)) log_->warn("could not publish the command of step {}", inbox.step);
+      if (!telemetry_w_.write(tel)) log_->warn("could not publish the telemetry of step {}", inbox.step);
+      lock.lock();
+      acted_ = inbox.step;
+      ++steps_;
+    }
+  }
+  return -1;
+}
 
 int AgentNode::run() {
   // 1. The mission (TRANSIENT_LOCAL: also when the world started first).
@@ -228,7 +319,7 @@ int AgentNode::run() {
     log_->warn("mission hash mismatch: computed {}, announced {}", mission_hash_, mission.mission_hash());
   log_->info("mission '{}' seed {} from world {}: team of {}, {} x {} cells", cfg.name, cfg.seed, world_id_,
              cfg.team.size, cfg.grid.cells_x, cfg.grid.cells_y);
-  swarm::Agent agent(cfg, id_);
+  auto agent = std::make_unique<swarm::Agent>(cfg, id_);
 
   // 2. Handshake: READY only once our readers and writers matched the world's.
   lock.lock();
@@ -249,21 +340,24 @@ int AgentNode::run() {
   // 3. The step loop.
   const double reannounce_s = std::max(1.0, 2 * cfg.runtime.step_timeout_s);
   const double idle_s = std::max(wait_s_, 20 * cfg.runtime.step_timeout_s);
-  std::int64_t sensed = -1;  // last step sensed
-  std::int64_t acted = -1;   // last step acted
-  std::uint64_t steps = 0;
   auto last_announce = Clock::now();
-  lock.lock();
+  {
+    std::lock_guard<std::mutex> work(work_m_);
+    lock.lock();
+    agent_ = std::move(agent);  // from now on the listener threads do the step work
+  }
   last_sample_ = Clock::now();
   for (;;) {
     cv_.wait_until(lock, Clock::now() + std::chrono::milliseconds(500), [&] {
-      return stop_ || !done_.empty() || !readings_.empty() || inboxes_.count(static_cast<std::uint32_t>(sensed)) ||
-             !other_missions_.empty() || !mission_r_.matched_with(*world_key_);
+      return stop_ || exit_code_ || !done_.empty() || !readings_.empty() ||
+             inboxes_.count(static_cast<std::uint32_t>(sensed_)) || !other_missions_.empty() ||
+             !mission_r_.matched_with(*world_key_);
     });
+    if (exit_code_) return *exit_code_;
     if (stop_) {
       lock.unlock();
-      log_->info("stopped by signal after {} steps", steps);
-      announce(dds::state::kStopping, static_cast<std::uint32_t>(std::max<std::int64_t>(sensed, 0)));
+      log_->info("stopped by signal after {} steps", steps_.load());
+      announce(dds::state::kStopping, static_cast<std::uint32_t>(std::max<std::int64_t>(sensed_, 0)));
       status_w_.wait_acked(1.0);
       return kExitInterrupted;
     }
@@ -271,7 +365,7 @@ int AgentNode::run() {
       if (d.world_id() == world_id_) {
         const std::string detail = d.detail();
         lock.unlock();
-        log_->info("mission DONE at step {}: {} ({} steps flown by this agent)", d.step(), detail, steps);
+        log_->info("mission DONE at step {}: {} ({} steps flown by this agent)", d.step(), detail, steps_.load());
         // Same meaning as the world's exit code: finished (complete or step limit) is
         // success, an interrupted mission 130, any other abort a failure.
         if (detail.rfind("complete", 0) == 0 || detail.rfind("step_limit", 0) == 0) return kExitOk;
@@ -293,65 +387,15 @@ int AgentNode::run() {
       return kExitFailure;
     }
 
-    // Newest reading first; older unprocessed ones are stale.
-    if (!readings_.empty()) {
-      auto newest = std::prev(readings_.end());
-      swarm::SensorReading reading = std::move(newest->second);
-      readings_.clear();
-      if (static_cast<std::int64_t>(reading.step) <= sensed) {
-        warn_once("old_reading", "ignoring a reading for an old step " + std::to_string(reading.step));
-      } else if (reading.agent != static_cast<std::uint32_t>(id_)) {
-        warn_once("reading_id", "ignoring a reading for agent " + std::to_string(reading.agent));
-      } else {
-        lock.unlock();
-        if (sensed >= 0 && static_cast<std::int64_t>(reading.step) != sensed + 1)
-          log_->warn("step {} follows step {}: missed steps in between", reading.step, sensed);
-        swarm::Share share;
-        try {
-          share = agent.sense(reading);
-        } catch (const std::exception& e) {
-          log_->error("sense failed at step {}: {}", reading.step, e.what());
-          return kExitFailure;
-        }
-        sensed = reading.step;
-        auto msg = dds::to_idl(share);
-        if (!share_w_.write(msg)) log_->warn("could not publish the share of step {}", sensed);
-        lock.lock();
-      }
-    }
-    // Drop inboxes for steps already handled or older than the last reading.
-    for (auto it = inboxes_.begin(); it != inboxes_.end();) {
-      const auto step = static_cast<std::int64_t>(it->first);
-      if (step < sensed || step <= acted) {
-        warn_once("old_inbox", "ignoring an inbox for an old step " + std::to_string(step));
-        it = inboxes_.erase(it);
-      } else {
-        ++it;
-      }
-    }
-    if (auto it = inboxes_.find(static_cast<std::uint32_t>(sensed)); sensed >= 0 && it != inboxes_.end()) {
-      swarm::Inbox inbox = std::move(it->second);
-      inboxes_.erase(it);
-      lock.unlock();
-      if (inbox.dst != static_cast<std::uint32_t>(id_)) {
-        warn_once("inbox_id", "ignoring an inbox for agent " + std::to_string(inbox.dst));
-      } else {
-        swarm::AgentOutput out;
-        try {
-          out = agent.act(inbox);
-        } catch (const std::exception& e) {
-          log_->error("act failed at step {}: {}", inbox.step, e.what());
-          return kExitFailure;
-        }
-        acted = sensed;
-        ++steps;
-        auto cmd = dds::to_idl(out.command);
-        auto tel = dds::to_idl(out.telemetry);
-        if (!command_w_.write(cmd)) log_->warn("could not publish the command of step {}", acted);
-        if (!telemetry_w_.write(tel)) log_->warn("could not publish the telemetry of step {}", acted);
-      }
+    // Samples that came before the loop started (normally the listener threads do this).
+    lock.unlock();
+    {
+      std::lock_guard<std::mutex> work(work_m_);
       lock.lock();
+      if (!exit_code_)
+        if (const int rc = step_work(lock); rc >= 0) exit_code_ = rc;
     }
+    if (exit_code_) return *exit_code_;
 
     // Quiet for a while: say READY again (a LOST agent rejoins this way); quiet for
     // much longer: the world is gone or stuck.
@@ -363,7 +407,7 @@ int AgentNode::run() {
     }
     if (quiet > reannounce_s && seconds_since(last_announce) > reannounce_s) {
       lock.unlock();
-      announce(dds::state::kReady, static_cast<std::uint32_t>(std::max<std::int64_t>(sensed, 0)));
+      announce(dds::state::kReady, static_cast<std::uint32_t>(std::max<std::int64_t>(sensed_, 0)));
       last_announce = Clock::now();
       lock.lock();
     }

@@ -208,6 +208,7 @@ class WorldNode {
           break;
         }
         current_step_ = k;
+        accepted_this_step_.fill(0);
         for (int id : std::exchange(ready_events_, {}))
           if (!world_.active(id)) {
             log_->info("agent {} announced READY again: rejoins at step {}", id, k);
@@ -391,6 +392,10 @@ class WorldNode {
       last = item.step;
       bytes_in_ += bytes;
       queue.push_back(std::move(item));
+      // Wake the step loop only once it may have all it waits for: one wake-up per phase
+      // instead of one per sample (context switches were the DDS system's main cost).
+      const int slot = slot_of(queue.back());
+      if (++accepted_this_step_[slot] < wanted_count_ || slot != wanted_slot_) return;
     }
     cv_.notify_all();
   }
@@ -444,6 +449,8 @@ class WorldNode {
   bool collect(std::vector<T>& queue, std::vector<T>& out, const std::vector<int>& expected, std::uint32_t k,
                Clock::time_point deadline, const char* what) {
     std::unique_lock<std::mutex> lock(m_);
+    wanted_slot_ = slot_of(T{});
+    wanted_count_ = expected.size();
     auto have = [&](int id) {
       return std::any_of(queue.begin(), queue.end(), [&](const T& x) { return id_of(x) == id && x.step == k; });
     };
@@ -458,6 +465,7 @@ class WorldNode {
                  world_.config().runtime.step_timeout_s);
     }
     for (int id : std::exchange(stopping_, {})) log_->warn("agent {} is stopping", id);
+    wanted_slot_ = -1;
     out = std::exchange(queue, {});
     return true;
   }
@@ -543,6 +551,9 @@ class WorldNode {
   std::vector<std::uint8_t> lost_;                  // mirror of World::active, for on_status
   std::uint32_t current_step_ = 0;
   std::array<std::vector<std::int64_t>, 3> last_step_;  // per kind and id: step of the last queued sample
+  std::array<std::size_t, 3> accepted_this_step_{};     // per kind: samples queued for current_step_
+  int wanted_slot_ = -1;                                 // the kind collect() waits for, -1: none
+  std::size_t wanted_count_ = 0;                         // and how many it expects
   std::set<dds::ParticipantKey> other_world_;       // participants that announced for another world
   std::map<std::string, std::uint64_t> shell_rejections_;
   std::uint64_t bytes_in_ = 0, bytes_out_ = 0;       // CDR payload received / written to agents
