@@ -1,7 +1,7 @@
 // swarm-agent: one UAV as its own process. A thin DDS shell around swarm::Agent
 // (DESIGN.md sec. 3): reads the mission from swarm/mission, announces READY once its
 // readers and writers matched the world's, then per step turns a SensorReading into a
-// Share and an Inbox into a Command + MapTelemetry. Exits 0 when the world announces
+// Share and an Inbox into a Command (with the fused map). Exits 0 when the world announces
 // DONE of a finished mission (complete or step limit), 130 when interrupted, 1 when the
 // mission was aborted, the world disappears or never comes, 2 on a rejected mission.
 #include <CLI/CLI.hpp>
@@ -72,7 +72,6 @@ class AgentNode {
                  [this](idl::Inbox&& b, const auto& info) { on_inbox(std::move(b), info); }, wake()),
         share_w_(node_, dds::topic::kShare, dds::profile::kStepWriter, wake()),
         command_w_(node_, dds::topic::kCommand, dds::profile::kStepWriter, wake()),
-        telemetry_w_(node_, dds::topic::kTelemetry, dds::profile::kStepWriter, wake()),
         status_w_(node_, dds::topic::kStatus, dds::profile::kStateWriter, wake()) {}
 
   ~AgentNode() { node_.close(); }  // no callback may run while the members go away
@@ -169,7 +168,7 @@ class AgentNode {
   bool matched() const {
     const auto& w = *world_key_;
     return sensor_r_.matched_with(w) && inbox_r_.matched_with(w) && share_w_.matched_with(w) &&
-           command_w_.matched_with(w) && telemetry_w_.matched_with(w) && mission_r_.matched_with(w);
+           command_w_.matched_with(w) && mission_r_.matched_with(w);
   }
   void announce(const char* state, std::uint32_t step, const std::string& detail = {}) {
     idl::Status s;
@@ -220,7 +219,6 @@ class AgentNode {
   dds::Reader<idl::Inbox, idl::InboxPubSubType> inbox_r_;
   dds::Writer<idl::Share, idl::SharePubSubType> share_w_;
   dds::Writer<idl::Command, idl::CommandPubSubType> command_w_;
-  dds::Writer<idl::MapTelemetry, idl::MapTelemetryPubSubType> telemetry_w_;
   dds::Writer<idl::Status, idl::StatusPubSubType> status_w_;
 };
 
@@ -277,10 +275,8 @@ int AgentNode::step_work(std::unique_lock<std::mutex>& lock) {
         lock.lock();
         return kExitFailure;
       }
-      auto cmd = dds::to_idl(out.command);
-      auto tel = dds::to_idl(out.telemetry);
+      auto cmd = dds::to_idl(out);
       if (!command_w_.write(cmd)) log_->warn("could not publish the command of step {}", inbox.step);
-      if (!telemetry_w_.write(tel)) log_->warn("could not publish the telemetry of step {}", inbox.step);
       lock.lock();
       acted_ = inbox.step;
       ++steps_;
@@ -327,9 +323,9 @@ int AgentNode::run() {
                       [&] { return stop_ || matched(); })) {
     const auto& w = *world_key_;
     log_->error("the world's endpoints did not match within {} s (sensor {}, inbox {}, share {}, command {}, "
-                "telemetry {}, mission {})",
+                "mission {})",
                 wait_s_, sensor_r_.matched_with(w), inbox_r_.matched_with(w), share_w_.matched_with(w),
-                command_w_.matched_with(w), telemetry_w_.matched_with(w), mission_r_.matched_with(w));
+                command_w_.matched_with(w), mission_r_.matched_with(w));
     return kExitFailure;
   }
   if (stop_) return kExitInterrupted;

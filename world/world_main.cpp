@@ -108,15 +108,10 @@ class WorldNode {
                  wake()),
         command_r_(node_, dds::topic::kCommand, dds::profile::kStepReader,
                    [this](idl::Command&& c, const auto& info) {
-                     push(commands_, dds::from_idl(c), info, idl::Command::getCdrSerializedSize(c));
+                     const auto bytes = idl::Command::getCdrSerializedSize(c);
+                     push(commands_, dds::from_idl(std::move(c)), info, bytes);
                    },
-                   wake()),
-        telemetry_r_(node_, dds::topic::kTelemetry, dds::profile::kStepReader,
-                     [this](idl::MapTelemetry&& m, const auto& info) {
-                       const auto bytes = idl::MapTelemetry::getCdrSerializedSize(m);
-                       push(telemetry_, dds::from_idl(std::move(m)), info, bytes);
-                     },
-                     wake()) {
+                   wake()) {
     ready_.assign(n_ + 1, 0);
     lost_.assign(n_ + 1, 0);
     keys_.assign(n_ + 1, dds::ParticipantKey{});
@@ -251,13 +246,18 @@ class WorldNode {
       }
       lap(3);
       // 4. act
-      std::vector<swarm::Command> commands;
-      std::vector<swarm::MapTelemetry> telemetry;
-      const auto act_deadline = Clock::now() + timeout;
-      if (!collect(commands_, commands, receivers, k, act_deadline, "command") ||
-          !collect(telemetry_, telemetry, receivers, k, act_deadline, "telemetry")) {
+      std::vector<swarm::AgentOutput> acts;
+      if (!collect(commands_, acts, receivers, k, Clock::now() + timeout, "command")) {
         world_.abort("interrupted");
         break;
+      }
+      std::vector<swarm::Command> commands;
+      std::vector<swarm::MapTelemetry> telemetry;
+      commands.reserve(acts.size());
+      telemetry.reserve(acts.size());
+      for (auto& a : acts) {
+        commands.push_back(std::move(a.command));
+        telemetry.push_back(std::move(a.telemetry));
       }
       lap(4);
       const swarm::StepRecord rec = world_.finish_step(commands, telemetry);
@@ -280,7 +280,7 @@ class WorldNode {
     if (world_.step() > 0) {
       const double ms = 1000.0 / world_.step();
       log_->info("per step (ms): sense+publish readings {:.3f}, wait shares {:.3f}, relay {:.3f}, publish inboxes "
-                 "{:.3f}, wait commands+telemetry {:.3f}, finish+record+truth {:.3f}",
+                 "{:.3f}, wait commands {:.3f}, finish+record+truth {:.3f}",
                  phase_s_[0] * ms, phase_s_[1] * ms, phase_s_[2] * ms, phase_s_[3] * ms, phase_s_[4] * ms,
                  phase_s_[5] * ms);
     }
@@ -300,7 +300,7 @@ class WorldNode {
     return all;
   }
   /// CDR payload bytes of the step samples: world -> agents (readings, inboxes) and
-  /// agents -> world (accepted shares, commands, telemetry).
+  /// agents -> world (accepted shares, commands with their maps).
   std::pair<std::uint64_t, std::uint64_t> payload_bytes() {
     std::lock_guard<std::mutex> lock(m_);
     return {bytes_out_, bytes_in_};
@@ -325,11 +325,11 @@ class WorldNode {
     };
   }
   static const char* kind_of(const swarm::Share&) { return "share"; }
-  static const char* kind_of(const swarm::Command&) { return "command"; }
-  static const char* kind_of(const swarm::MapTelemetry&) { return "telemetry"; }
+  static const char* kind_of(const swarm::AgentOutput&) { return "command"; }
   static int slot_of(const swarm::Share&) { return 0; }
-  static int slot_of(const swarm::Command&) { return 1; }
-  static int slot_of(const swarm::MapTelemetry&) { return 2; }
+  static int slot_of(const swarm::AgentOutput&) { return 1; }
+  static std::uint32_t step_of(const swarm::Share& s) { return s.step; }
+  static std::uint32_t step_of(const swarm::AgentOutput& a) { return a.command.step; }
 
   static std::string hex(const dds::ParticipantKey& k) {
     static const char* digits = "0123456789abcdef";
@@ -358,10 +358,11 @@ class WorldNode {
       if (o.cell_index >= static_cast<std::uint32_t>(cells_)) return "bad_observation";
     return "";
   }
-  const char* malformed(const swarm::Command& c) const { return static_cast<int>(c.turn) > 2 ? "bad_turn" : ""; }
-  const char* malformed(const swarm::MapTelemetry& m) const {
-    if (static_cast<int>(m.q.size()) != cells_) return "bad_size";
-    if (!swarm::all_finite(m.q)) return "non_finite";
+  /// A command and its map are one sample: refused as a whole.
+  const char* malformed(const swarm::AgentOutput& a) const {
+    if (static_cast<int>(a.command.turn) > 2) return "bad_turn";
+    if (static_cast<int>(a.telemetry.q.size()) != cells_) return "bad_size";
+    if (!swarm::all_finite(a.telemetry.q)) return "non_finite";
     return "";
   }
   /// Queues a step message if it was written by the process that announced READY for
@@ -384,12 +385,13 @@ class WorldNode {
       }
       // A second sample for a step already queued is a duplicate, also when it comes late.
       auto& last = last_step_[slot_of(item)][id];
-      if (last == static_cast<std::int64_t>(item.step)) return refuse(kind, "duplicate", id, from);
-      if (item.step != current_step_)
+      const std::uint32_t step = step_of(item);
+      if (last == static_cast<std::int64_t>(step)) return refuse(kind, "duplicate", id, from);
+      if (step != current_step_)
         return refuse(kind, "wrong_step", id, from,
-                      "step " + std::to_string(item.step) + " during step " + std::to_string(current_step_));
+                      "step " + std::to_string(step) + " during step " + std::to_string(current_step_));
       if (const char* why = malformed(item); *why) return refuse(kind, why, id, from);
-      last = item.step;
+      last = step;
       bytes_in_ += bytes;
       queue.push_back(std::move(item));
       // Wake the step loop only once it may have all it waits for: one wake-up per phase
@@ -440,7 +442,7 @@ class WorldNode {
   bool matched(int id) const {
     const auto& k = keys_[id];
     return sensor_w_[id - 1]->matched_with(k) && inbox_w_[id - 1]->matched_with(k) && share_r_.matched_with(k) &&
-           command_r_.matched_with(k) && telemetry_r_.matched_with(k);
+           command_r_.matched_with(k);
   }
   /// Moves everything received into `out` once every expected id sent one for step k,
   /// or at the deadline (then logs who missed it). Messages of other steps are passed on
@@ -452,7 +454,7 @@ class WorldNode {
     wanted_slot_ = slot_of(T{});
     wanted_count_ = expected.size();
     auto have = [&](int id) {
-      return std::any_of(queue.begin(), queue.end(), [&](const T& x) { return id_of(x) == id && x.step == k; });
+      return std::any_of(queue.begin(), queue.end(), [&](const T& x) { return id_of(x) == id && step_of(x) == k; });
     };
     auto complete = [&] { return std::all_of(expected.begin(), expected.end(), have); };
     cv_.wait_until(lock, deadline, [&] { return stop_ || complete(); });
@@ -470,8 +472,7 @@ class WorldNode {
     return true;
   }
   static int id_of(const swarm::Share& s) { return static_cast<int>(s.src); }
-  static int id_of(const swarm::Command& c) { return static_cast<int>(c.agent); }
-  static int id_of(const swarm::MapTelemetry& m) { return static_cast<int>(m.agent); }
+  static int id_of(const swarm::AgentOutput& a) { return static_cast<int>(a.command.agent); }
 
   void announce(const char* state, std::uint32_t step, const std::string& detail) {
     idl::Status s;
@@ -550,8 +551,8 @@ class WorldNode {
   std::vector<dds::ParticipantKey> keys_;  // participant of each agent's latest READY
   std::vector<std::uint8_t> lost_;                  // mirror of World::active, for on_status
   std::uint32_t current_step_ = 0;
-  std::array<std::vector<std::int64_t>, 3> last_step_;  // per kind and id: step of the last queued sample
-  std::array<std::size_t, 3> accepted_this_step_{};     // per kind: samples queued for current_step_
+  std::array<std::vector<std::int64_t>, 2> last_step_;  // per kind and id: step of the last queued sample
+  std::array<std::size_t, 2> accepted_this_step_{};     // per kind: samples queued for current_step_
   int wanted_slot_ = -1;                                 // the kind collect() waits for, -1: none
   std::size_t wanted_count_ = 0;                         // and how many it expects
   std::set<dds::ParticipantKey> other_world_;       // participants that announced for another world
@@ -560,8 +561,7 @@ class WorldNode {
   int cells_ = 0;
   std::vector<int> ready_events_, stopping_;
   std::vector<swarm::Share> shares_;
-  std::vector<swarm::Command> commands_;
-  std::vector<swarm::MapTelemetry> telemetry_;
+  std::vector<swarm::AgentOutput> commands_;  // commands with their maps
   std::set<std::string> logged_rejections_;
   std::set<int> detected_, confirmed_;
   double steps_per_s_ = 0;
@@ -576,7 +576,6 @@ class WorldNode {
   dds::Reader<idl::Status, idl::StatusPubSubType> status_r_;
   dds::Reader<idl::Share, idl::SharePubSubType> share_r_;
   dds::Reader<idl::Command, idl::CommandPubSubType> command_r_;
-  dds::Reader<idl::MapTelemetry, idl::MapTelemetryPubSubType> telemetry_r_;
   std::vector<std::unique_ptr<SensorWriter>> sensor_w_;
   std::vector<std::unique_ptr<InboxWriter>> inbox_w_;
 };

@@ -146,6 +146,21 @@ Command from_idl(const idl::Command& c) {
   return o;
 }
 
+idl::Command to_idl(const AgentOutput& out) {
+  idl::Command o = to_idl(out.command);
+  o.q(out.telemetry.q);
+  return o;
+}
+
+AgentOutput from_idl(idl::Command&& c) {
+  AgentOutput o;
+  o.command = from_idl(static_cast<const idl::Command&>(c));
+  o.telemetry.step = c.step();
+  o.telemetry.agent = c.agent();
+  o.telemetry.q = std::move(c.q());
+  return o;
+}
+
 idl::MapTelemetry to_idl(const MapTelemetry& m) {
   idl::MapTelemetry o;
   o.step(m.step);

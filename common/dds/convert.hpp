@@ -22,6 +22,10 @@ Inbox from_idl(const idl::Inbox& b);
 
 idl::Command to_idl(const Command& c);
 Command from_idl(const idl::Command& c);
+/// The act sample: the command with the fused map (telemetry.q) inside.
+idl::Command to_idl(const AgentOutput& out);
+/// Splits an act sample into the command and the telemetry World::finish_step takes.
+AgentOutput from_idl(idl::Command&& c);
 
 idl::MapTelemetry to_idl(const MapTelemetry& m);
 MapTelemetry from_idl(const idl::MapTelemetry& m);

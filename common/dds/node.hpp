@@ -46,7 +46,6 @@ int resolve_domain(int cli = -1);
 namespace topic {
 inline constexpr const char* kShare = "swarm/share";
 inline constexpr const char* kCommand = "swarm/command";
-inline constexpr const char* kTelemetry = "swarm/telemetry";
 inline constexpr const char* kGroundTruth = "swarm/ground_truth";
 inline constexpr const char* kMission = "swarm/mission";
 inline constexpr const char* kStatus = "swarm/status";

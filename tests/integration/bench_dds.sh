@@ -10,12 +10,12 @@
 #   * DDS round-trip time between two processes (swarm-ddsping, swarm step QoS,
 #     RELIABLE) with 10 KB and 160 KB samples: median and p99.
 #
-#   bench_dds.sh OUT.md [STEPS]      (env: SWARM_BIN_DIR = build dir, default build/;
+#   bench_dds.sh OUT.md [STEPS=1000] (env: SWARM_BIN_DIR = build dir, default build/;
 #                                     BENCH_DOMAIN, default 160)
 set -u
 (($# >= 1)) || { echo "usage: $0 OUT.md [STEPS]" >&2; exit 2; }
 out=$1
-steps=${2:-300}
+steps=${2:-1000}  # long enough that start-up (first samples, page faults) is noise
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 bin=${SWARM_BIN_DIR:-$root/build}
 bin=$(cd "$bin" && pwd)

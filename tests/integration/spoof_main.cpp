@@ -96,11 +96,9 @@ struct StepWriters {
   explicit StepWriters(dds::Node& node, Shared& sh)
       : share(node, dds::topic::kShare, dds::profile::kStepWriter, sh.wake()),
         command(node, dds::topic::kCommand, dds::profile::kStepWriter, sh.wake()),
-        telemetry(node, dds::topic::kTelemetry, dds::profile::kStepWriter, sh.wake()),
         status(node, dds::topic::kStatus, dds::profile::kStateWriter, sh.wake()) {}
   W<idl::Share, idl::SharePubSubType> share;
   W<idl::Command, idl::CommandPubSubType> command;
-  W<idl::MapTelemetry, idl::MapTelemetryPubSubType> telemetry;
   W<idl::Status, idl::StatusPubSubType> status;
 
   void ready(std::uint32_t id, const std::string& wid, const std::string& hash) {
@@ -116,13 +114,9 @@ struct StepWriters {
     auto m = dds::to_idl(s);
     share.write(m);
   }
-  void write(swarm::Command c) {
-    auto m = dds::to_idl(c);
+  void write(const swarm::AgentOutput& o) {
+    auto m = dds::to_idl(o);
     command.write(m);
-  }
-  void write(swarm::MapTelemetry t) {
-    auto m = dds::to_idl(t);
-    telemetry.write(m);
   }
 };
 
@@ -155,7 +149,7 @@ void run_rogue(int domain, const std::string& wid, int claim, double timeout) {
   const std::string hash = sh.mission->mission_hash();
   const std::size_t cells = static_cast<std::size_t>(cfg.grid.cells_x) * cfg.grid.cells_y;
   // Let the world's readers match ours first (else the samples go nowhere).
-  wait_for(sh, 5, [&] { return out.share.matched() > 0 && out.command.matched() > 0 && out.telemetry.matched() > 0; });
+  wait_for(sh, 5, [&] { return out.share.matched() > 0 && out.command.matched() > 0; });
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   out.ready(99, wid, hash);
   out.ready(static_cast<std::uint32_t>(claim), wid, hash);
@@ -177,23 +171,18 @@ void run_rogue(int domain, const std::string& wid, int claim, double timeout) {
         s.src = id;
         s.h = map;
         out.write(s);
-        swarm::Command c;
-        c.step = step;
-        c.agent = id;
-        c.turn = swarm::Turn::Left;
+        swarm::AgentOutput c;
+        c.command.step = c.telemetry.step = step;
+        c.command.agent = c.telemetry.agent = id;
+        c.command.turn = swarm::Turn::Left;
+        c.telemetry.q = map;
         out.write(c);
-        swarm::MapTelemetry t;
-        t.step = step;
-        t.agent = id;
-        t.q = map;
-        out.write(t);
       }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   out.share.wait_acked(2.0);
   out.command.wait_acked(2.0);
-  out.telemetry.wait_acked(2.0);
   out.ready(static_cast<std::uint32_t>(claim), "some-other-world", hash);
 }
 
@@ -229,7 +218,7 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
   const auto w = *sh.world;
   if (!wait_for(sh, timeout, [&] {
         return sensor.matched_with(w) && inbox.matched_with(w) && out.share.matched_with(w) &&
-               out.command.matched_with(w) && out.telemetry.matched_with(w);
+               out.command.matched_with(w);
       })) {
     std::cerr << "swarm-spoof: the world's endpoints did not match\n";
     return 1;
@@ -278,31 +267,24 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
     }
     const auto o = agent.act(b);
     if (k == inject) {
-      auto c = o.command;
-      c.step = k + 5;
+      auto c = o;
+      c.command.step = k + 5;
       out.write(c);
-      c = o.command;
-      c.turn = static_cast<swarm::Turn>(7);
+      c = o;
+      c.command.turn = static_cast<swarm::Turn>(7);
       out.write(c);
-      auto t = o.telemetry;
-      t.step = k + 5;
-      out.write(t);
-      t = o.telemetry;
-      t.q.push_back(0.f);
-      out.write(t);
-      t = o.telemetry;
-      t.q[5] = kNaN;
-      out.write(t);
-      t = o.telemetry;
-      t.q[1] = kInf;
-      out.write(t);
+      c = o;
+      c.telemetry.q.push_back(0.f);
+      out.write(c);
+      c = o;
+      c.telemetry.q[5] = kNaN;
+      out.write(c);
+      c = o;
+      c.telemetry.q[1] = kInf;
+      out.write(c);
     }
-    out.write(o.command);
-    out.write(o.telemetry);
-    if (k == inject) {
-      out.write(o.command);
-      out.write(o.telemetry);
-    }
+    out.write(o);
+    if (k == inject) out.write(o);  // duplicate
   }
 }
 

@@ -59,15 +59,15 @@ print("rejections:", json.dumps(rej, sort_keys=True))
 ok = True
 # Injected once by the legit agent 4 at step 20: exact counts.
 exact = {"share.wrong_step": 1, "share.bad_size": 1, "share.non_finite": 2, "share.duplicate": 1,
-         "command.wrong_step": 1, "command.bad_turn": 1, "command.duplicate": 1,
-         "telemetry.wrong_step": 1, "telemetry.bad_size": 1, "telemetry.non_finite": 2, "telemetry.duplicate": 1,
+         "command.wrong_step": 1, "command.bad_turn": 1, "command.bad_size": 1, "command.non_finite": 2,
+         "command.duplicate": 1,
          "ready.unknown_id": 1, "ready.duplicate_id": 1, "ready.wrong_mission": 1}
 for k, v in exact.items():
     if rej.get(k) != v:
         print(f"  {k}: expected {v}, got {rej.get(k)}"); ok = False
 # From the rogue: at least one each (it writes 12 of each while the mission runs).
-for k in ["share.unknown_id", "command.unknown_id", "telemetry.unknown_id", "share.foreign_participant",
-          "command.foreign_participant", "telemetry.foreign_participant", "ready.foreign_world"]:
+for k in ["share.unknown_id", "command.unknown_id", "share.foreign_participant",
+          "command.foreign_participant", "ready.foreign_world"]:
     if rej.get(k, 0) < 1:
         print(f"  {k}: expected >= 1, got {rej.get(k)}"); ok = False
 # Logged exactly once per kind, reason, claimed id and source participant.
@@ -79,7 +79,7 @@ for key, n in seen.items():
 by_reason = collections.Counter((kind, reason, agent) for kind, agent, _, reason in seen)
 expect_logged = [(k.split(".")[0], k.split(".")[1], a) for k, a in
                  [("share.wrong_step", "4"), ("share.bad_size", "4"), ("share.non_finite", "4"),
-                  ("share.duplicate", "4"), ("command.bad_turn", "4"), ("telemetry.non_finite", "4"),
+                  ("share.duplicate", "4"), ("command.bad_turn", "4"), ("command.non_finite", "4"),
                   ("share.unknown_id", "99"), ("share.foreign_participant", "2"), ("ready.unknown_id", "99"),
                   ("ready.duplicate_id", "2"), ("ready.wrong_mission", "2"), ("ready.foreign_world", "2")]]
 for key in expect_logged:

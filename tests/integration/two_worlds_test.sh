@@ -75,7 +75,7 @@ for w in "AB":
         print(f"  world {w}: unexpected rejections {bad}"); ok = False
 # While both ran, each world received the other's step samples on the shared topics.
 total = sum(v for w in "AB" for k, v in json.load(open(f"{sys.argv[1]}/{w}/summary.json"))["rejections"].items()
-            if k.split(".")[0] in ("share", "command", "telemetry"))
+            if k.split(".")[0] in ("share", "command"))
 print("foreign step samples refused (both worlds):", total)
 if total < 1:
     print("  the missions did not overlap: no foreign step sample seen"); ok = False
