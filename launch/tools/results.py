@@ -254,8 +254,22 @@ def claims(data):
                   f"AMCT increases with p_f at p_d = {pd} (Fig. 33)", +1, "5.5",
                   short=["p_f=0.2", "p_f=0.3", "p_f=0.4"])
     trend("s56_range", ["R_c=800", "R_c=1000", "R_c=1200", "R_c=1500", "R_c=1800"],
-          "AMCT decreases with R_c and is essentially unchanged once R_c no longer binds (Fig. 34, η̄ ≤ 0.1)",
-          -1, "5.6", flat_last=True)
+          "AMCT decreases with R_c over the paper's ranges 800-1800 m (Fig. 34, η̄ ≤ 0.1)", -1, "5.6")
+    e = "s56_range"
+    beyond = ["R_c=1800", "R_c=2400", "R_c=3000", "R_c=4000"]
+    if e in data and all(g in data[e]["groups"] for g in beyond):
+        # Flat = the last steps, where R_c no longer binds (>= the diagonal, 2828 m), are
+        # not significant, while the steps below are.
+        ms = [M(data, e, g, "mission_time_s") for g in beyond]
+        ws = [welch(ms[i + 1], ms[i]) for i in range(len(ms) - 1)]
+        steps = [f"{a}→{b}: {diff_text(w, 's')}" for a, b, w in zip(beyond, beyond[1:], ws)]
+        last = direction(ws[-1], -1)
+        verdict = ("**holds** (3000→4000 m n.s.)" if last == "n.s." else
+                   "**does not hold** (3000→4000 m still " + ("lower" if last == "yes" else "higher") + ")")
+        add("5.6", "AMCT is essentially unchanged once R_c no longer binds (Fig. 34); ranges beyond the "
+                   "region's diagonal (2828 m) are ours",
+            "AMCT " + ", ".join(f"{g}: {mci(m, 's')}" for g, m in zip(beyond, ms)) + "; steps " + "; ".join(steps),
+            verdict)
     e = "s56_range"
     if e in data:
         order = ["R_c=800", "R_c=1000", "R_c=1200", "R_c=1500", "R_c=1800"]
