@@ -488,10 +488,13 @@ and reports `infeasible` (seed 29 of Group B: A_2 and A_4 meet in the corner cel
 (50, 47) at t = 66.4 s, both with `infeasible` plans in the steps before). The paper
 shows its collision claim for Scenario 1 only (Figs. 14, 18).
 
-**Communication range (Sec. 5.6).** The AMCT falls with R_c at every step, by less and
-less, but the last step (1500 → 1800 m) is still significant with 100 runs: the region's
-diagonal is 2.83 km, so at 1800 m the range still binds in some runs (the start graph and
-λ₂ show it), and the curve has not fully flattened where the paper sees it flat.
+**Communication range (Sec. 5.6).** Over the paper's ranges (800-1800 m) the AMCT falls
+at every step, by less and less, and the last of them (1500 → 1800 m) is still
+significant with 100 runs: the region's diagonal is 2.83 km, so at 1800 m the range still
+binds in some runs (the start graph and λ₂ show it). The paper's "essentially unchanged
+once R_c is large enough" is therefore tested on ranges of ours beyond the diagonal
+(2400, 3000, 4000 m): there the curve is flat, and at 3000 and 4000 m the missions are
+the same run for run, because no disk (26) and no potential (28) ever binds.
 
 **Uncooperative maps (Sec. 5.7).** Without fusion each map moves by the full v per
 observation instead of v/N, so a map confirms cells after fewer looks of its own UAV, and

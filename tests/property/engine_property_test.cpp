@@ -14,6 +14,7 @@
 #include "engine.hpp"
 #include "gen_util.hpp"
 #include "swarm/config.hpp"
+#include "swarm/maps.hpp"
 
 namespace swarm {
 namespace {
@@ -85,6 +86,8 @@ RC_GTEST_PROP(EngineProperty, UavsNeverLeaveTheRegion, ()) {
       const Agent& a = engine->agent(id);
       for (double q : a.q()) RC_ASSERT(q >= -q_max && q <= q_max);
       for (double e : a.eta()) RC_ASSERT(e > 0.0 && e <= 1.0);
+      // The agent recomputes (15) only where Q changed: its map must equal a fresh one.
+      for (std::size_t c = 0; c < a.q().size(); ++c) RC_ASSERT(a.eta()[c] == uncertainty(a.q()[c], cfg.maps.k_eta));
       for (double s : a.pheromone()) RC_ASSERT(std::isfinite(s) && s >= 0.0);
     }
     RC_ASSERT(rec.metrics.coverage >= 0.0 && rec.metrics.coverage <= 1.0);

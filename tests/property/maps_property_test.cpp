@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -205,6 +206,45 @@ RC_GTEST_PROP(PheromoneProperty, ReleaseAddsExactlyDsPerSwitchWithoutEvaporation
   field.step(f.s, release, uniform(0.01, 0.99), 0.0, d_s);
   const double after = std::accumulate(f.s.begin(), f.s.end(), 0.0);
   RC_ASSERT(std::abs(after - (before + open * d_s)) <= 1e-9 * std::max(before + open * d_s, 1.0));
+}
+
+// (18)-(19) written out cell by cell with bounds checks, as the paper states them: the
+// optimised PheromoneField::step must give the same doubles, bit for bit.
+std::vector<double> pheromone_reference(int lx, int ly, std::vector<double> s, const std::vector<std::uint8_t>& release,
+                                        double g_s, double e_s, double d_s) {
+  std::vector<double> give(s.size());
+  for (int n = 0; n < ly; ++n)
+    for (int m = 0; m < lx; ++m) {
+      const int c = m + n * lx;
+      const int neighbours = (1 + (m > 0) + (m < lx - 1)) * (1 + (n > 0) + (n < ly - 1)) - 1;
+      s[c] += release[c] ? d_s : 0.0;
+      give[c] = neighbours == 0 ? 0.0 : g_s * s[c] / neighbours;
+    }
+  std::vector<double> out(s.size());
+  for (int n = 0; n < ly; ++n)
+    for (int m = 0; m < lx; ++m) {
+      double g = 0;
+      for (int nn = std::max(n - 1, 0); nn <= std::min(n + 1, ly - 1); ++nn)
+        for (int mm = std::max(m - 1, 0); mm <= std::min(m + 1, lx - 1); ++mm) g += give[mm + nn * lx];
+      const int c = m + n * lx;
+      g -= give[c];
+      out[c] = (1 - e_s) * ((1 - g_s) * s[c] + g);
+    }
+  return out;
+}
+
+RC_GTEST_PROP(PheromoneProperty, EqualsTheCellByCellReferenceExactly, ()) {
+  auto f = random_field();
+  const Grid grid(f.lx, f.ly, 40.0, 400.0, 0.1, 60.0);
+  PheromoneField field(grid);
+  const double g_s = uniform(0.01, 0.99);
+  const double e_s = uniform(0.0, 0.99);
+  const double d_s = uniform(0.0, 10.0);
+  std::vector<std::uint8_t> release(f.s.size());
+  for (auto& r : release) r = *rc::gen::inRange(0, 2);
+  const auto expected = pheromone_reference(f.lx, f.ly, f.s, release, g_s, e_s, d_s);
+  field.step(f.s, release, g_s, e_s, d_s);
+  for (std::size_t c = 0; c < expected.size(); ++c) RC_ASSERT(f.s[c] == expected[c]);
 }
 
 }  // namespace
