@@ -161,13 +161,18 @@ RandomField random_field() {
   return f;
 }
 
+// G_s, E_s, d_s of (18)-(19) drawn over their valid ranges.
+struct PheromoneRates {
+  double g_s = uniform(0.01, 0.99);
+  double e_s = uniform(0.0, 0.99);
+  double d_s = uniform(0.0, 10.0);
+};
+
 RC_GTEST_PROP(PheromoneProperty, StaysNonNegative, ()) {
   auto f = random_field();
   const Grid grid(f.lx, f.ly, 40.0, 400.0, 0.1, 60.0);
   PheromoneField field(grid);
-  const double g_s = uniform(0.01, 0.99);
-  const double e_s = uniform(0.0, 0.99);
-  const double d_s = uniform(0.0, 10.0);
+  const auto [g_s, e_s, d_s] = PheromoneRates{};
   const int steps = *rc::gen::inRange(1, 6);
   for (int k = 0; k < steps; ++k) {
     std::vector<std::uint8_t> release(f.s.size());
@@ -237,9 +242,7 @@ RC_GTEST_PROP(PheromoneProperty, EqualsTheCellByCellReferenceExactly, ()) {
   auto f = random_field();
   const Grid grid(f.lx, f.ly, 40.0, 400.0, 0.1, 60.0);
   PheromoneField field(grid);
-  const double g_s = uniform(0.01, 0.99);
-  const double e_s = uniform(0.0, 0.99);
-  const double d_s = uniform(0.0, 10.0);
+  const auto [g_s, e_s, d_s] = PheromoneRates{};
   std::vector<std::uint8_t> release(f.s.size());
   for (auto& r : release) r = *rc::gen::inRange(0, 2);
   const auto expected = pheromone_reference(f.lx, f.ly, f.s, release, g_s, e_s, d_s);
