@@ -25,7 +25,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import swarmstats as st  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-EXPERIMENTS = ["s51_revisit", "s52_topology", "s53_uavs", "s54_sensing", "s55_sensor", "s56_range",
+EXPERIMENTS = ["s51_revisit", "s51b_revisit_weight", "s52_topology", "s53_uavs", "s54_sensing", "s55_sensor", "s56_range",
                "s57_cooperation"]
 
 # The paper's target confirmation times (Sec. 5.1.1, 5.1.2, 5.2.1, 5.2.2), in s.
@@ -172,6 +172,24 @@ def claims(data):
             add("5.1", f"The revisit makes the global average uncertainty fall to 0 faster (Fig. 20): {what}",
                 f"on − off = {diff_text(w, 's')} (on {mci(M(data, e, a, m), 's')}, off {mci(M(data, e, b, m), 's')})",
                 VERDICT[direction(w, -1)])
+        e2 = "s51b_revisit_weight"
+        if e2 in data:
+            # Ours: is there a lambda_B that gives both? Every lambda_B > 0 against lambda_B = 0
+            # (which flies exactly as revisit off).
+            base = "lambda_B=0"
+            others = [g for g in data[e2]["groups"] if g != base]
+            parts, both = [], []
+            for g in others:
+                wc = welch(M(data, e2, g, "last_confirmation_s"), M(data, e2, base, "last_confirmation_s"))
+                wm = welch(M(data, e2, g, "mission_time_s"), M(data, e2, base, "mission_time_s"))
+                parts.append(f"{data[e2]['groups'][g]['label']}: confirmation {diff_text(wc, 's')}, "
+                             f"mission {diff_text(wm, 's')}")
+                both.append(direction(wc, -1) == "yes" and direction(wm, -1) == "yes")
+            add("5.1", "(ours) Is there a weight λ_B of the pheromone reward for which the revisit gives both? "
+                       "Each λ_B against λ_B = 0 (= revisit off)",
+                "; ".join(parts),
+                "**yes** for " + ", ".join(g for g, ok in zip(others, both) if ok) if any(both) else
+                "**no**: every λ_B > 0 confirms sooner and ends the mission later")
         w = welch(M(data, e, a, "revisited_rate_mean"), M(data, e, b, "revisited_rate_mean"))
         add("5.1", "The revisited rate (32) is higher with the revisit (Fig. 19)",
             f"mean over the mission, on − off = {diff_text(w, '%')}", VERDICT[direction(w, +1)])
@@ -330,6 +348,7 @@ def figures(docs, e):
 STUDY_METRICS = {
     "s51_revisit": ["confirm_T1_s", "confirm_T2_s", "confirm_T3_s", "unconfirmed_targets", "last_confirmation_s",
                     "mission_time_s", "t_eta_0.1_s", "revisited_rate_mean", "collisions"],
+    "s51b_revisit_weight": ["last_confirmation_s", "unconfirmed_targets", "mission_time_s", "t_eta_0.1_s"],
     "s52_topology": ["coverage_at_20s", "coverage_at_40s", "coverage_at_60s", "last_confirmation_s",
                      "mission_time_s", "steps_disconnected", "min_lambda2", "collisions"],
     "s53_uavs": ["mission_time_s", "last_confirmation_s", "t_eta_0.1_s"],
@@ -391,7 +410,7 @@ def write_report(docs):
     L.append("```sh\nlaunch/tools/reproduce.sh runs/repro 100 2     # all experiments: OUT, runs per group, jobs\n"
              "# which is, per experiment:\n"
              "launch/swarm experiment launch/experiments/s51_revisit.yaml --runs 100 --jobs 2 --out runs/repro/s51_revisit\n"
-             "# ... s52_topology s53_uavs s54_sensing s55_sensor s56_range s57_cooperation, then:\n"
+             "# ... s51b_revisit_weight s52_topology s53_uavs s54_sensing s55_sensor s56_range s57_cooperation, then:\n"
              "launch/tools/results.py --collect runs/repro      # copy summaries + figures to docs/results, write this file\n"
              "launch/swarm plot runs/repro/s51_revisit/runs/A_revisit_on/seed1   # any run folder\n```\n")
     # claims
@@ -476,7 +495,13 @@ mission time are significantly longer with the revisit), while the claim of Figs
 revisited-rate claim (Fig. 19) holds trivially: with the revisit off no cell is ever
 switched on, so the rate is 0 by construction. We report this as measured and did
 not tune λ_B, G_s, E_s, d_s or T_0 to make it hold (the paper gives none of them; our
-values are in docs/CONFIG.md).
+values are in docs/CONFIG.md). The sweep of λ_B (`s51b_revisit_weight`, ours, 100 runs
+per value) shows it is a trade-off, not a matter of the weight: λ_B = 0 flies exactly as
+revisit off; every λ_B > 0 confirms the targets sooner and ends the mission later, both
+growing with λ_B (at λ_B = 0.05: 16 s sooner, 0.8 s later). Each observation spent on a
+Case 1 cell is one not spent on a fresh cell, which lowers (33) about 30 times more
+(docs/STUDIES.md); with a fixed FoV per step the revisit can move the team's
+observations but not add to them, and Theorem 3 ties the speed to their rate.
 
 **Collisions in Scenario 2, full topology.** The planner's first-move rule and the
 pairwise safety game (docs/CONFIG.md) avoid every collision in Scenario 1 and with MST,
