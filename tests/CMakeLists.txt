@@ -28,6 +28,11 @@ add_executable(swarm_property_tests
 target_link_libraries(swarm_property_tests PRIVATE swarm::engine rapidcheck rapidcheck_gtest GTest::gtest)
 gtest_discover_tests(swarm_property_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
+# The DDS shells' conversions between the IDL and the core message structs.
+add_executable(swarm_dds_unit_tests dds/convert_test.cpp)
+target_link_libraries(swarm_dds_unit_tests PRIVATE swarm::dds GTest::gtest_main)
+gtest_discover_tests(swarm_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
 # Benchmarks (Google Benchmark; optional): tests/bench/swarm_bench.
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
