@@ -152,13 +152,31 @@ class AgentNode {
   void work_now() {
     std::lock_guard<std::mutex> work(work_m_);
     std::unique_lock<std::mutex> lock(m_);
-    if (!agent_ || exit_code_) return;
-    if (const int rc = step_work(lock); rc >= 0) {
+    if (!agent_ || exit_code_ || stop_ || quit_) return;  // no step once run() is leaving
+    int rc = -1;
+    try {
+      rc = step_work(lock);
+    } catch (const std::exception& e) {  // must not escape into a Fast DDS thread
+      if (!lock.owns_lock()) lock.lock();
+      log_->error("step failed: {}", e.what());
+      rc = kExitFailure;
+    }
+    if (rc >= 0) {
       exit_code_ = rc;
       lock.unlock();
       cv_.notify_all();
     }
   }
+  /// Declared first in run(): on any return it waits out a step in flight and stops the
+  /// listener threads from starting another, before the DDS entities go away.
+  struct QuitOnReturn {
+    AgentNode& node;
+    ~QuitOnReturn() {
+      std::lock_guard<std::mutex> work(node.work_m_);
+      std::lock_guard<std::mutex> lock(node.m_);
+      node.quit_ = true;
+    }
+  };
   /// Senses the newest reading and acts on the inbox of the step sensed, whichever is
   /// there. Called with work_m_ and m_ held (m_ is released around the Agent calls).
   /// Returns an exit code on a fatal error, else -1.
@@ -204,6 +222,7 @@ class AgentNode {
   std::mutex work_m_;  // serialises step_work between the listener threads and run(); taken before m_
   std::unique_ptr<swarm::Agent> agent_;  // set when the step loop starts
   std::optional<int> exit_code_;         // a fatal error in step_work
+  bool quit_ = false;                    // run() is returning: no more step work
   std::int64_t sensed_ = -1;  // last step sensed
   std::int64_t acted_ = -1;   // last step acted
   std::atomic<std::uint64_t> steps_ = 0;
@@ -286,6 +305,7 @@ int AgentNode::step_work(std::unique_lock<std::mutex>& lock) {
 }
 
 int AgentNode::run() {
+  QuitOnReturn quit_on_return{*this};  // destroyed after `lock`, so m_ is free by then
   // 1. The mission (TRANSIENT_LOCAL: also when the world started first).
   std::unique_lock<std::mutex> lock(m_);
   const auto t0 = Clock::now();
@@ -351,17 +371,20 @@ int AgentNode::run() {
     });
     if (exit_code_) return *exit_code_;
     if (stop_) {
+      const auto sensed = sensed_;
       lock.unlock();
       log_->info("stopped by signal after {} steps", steps_.load());
-      announce(dds::state::kStopping, static_cast<std::uint32_t>(std::max<std::int64_t>(sensed_, 0)));
+      announce(dds::state::kStopping, static_cast<std::uint32_t>(std::max<std::int64_t>(sensed, 0)));
       status_w_.wait_acked(1.0);
       return kExitInterrupted;
     }
     for (const auto& d : done_)
       if (d.world_id() == world_id_) {
         const std::string detail = d.detail();
+        const auto done_step = d.step();
+        quit_ = true;  // the mission is over: no step work from here on
         lock.unlock();
-        log_->info("mission DONE at step {}: {} ({} steps flown by this agent)", d.step(), detail, steps_.load());
+        log_->info("mission DONE at step {}: {} ({} steps flown by this agent)", done_step, detail, steps_.load());
         // Same meaning as the world's exit code: finished (complete or step limit) is
         // success, an interrupted mission 130, any other abort a failure.
         if (detail.rfind("complete", 0) == 0 || detail.rfind("step_limit", 0) == 0) return kExitOk;
@@ -402,8 +425,9 @@ int AgentNode::run() {
       return kExitFailure;
     }
     if (quiet > reannounce_s && seconds_since(last_announce) > reannounce_s) {
+      const auto sensed = sensed_;
       lock.unlock();
-      announce(dds::state::kReady, static_cast<std::uint32_t>(std::max<std::int64_t>(sensed_, 0)));
+      announce(dds::state::kReady, static_cast<std::uint32_t>(std::max<std::int64_t>(sensed, 0)));
       last_announce = Clock::now();
       lock.lock();
     }
