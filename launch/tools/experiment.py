@@ -251,15 +251,15 @@ class Runner:
             cmd += ["--set", s]
         return (["nice", "-n", str(self.args.nice)] if self.args.nice else []) + cmd
 
-    def progress(self, done_now, total_todo, skipped, running, t0, force=False):
+    def progress(self, done_now, to_run, skipped, running, t0, force=False):
         now = time.monotonic()
         if not force and now - self.last_print < (0.5 if self.tty else 15.0):
             return
         self.last_print = now
         elapsed = now - t0
         rate = elapsed / done_now if done_now else None  # wall seconds per finished run (all jobs)
-        eta = rate * (total_todo - done_now) if rate is not None else None
-        line = (f"[{self.exp['name']}] {done_now}/{total_todo} runs done"
+        eta = rate * (to_run - done_now) if rate is not None else None
+        line = (f"[{self.exp['name']}] {done_now}/{to_run} runs done"
                 f"{f' ({skipped} already finished)' if skipped else ''}, {running} running, "
                 f"elapsed {fmt_duration(elapsed)}, ETA {fmt_duration(eta) if rate else '?'}")
         sys.stderr.write(("\r" + line + "\x1b[K") if self.tty else line + "\n")
@@ -343,7 +343,7 @@ class Runner:
         self.progress(done_now, total, skipped, 0, t0, force=True)
         if self.tty:
             sys.stderr.write("\n")
-        return {"launched_finished": done_now, "already_finished": skipped, "todo": total,
+        return {"launched_finished": done_now, "already_finished": skipped, "to_run": total,
                 "wall_s": time.monotonic() - t0, "run_wall_s": walls}
 
 
@@ -499,7 +499,7 @@ def main(argv=None):
                 if w is not None:
                     sim_wall.append(w)
         timing = {
-            "experiment": exp["name"], "runs_total": len(rows), "runs_launched_this_time": res["todo"],
+            "experiment": exp["name"], "runs_total": len(rows), "runs_launched_this_time": res["to_run"],
             "runs_already_finished": res["already_finished"], "jobs": args.jobs,
             "distributed": args.distributed, "wall_time_s": round(time.time() - t_start, 3),
             "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(t_start)),

@@ -49,6 +49,14 @@ SERIES_LABELS = {
 PERCENT = {"coverage", "revisited_rate"}
 
 
+def save_figure(fig, path, dpi):
+    """Lays out, writes and closes a figure; returns the path."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
 def metric_label(name):
     """'t_eta_0.1_s' -> 'time to η̄ ≤ 0.1 (s)' and so on, with the unit."""
     import re
@@ -166,11 +174,7 @@ def plot_run(run_dir, out_dir, times, dpi):
     axes[0][0].legend(fontsize=6, loc="upper right")
     fig.suptitle(f"{summary.get('name')} seed {summary.get('seed')}: paths, targets (filled = confirmed), "
                  f"links within R_c = {r_c:g} m", fontsize=9)
-    fig.tight_layout()
-    p = os.path.join(out_dir, "snapshots.png")
-    fig.savefig(p, dpi=dpi)
-    plt.close(fig)
-    files.append(p)
+    files.append(save_figure(fig, os.path.join(out_dir, "snapshots.png"), dpi))
 
     cols = ["avg_uncertainty", "deviation", "revisited_rate", "coverage", "lambda2", "min_distance_m"]
     fig, axes = plt.subplots(3, 2, figsize=(9, 7.5))
@@ -194,11 +198,7 @@ def plot_run(run_dir, out_dir, times, dpi):
             ax.legend(fontsize=7)
     fig.suptitle(f"{summary.get('name')} seed {summary.get('seed')}: {summary.get('status')} at "
                  f"{summary.get('mission_time_s')} s", fontsize=10)
-    fig.tight_layout()
-    p = os.path.join(out_dir, "timeseries.png")
-    fig.savefig(p, dpi=dpi)
-    plt.close(fig)
-    files.append(p)
+    files.append(save_figure(fig, os.path.join(out_dir, "timeseries.png"), dpi))
     return files
 
 
@@ -260,11 +260,7 @@ def plot_experiment(exp_dir, out_dir, dpi):
             ax.set_title(metric_label(m).split(" (")[0], fontsize=9)
             ax.grid(True, axis="y", lw=0.3)
         fig.suptitle(f"{title}: mean and 95% CI over {groups[0]['runs']} runs per group", fontsize=9)
-        fig.tight_layout()
-        p = os.path.join(out_dir, "bars.png")
-        fig.savefig(p, dpi=dpi)
-        plt.close(fig)
-        files.append(p)
+        files.append(save_figure(fig, os.path.join(out_dir, "bars.png"), dpi))
 
     series_path = os.path.join(exp_dir, "series.csv")
     if series_cols and os.path.exists(series_path):
@@ -296,11 +292,7 @@ def plot_experiment(exp_dir, out_dir, dpi):
                 ax.set_ylim(bottom=0)
             ax.grid(True, lw=0.3)
             ax.legend(fontsize=7)
-            fig.tight_layout()
-            p = os.path.join(out_dir, f"series_{c}.png")
-            fig.savefig(p, dpi=dpi)
-            plt.close(fig)
-            files.append(p)
+            files.append(save_figure(fig, os.path.join(out_dir, f"series_{c}.png"), dpi))
     return files
 
 

@@ -54,38 +54,14 @@ def _strip_comment(line):
     return "".join(out).rstrip()
 
 
-def _split_flow(body):
-    """Splits the inside of [..] or {..} at top-level commas."""
-    parts, depth, quote, cur = [], 0, None, []
-    for ch in body:
-        if quote:
-            cur.append(ch)
-            if ch == quote:
-                quote = None
-            continue
-        if ch in "'\"":
-            quote = ch
-        elif ch in "[{":
-            depth += 1
-        elif ch in "]}":
-            depth -= 1
-        elif ch == "," and depth == 0:
-            parts.append("".join(cur))
-            cur = []
-            continue
-        cur.append(ch)
-    if "".join(cur).strip():
-        parts.append("".join(cur))
-    return parts
-
-
-def _split_key(text):
-    """'key: value' -> (key, value) at the first ': ' outside quotes/brackets, else None."""
+def _scan(text):
+    """Yields (i, ch, top) for each character; top: outside quotes and brackets."""
     depth, quote = 0, None
     for i, ch in enumerate(text):
         if quote:
             if ch == quote:
                 quote = None
+            yield i, ch, False
             continue
         if ch in "'\"":
             quote = ch
@@ -93,7 +69,25 @@ def _split_key(text):
             depth += 1
         elif ch in "]}":
             depth -= 1
-        elif ch == ":" and depth == 0 and (i + 1 == len(text) or text[i + 1] in " \t"):
+        yield i, ch, depth == 0 and quote is None
+
+
+def _split_flow(body):
+    """Splits the inside of [..] or {..} at top-level commas."""
+    parts, start = [], 0
+    for i, ch, top in _scan(body):
+        if ch == "," and top:
+            parts.append(body[start:i])
+            start = i + 1
+    if body[start:].strip():
+        parts.append(body[start:])
+    return parts
+
+
+def _split_key(text):
+    """'key: value' -> (key, value) at the first ': ' outside quotes/brackets, else None."""
+    for i, ch, top in _scan(text):
+        if ch == ":" and top and (i + 1 == len(text) or text[i + 1] in " \t"):
             return _scalar(text[:i]), text[i + 1:].strip()
     return None
 
