@@ -180,16 +180,6 @@ sim_rc=$?
 for c in "${containers[@]:1}"; do
   [[ $(state "$c") == "exited 0" ]] || fail "$c: $(state "$c") (see $work/$c.log)"
 done
-status=0
-for f in trajectories.csv metrics.csv events.csv; do
-  if cmp -s "$results/run/$f" "$work/sim/$f"; then
-    echo "   $f identical ($(wc -l <"$work/sim/$f") lines)"
-  else
-    echo "   $f DIFFERS" >&2
-    diff "$results/run/$f" "$work/sim/$f" | head -n 10 >&2
-    status=1
-  fi
-done
-((status == 0)) || fail "the containers' run differs from swarm-sim"
+"$(dirname "${BASH_SOURCE[0]}")/../compare_runs.sh" "$results/run" "$work/sim" || fail "the containers' run differs from swarm-sim"
 echo "   ($(since "$phase_t") s)"
 echo "PASS ($(since "$t0") s in all)"

@@ -39,16 +39,6 @@ left=$(pgrep -f -- "swarm-(agent|world) .*--domain $domain( |\$)" || true)
 [[ $dds_rc == 0 || $dds_rc == 3 ]] || fail "run_mission.sh exited with $dds_rc (see $work/dds/world.log)"
 [[ $dds_rc == "$sim_rc" ]] || fail "exit codes differ: distributed $dds_rc, embedded $sim_rc"
 
-status=0
-for f in trajectories.csv metrics.csv events.csv; do
-  if cmp "$work/dds/$f" "$work/sim/$f"; then
-    echo "   $f identical ($(wc -l <"$work/sim/$f") lines)"
-  else
-    echo "   $f DIFFERS; first differing lines:" >&2
-    diff "$work/dds/$f" "$work/sim/$f" | head -n 10 >&2
-    status=1
-  fi
-done
+"$(dirname "${BASH_SOURCE[0]}")/../compare_runs.sh" "$work/dds" "$work/sim" || fail "the distributed run differs from swarm-sim"
 grep -h '"steps_per_s"\|"wall_time_s"' "$work/dds/summary.json" | sed 's/^ */   distributed /'
-((status == 0)) || fail "the distributed run differs from swarm-sim"
 echo "PASS"

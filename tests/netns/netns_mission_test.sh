@@ -151,15 +151,5 @@ echo "== embedded: swarm-sim --seed $seed"
 sim_rc=$?
 [[ $world_rc == 0 || $world_rc == 3 ]] || fail "swarm-world exited $world_rc (see $work/dds/world.log and $work/dds.*.out)"
 [[ $world_rc == "$sim_rc" ]] || fail "exit codes differ: distributed $world_rc, embedded $sim_rc"
-status=0
-for f in trajectories.csv metrics.csv events.csv; do
-  if cmp -s "$work/dds/$f" "$work/sim/$f"; then
-    echo "   $f identical ($(wc -l <"$work/sim/$f") lines)"
-  else
-    echo "   $f DIFFERS; first differing lines:" >&2
-    diff "$work/dds/$f" "$work/sim/$f" | head -n 10 >&2
-    status=1
-  fi
-done
-((status == 0)) || fail "the run across namespaces differs from swarm-sim"
+"$here/../compare_runs.sh" "$work/dds" "$work/sim" || fail "the run across namespaces differs from swarm-sim"
 echo "PASS ($(elapsed) s)"
