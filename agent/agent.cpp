@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "swarm/graph.hpp"
+#include "swarm/protocol.hpp"
 #include "swarm/scenario.hpp"
 
 namespace swarm {
@@ -14,7 +15,8 @@ Agent::Agent(const MissionConfig& cfg, int id)
       id_(id),
       grid_(make_grid(cfg)),
       pheromone_field_(grid_),
-      planner_(grid_, cfg.planner, cfg.comm.range_m) {
+      planner_(grid_, cfg.planner, cfg.comm.range_m),
+      shape_(shape_of(cfg)) {
   if (id < 1 || id > cfg.team.size) throw std::invalid_argument("Agent: id out of range [1, team.size]");
   const std::size_t cells = static_cast<std::size_t>(grid_.cell_count());
   q_.assign(cells, log_odds(cfg.maps.prior_p));
@@ -33,17 +35,13 @@ void Agent::mark_seen(const Cell& at, double t) {
 
 Share Agent::sense(const SensorReading& reading) {
   if (static_cast<int>(reading.agent) != id_) throw std::invalid_argument("Agent::sense: reading for another agent");
+  if (check_message(reading, shape_) != RejectReason::Ok)
+    throw std::invalid_argument("Agent::sense: malformed reading (the world validates what it sends)");
   step_ = reading.step;
   pose_ = reading.pose;
   sensed_ = true;
-  std::vector<Observation> obs;
-  obs.reserve(reading.observations.size());
-  for (const auto& o : reading.observations) {
-    if (o.cell_index >= q_.size()) throw std::invalid_argument("Agent::sense: observation outside the map");
-    obs.push_back({static_cast<int>(o.cell_index), o.detected});
-  }
   h_work_.assign(q_.begin(), q_.end());  // reuses its buffer: no allocation per step
-  apply_observations(h_work_, obs, cfg_.sensor.p_detect, cfg_.sensor.p_false, cfg_.maps.q_max);  // (12)
+  apply_observations(h_work_, reading.observations, cfg_.sensor.p_detect, cfg_.sensor.p_false, cfg_.maps.q_max);  // (12)
   for (std::size_t c = 0; c < h_work_.size(); ++c) h_[c] = static_cast<float>(h_work_[c]);
   mark_seen(pose_.cell, step_ * cfg_.time.dt_s);
 
@@ -53,7 +51,7 @@ Share Agent::sense(const SensorReading& reading) {
   share.pose = pose_;
   share.h = h_;
   share.links.assign(links_.begin(), links_.end());
-  own_obs_ = std::move(obs);
+  own_obs_ = reading.observations;
   // Only evidence fusion needs the observations; the literal modes keep shares small.
   if (cfg_.maps.fusion == FusionMode::Evidence) share.observations = reading.observations;
   return share;
@@ -67,12 +65,7 @@ AgentOutput Agent::act(const Inbox& inbox) {
   std::vector<const Share*> shares;
   std::uint32_t rejected = 0;
   for (const auto& s : inbox.shares) {
-    const bool ok = static_cast<int>(s.src) != id_ && s.src >= 1 && static_cast<int>(s.src) <= cfg_.team.size &&
-                    s.h.size() == q_.size() && grid_.contains(s.pose.cell) && s.pose.heading >= 0 &&
-                    s.pose.heading < kHeadings &&
-                    all_finite(s.h) &&
-                    std::all_of(s.observations.begin(), s.observations.end(),
-                                [&](const CellObservation& o) { return o.cell_index < q_.size(); }) &&
+    const bool ok = check_message(s, shape_) == RejectReason::Ok && static_cast<int>(s.src) != id_ &&
                     std::none_of(shares.begin(), shares.end(), [&](const Share* o) { return o->src == s.src; });
     if (ok) shares.push_back(&s);
     else ++rejected;
@@ -86,12 +79,8 @@ AgentOutput Agent::act(const Inbox& inbox) {
   switch (cfg_.maps.fusion) {
     case FusionMode::Consensus: fuse_consensus(h_, hs, cfg_.team.size, cfg_.maps.q_max, q_); break;
     case FusionMode::Evidence: {
-      std::vector<std::vector<Observation>> obs(shares.size());
       std::vector<std::span<const Observation>> spans;
-      for (std::size_t j = 0; j < shares.size(); ++j) {
-        for (const auto& o : shares[j]->observations) obs[j].push_back({static_cast<int>(o.cell_index), o.detected});
-        spans.emplace_back(obs[j]);
-      }
+      for (const Share* sh : shares) spans.emplace_back(sh->observations);
       fuse_evidence(h_, own_obs_, hs, spans, cfg_.team.size, cfg_.sensor.p_detect, cfg_.sensor.p_false,
                     cfg_.maps.q_max, q_);
       break;

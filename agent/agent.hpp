@@ -11,6 +11,7 @@
 #include "swarm/maps.hpp"
 #include "swarm/messages.hpp"
 #include "swarm/planner.hpp"
+#include "swarm/protocol.hpp"
 
 namespace swarm {
 
@@ -47,6 +48,7 @@ class Agent {
   Grid grid_;
   PheromoneField pheromone_field_;
   Planner planner_;
+  MissionShape shape_;
   Pose pose_;
   std::uint32_t step_ = 0;
   bool sensed_ = false;

@@ -325,7 +325,7 @@ int AgentNode::run() {
     log_->error("mission rejected: {}", e.what());
     return kExitBadInput;
   }
-  mission_hash_ = dds::text_hash(mission.config_yaml());
+  mission_hash_ = swarm::text_hash(mission.config_yaml());
   world_id_ = mission.world_id();
   if (id_ > cfg.team.size) {
     log_->error("--id {} is not in this mission's team (team.size = {})", id_, cfg.team.size);

@@ -7,6 +7,7 @@ add_library(swarm_core
   src/maps.cpp
   src/metrics.cpp
   src/planner.cpp
+  src/protocol.cpp
   src/scenario.cpp
 )
 add_library(swarm::core ALIAS swarm_core)

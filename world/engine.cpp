@@ -9,14 +9,9 @@ EmbeddedEngine::EmbeddedEngine(const MissionConfig& cfg) : world_(cfg) {
 StepRecord EmbeddedEngine::step() {
   std::vector<Share> shares;
   for (const auto& reading : world_.sense()) shares.push_back(agents_[reading.agent - 1]->sense(reading));
-  std::vector<Command> commands;
-  std::vector<MapTelemetry> telemetry;
-  for (const auto& inbox : world_.relay(shares)) {
-    auto out = agents_[inbox.dst - 1]->act(inbox);
-    commands.push_back(std::move(out.command));
-    telemetry.push_back(std::move(out.telemetry));
-  }
-  return world_.finish_step(commands, telemetry);
+  std::vector<AgentOutput> outputs;
+  for (const auto& inbox : world_.relay(shares)) outputs.push_back(agents_[inbox.dst - 1]->act(inbox));
+  return world_.finish_step(outputs);
 }
 
 MissionStatus EmbeddedEngine::run(RunRecorder* recorder, const std::function<void(const StepRecord&)>& on_step,

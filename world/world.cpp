@@ -37,6 +37,7 @@ const char* to_string(MissionStatus s) {
 
 World::World(const MissionConfig& cfg) : cfg_(cfg), grid_(make_grid(cfg)) {
   cfg_.validate();
+  shape_ = shape_of(cfg_);
   resolved_ = resolve_mission(cfg_, grid_);
   const int n = cfg_.team.size;
   poses_ = resolved_.uav_start;
@@ -59,8 +60,8 @@ std::vector<int> World::active_agents() const {
   return ids;
 }
 
-void World::reject(const std::string& kind, const std::string& reason, int agent) {
-  ++rejection_counts_[kind + "." + reason];
+void World::reject(MessageKind kind, RejectReason reason, int agent) {
+  ++rejection_counts_[rejection_key(kind, reason)];
   new_rejections_.push_back({kind, reason, agent});
 }
 
@@ -99,16 +100,11 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
   std::vector<const Share*> valid(n, nullptr);
   for (const auto& s : shares) {
     const int id = static_cast<int>(s.src);
-    if (id < 1 || id > n) { reject("share", "unknown_id", id); continue; }
-    if (lost_[id - 1]) { reject("share", "lost", id); continue; }
-    if (s.step != step_) { reject("share", "wrong_step", id); continue; }
-    if (valid[id - 1]) { reject("share", "duplicate", id); continue; }
-    if (static_cast<int>(s.h.size()) != grid_.cell_count()) { reject("share", "bad_size", id); continue; }
-    if (!all_finite(s.h)) {
-      reject("share", "non_finite", id);
-      continue;
-    }
-    if (!(s.pose == poses_[id - 1])) { reject("share", "bad_pose", id); continue; }
+    if (const auto why = check_message(s, shape_); why != RejectReason::Ok) { reject(MessageKind::Share, why, id); continue; }
+    if (lost_[id - 1]) { reject(MessageKind::Share, RejectReason::Lost, id); continue; }
+    if (s.step != step_) { reject(MessageKind::Share, RejectReason::WrongStep, id); continue; }
+    if (valid[id - 1]) { reject(MessageKind::Share, RejectReason::Duplicate, id); continue; }
+    if (!(s.pose == poses_[id - 1])) { reject(MessageKind::Share, RejectReason::BadPose, id); continue; }
     valid[id - 1] = &s;
     last_links_[id - 1] = s.links;
   }
@@ -171,7 +167,7 @@ void World::abort(const std::string& why) {
   abort_reason_ = why;
 }
 
-StepRecord World::finish_step(const std::vector<Command>& commands, const std::vector<MapTelemetry>& telemetry) {
+StepRecord World::finish_step(const std::vector<AgentOutput>& outputs) {
   if (done()) throw std::logic_error("World::finish_step after the mission ended");
   const int n = cfg_.team.size;
   const std::size_t cells = static_cast<std::size_t>(grid_.cell_count());
@@ -179,28 +175,16 @@ StepRecord World::finish_step(const std::vector<Command>& commands, const std::v
   rec.events = std::exchange(pending_events_, {});
 
   std::vector<const Command*> cmd(n, nullptr);
-  for (const auto& c : commands) {
-    const int id = static_cast<int>(c.agent);
-    if (id < 1 || id > n) { reject("command", "unknown_id", id); continue; }
-    if (lost_[id - 1]) { reject("command", "lost", id); continue; }
-    if (c.step != step_) { reject("command", "wrong_step", id); continue; }
-    if (cmd[id - 1]) { reject("command", "duplicate", id); continue; }
-    if (static_cast<int>(c.turn) > 2) { reject("command", "bad_turn", id); continue; }
-    cmd[id - 1] = &c;
-  }
   std::vector<const MapTelemetry*> tel(n, nullptr);
-  for (const auto& m : telemetry) {
-    const int id = static_cast<int>(m.agent);
-    if (id < 1 || id > n) { reject("telemetry", "unknown_id", id); continue; }
-    if (lost_[id - 1]) { reject("telemetry", "lost", id); continue; }
-    if (m.step != step_) { reject("telemetry", "wrong_step", id); continue; }
-    if (tel[id - 1]) { reject("telemetry", "duplicate", id); continue; }
-    if (m.q.size() != cells) { reject("telemetry", "bad_size", id); continue; }
-    if (!all_finite(m.q)) {
-      reject("telemetry", "non_finite", id);
-      continue;
-    }
-    tel[id - 1] = &m;
+  for (const auto& a : outputs) {
+    const Command& c = a.command;
+    const int id = static_cast<int>(c.agent);
+    if (const auto why = check_message(a, shape_); why != RejectReason::Ok) { reject(MessageKind::Command, why, id); continue; }
+    if (lost_[id - 1]) { reject(MessageKind::Command, RejectReason::Lost, id); continue; }
+    if (c.step != step_) { reject(MessageKind::Command, RejectReason::WrongStep, id); continue; }
+    if (cmd[id - 1]) { reject(MessageKind::Command, RejectReason::Duplicate, id); continue; }
+    cmd[id - 1] = &c;
+    tel[id - 1] = &a.telemetry;
   }
 
   // Metrics of step k over the maps received.
@@ -301,7 +285,7 @@ StepRecord World::finish_step(const std::vector<Command>& commands, const std::v
       turn_ch = "lsr"[static_cast<int>(c->turn)];
       plan = c->stats.plan_status;
       if (!grid_.viable(next)) {
-        reject("command", "non_viable_turn", id);
+        reject(MessageKind::Command, RejectReason::NonViableTurn, id);
         next = autopilot(cur);
         turn_ch = 'a';
       }

@@ -13,6 +13,7 @@
 #include "swarm/config.hpp"
 #include "swarm/grid.hpp"
 #include "swarm/messages.hpp"
+#include "swarm/protocol.hpp"
 #include "swarm/scenario.hpp"
 
 namespace swarm {
@@ -73,10 +74,10 @@ struct StepRecord {
   std::vector<Event> events;
 };
 
-/// Why the world refused a message; counted in summary.json.
+/// A message the world refused (summary.json counts them by rejection_key).
 struct Rejection {
-  std::string kind;    ///< share, command, telemetry, ready
-  std::string reason;  ///< unknown_id, duplicate, wrong_step, bad_size, non_finite, lost, bad_pose
+  MessageKind kind;
+  RejectReason reason;
   int agent;
 };
 
@@ -103,8 +104,8 @@ class World {
   std::vector<Inbox> relay(const std::vector<Share>& shares);
 
   /// Phase 4: applies the commands (agents without one fly autopilot), computes metrics
-  /// and events from the telemetry, advances to the next step.
-  StepRecord finish_step(const std::vector<Command>& commands, const std::vector<MapTelemetry>& telemetry);
+  /// and events from their fused maps, advances to the next step.
+  StepRecord finish_step(const std::vector<AgentOutput>& outputs);
 
   /// An agent process with this id came back (READY again): active from the next sense.
   void rejoin(int id);
@@ -119,11 +120,12 @@ class World {
   const std::string& abort_reason() const { return abort_reason_; }
 
  private:
-  void reject(const std::string& kind, const std::string& reason, int agent);
+  void reject(MessageKind kind, RejectReason reason, int agent);
   Pose autopilot(const Pose& p) const;
 
   MissionConfig cfg_;
   Grid grid_;
+  MissionShape shape_;
   ResolvedMission resolved_;
   std::vector<std::uint8_t> is_target_;
   std::uint32_t step_ = 0;

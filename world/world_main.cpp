@@ -63,7 +63,7 @@ idl::Inbox inbox_to_idl(swarm::Inbox&& b) {
   o.dst(b.dst);
   o.shares().reserve(b.shares.size());
   for (auto& s : b.shares) {
-    std::vector<swarm::CellObservation> obs = std::move(s.observations);
+    std::vector<swarm::Observation> obs = std::move(s.observations);
     s.observations.clear();
     std::vector<float> h = std::move(s.h);
     s.h.clear();
@@ -89,7 +89,7 @@ class WorldNode {
         n_(world.config().team.size),
         log_(std::move(log)),
         config_yaml_(swarm::to_yaml(world.config())),
-        mission_hash_(dds::text_hash(config_yaml_)),
+        mission_hash_(swarm::text_hash(config_yaml_)),
         world_id_(world_id.empty() ? make_world_id() : world_id),
         cells_(world.grid().cell_count()),
         // Room for two steps of inboxes (N of N - 1 float maps) in shared memory.
@@ -251,19 +251,11 @@ class WorldNode {
         world_.abort("interrupted");
         break;
       }
-      std::vector<swarm::Command> commands;
-      std::vector<swarm::MapTelemetry> telemetry;
-      commands.reserve(acts.size());
-      telemetry.reserve(acts.size());
-      for (auto& a : acts) {
-        commands.push_back(std::move(a.command));
-        telemetry.push_back(std::move(a.telemetry));
-      }
       lap(4);
-      const swarm::StepRecord rec = world_.finish_step(commands, telemetry);
+      const swarm::StepRecord rec = world_.finish_step(acts);
       for (const auto& rej : world_.take_new_rejections())
-        if (logged_rejections_.insert(rej.kind + "." + rej.reason + "." + std::to_string(rej.agent)).second)
-          log_->warn("step {}: rejected a {} from agent {}: {} (logged once)", k, rej.kind, rej.agent, rej.reason);
+        if (logged_rejections_.insert(swarm::rejection_key(rej.kind, rej.reason) + "." + std::to_string(rej.agent)).second)
+          log_->warn("step {}: rejected a {} from agent {}: {} (logged once)", k, swarm::to_string(rej.kind), rej.agent, swarm::to_string(rej.reason));
       for (const auto& e : rec.events)
         if (e.type == swarm::EventType::Lost || e.type == swarm::EventType::Rejoin) {
           log_->warn("step {}: agent {} {} {}", e.step, e.agent, swarm::to_string(e.type), e.detail);

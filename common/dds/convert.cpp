@@ -21,7 +21,7 @@ Pose from_idl(const idl::GridPose& p) {
 }
 
 namespace {
-std::vector<idl::CellObservation> observations_to_idl(const std::vector<CellObservation>& in) {
+std::vector<idl::CellObservation> observations_to_idl(const std::vector<Observation>& in) {
   std::vector<idl::CellObservation> out;
   out.reserve(in.size());
   for (const auto& c : in) {
@@ -33,8 +33,8 @@ std::vector<idl::CellObservation> observations_to_idl(const std::vector<CellObse
   return out;
 }
 
-std::vector<CellObservation> observations_from_idl(const std::vector<idl::CellObservation>& in) {
-  std::vector<CellObservation> out;
+std::vector<Observation> observations_from_idl(const std::vector<idl::CellObservation>& in) {
+  std::vector<Observation> out;
   out.reserve(in.size());
   for (const auto& c : in) out.push_back({c.cell_index(), c.detected()});
   return out;

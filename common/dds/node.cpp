@@ -46,17 +46,6 @@ std::string sensor(int agent_id) { return "swarm/uav/" + std::to_string(agent_id
 std::string inbox(int agent_id) { return "swarm/uav/" + std::to_string(agent_id) + "/inbox"; }
 }  // namespace topic
 
-std::string text_hash(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 namespace {
 std::filesystem::path exe_dir() {
   std::error_code ec;

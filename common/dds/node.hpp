@@ -88,9 +88,6 @@ void set_shm_segment(eprosima::fastdds::dds::DomainParticipantQos& pqos, std::si
 /// of what was loaded (for the log); throws DdsError when no file can be loaded.
 std::string load_qos_profiles();
 
-/// FNV-1a 64 of a text, as 16 hex digits (the mission hash of config_yaml).
-std::string text_hash(const std::string& text);
-
 /// The GUID prefix of the participant that wrote a sample: tells which process sent it,
 /// so a world and its agents ignore samples of another mission on the same domain.
 using ParticipantKey = std::array<std::uint8_t, 12>;

@@ -34,17 +34,15 @@ struct Step {
 Step scripted_step(World& world, Agent& a1, Agent& a2, Turn t1, Turn t2) {
   std::vector<Share> shares;
   for (const auto& r : world.sense()) shares.push_back((r.agent == 1 ? a1 : a2).sense(r));
-  std::vector<Command> commands;
-  std::vector<MapTelemetry> telemetry;
+  std::vector<AgentOutput> outputs;
   for (const auto& box : world.relay(shares)) {
     auto out = (box.dst == 1 ? a1 : a2).act(box);
     out.command.turn = box.dst == 1 ? t1 : t2;
-    commands.push_back(out.command);
-    telemetry.push_back(out.telemetry);
+    outputs.push_back(out);
   }
   const Vec2 p1 = world.grid().centre(world.pose(1).cell), p2 = world.grid().centre(world.pose(2).cell);
   const double d = std::hypot(p1.x - p2.x, p1.y - p2.y);
-  return {world.finish_step(commands, telemetry).metrics, d};
+  return {world.finish_step(outputs).metrics, d};
 }
 
 TEST(RangeLimit, SharesOnlyInsideRcAndDeviationFollowsTheLinks) {
@@ -122,14 +120,13 @@ TEST(WorldValidation, RejectsMalformedAndSpoofedSamplesAndCountsThem) {
   // command flies autopilot (straight).
   auto out1 = a1.act(boxes[0]);
   auto out2 = a2.act(boxes[1]);
-  Command bad = out2.command;
-  bad.step = 3;
-  MapTelemetry bad_tel = out2.telemetry;
-  bad_tel.q.pop_back();
+  AgentOutput late = out2, short_map = out2;
+  late.command.step = late.telemetry.step = 3;
+  short_map.telemetry.q.pop_back();
   const Pose before = world.pose(2);
-  world.finish_step({out1.command, bad}, {out1.telemetry, bad_tel});
+  world.finish_step({out1, late, short_map});
   EXPECT_EQ(world.rejection_counts().at("command.wrong_step"), 1u);
-  EXPECT_EQ(world.rejection_counts().at("telemetry.bad_size"), 1u);
+  EXPECT_EQ(world.rejection_counts().at("command.bad_size"), 1u);
   EXPECT_EQ(world.pose(2), world.grid().advance(before, Turn::Straight));
 }
 
@@ -144,16 +141,11 @@ TEST(WorldLost, AgentWithoutCommandsIsLostThenRejoins) {
     std::vector<Share> shares;
     for (const auto& r : world.sense())
       if (r.agent == 1) shares.push_back(a1.sense(r));
-    std::vector<Command> cmds;
-    std::vector<MapTelemetry> tel;
+    std::vector<AgentOutput> outputs;
     for (const auto& box : world.relay(shares))
-      if (box.dst == 1) {
-        auto out = a1.act(box);
-        cmds.push_back(out.command);
-        tel.push_back(out.telemetry);
-      }
+      if (box.dst == 1) outputs.push_back(a1.act(box));
     if (k == 5) world.rejoin(2);
-    for (const auto& e : world.finish_step(cmds, tel).events) {
+    for (const auto& e : world.finish_step(outputs).events) {
       if (e.type == EventType::Lost && e.agent == 2) lost_step = k;
       if (e.type == EventType::Rejoin && e.agent == 2) rejoin_step = k;
     }

@@ -29,8 +29,8 @@ inline double clamp_log_odds(double q, double q_max) { return q < -q_max ? -q_ma
 /// (12): H_{i,c,k} = Q_{i,c,k-1} + v_{i,c,k}, for the observed cells; Q is copied to H
 /// first by the caller. Clamped to [-Q_max, Q_max].
 struct Observation {
-  int cell_index;  ///< 0-based
-  bool detected;
+  std::uint32_t cell_index;  ///< 0-based (cell id - 1)
+  bool detected;             ///< Z_{i,c,k}
 };
 void apply_observations(std::span<double> h, std::span<const Observation> obs, double p_detect, double p_false,
                         double q_max);

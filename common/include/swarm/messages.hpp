@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "swarm/grid.hpp"
+#include "swarm/maps.hpp"
 #include "swarm/planner.hpp"
 
 namespace swarm {
@@ -23,17 +24,12 @@ inline bool all_finite(std::span<const float> values) {
   return non_finite == 0;
 }
 
-struct CellObservation {
-  std::uint32_t cell_index;  ///< 0-based (cell id - 1)
-  bool detected;             ///< Z_{i,c,k}
-};
-
 /// 1. sense: world -> A_i, the FoV (6) observations at step k.
 struct SensorReading {
   std::uint32_t step = 0;
   std::uint32_t agent = 0;
   Pose pose;
-  std::vector<CellObservation> observations;
+  std::vector<Observation> observations;
 };
 
 /// 2. share: A_i -> world, H_i of (12) and the state needed by neighbours.
@@ -42,7 +38,7 @@ struct Share {
   std::uint32_t src = 0;
   Pose pose;
   std::vector<float> h;                ///< H_{i,c,k}, one per cell; float on the wire
-  std::vector<CellObservation> observations;  ///< this step's Z behind H (fusion: evidence only)
+  std::vector<Observation> observations;  ///< this step's Z behind H (fusion: evidence only)
   std::vector<std::uint32_t> links;    ///< neighbour ids A_i maintains (connectivity)
 };
 

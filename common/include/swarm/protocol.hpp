@@ -1,0 +1,105 @@
+// The vocabulary of the step protocol (docs/DDS.md): who may send what, why a message is
+// refused, and one content check per message kind. World, Agent, the protocol layers
+// (world/lockstep.hpp, agent/step_driver.hpp) and the DDS shells all use these and
+// nothing else: the rejection counters of summary.json are keyed by these names.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "swarm/config.hpp"
+#include "swarm/messages.hpp"
+
+namespace swarm {
+
+/// The identity of a process on the bus: for DDS, the GUID prefix of its participant
+/// (which process wrote a sample). All zeros in the embedded engine.
+using PeerKey = std::array<std::uint8_t, 12>;
+/// 24 hex digits (logs).
+std::string to_hex(const PeerKey& k);
+
+enum class MessageKind : std::uint8_t { Mission, Ready, Status, Reading, Share, Inbox, Command };
+const char* to_string(MessageKind k);
+
+/// Why a message was refused. The first group is decided from who sent it and when
+/// (protocol layers), the second from its content (check_message), the third by World.
+enum class RejectReason : std::uint8_t {
+  Ok = 0,
+  UnknownId,           ///< claimed agent id not in 1..team.size
+  ForeignParticipant,  ///< not written by the process admitted for that id (or by our world)
+  ForeignWorld,        ///< written for another world id
+  WrongMission,        ///< READY with another mission hash
+  DuplicateId,         ///< READY for an id a live, active agent holds (kept as a candidate)
+  Duplicate,           ///< a second sample of one id for one step
+  WrongStep,           ///< not for the step in progress
+  WrongRecipient,      ///< addressed to another agent or another process
+  Lost,                ///< from an agent the world declared LOST
+  BadSize,             ///< a map that is not one value per cell
+  NonFinite,           ///< NaN or infinity in a map
+  BadObservation,      ///< an observed cell outside the grid
+  BadPose,             ///< a pose outside the grid, or not the world's pose of that agent
+  BadTurn,             ///< a turn other than left, straight, right
+  BadLink,             ///< a maintained link to an id not in the team
+  BadState,            ///< a status with an unknown state
+  NonViableTurn,       ///< a turn that would leave the region (the world flies autopilot)
+};
+const char* to_string(RejectReason r);
+
+/// "kind.reason", the key of summary.json "rejections".
+std::string rejection_key(MessageKind k, RejectReason r);
+
+/// What a message must fit: the team and the grid of the mission.
+struct MissionShape {
+  int team_size = 0;
+  int cells_x = 0;
+  int cells_y = 0;
+  int cells() const { return cells_x * cells_y; }
+  bool in_team(std::int64_t id) const { return id >= 1 && id <= team_size; }
+  bool valid(const Pose& p) const {
+    return p.cell.m >= 1 && p.cell.m <= cells_x && p.cell.n >= 1 && p.cell.n <= cells_y && p.heading >= 0 &&
+           p.heading < kHeadings;
+  }
+};
+MissionShape shape_of(const MissionConfig& cfg);
+
+/// Content checks, one per message kind: Ok, or the first reason the message is malformed.
+/// They say nothing of sender, step or duplicates (the protocol layers judge those).
+RejectReason check_message(const SensorReading& r, const MissionShape& shape);
+RejectReason check_message(const Share& s, const MissionShape& shape);
+/// The inbox itself (its addressee); each share inside is checked on its own.
+RejectReason check_message(const Inbox& b, const MissionShape& shape);
+/// A command and its fused map are one sample: refused as a whole.
+RejectReason check_message(const AgentOutput& a, const MissionShape& shape);
+
+/// Process states on the status topic.
+enum class ProcessState : std::uint8_t { Ready, Stopping, Waiting, Running, Done };
+const char* to_string(ProcessState s);
+/// False for a text that names no state.
+bool parse_state(const std::string& text, ProcessState& out);
+
+/// A process's state announcement. agent 0 is the world.
+struct StatusMessage {
+  std::uint32_t agent = 0;
+  ProcessState state = ProcessState::Ready;
+  std::uint32_t step = 0;
+  std::string mission_hash;
+  std::string world_id;
+  std::string detail;
+};
+
+/// The resolved mission, as the world announces it.
+struct MissionAnnouncement {
+  std::string config_yaml;
+  std::uint32_t team_size = 0;
+  std::string world_id;
+  std::string mission_hash;
+};
+
+/// FNV-1a 64 of a text, as 16 hex digits (the mission hash of config_yaml).
+std::string text_hash(const std::string& text);
+
+/// A world id names the mission's DDS partition: 1..64 of [A-Za-z0-9._-].
+bool valid_world_id(const std::string& id);
+
+}  // namespace swarm

@@ -1,0 +1,142 @@
+#include "swarm/protocol.hpp"
+
+#include <cstdio>
+
+namespace swarm {
+
+std::string to_hex(const PeerKey& k) {
+  static const char* digits = "0123456789abcdef";
+  std::string s;
+  for (auto b : k) {
+    s += digits[b >> 4];
+    s += digits[b & 15];
+  }
+  return s;
+}
+
+const char* to_string(MessageKind k) {
+  switch (k) {
+    case MessageKind::Mission: return "mission";
+    case MessageKind::Ready: return "ready";
+    case MessageKind::Status: return "status";
+    case MessageKind::Reading: return "reading";
+    case MessageKind::Share: return "share";
+    case MessageKind::Inbox: return "inbox";
+    case MessageKind::Command: return "command";
+  }
+  return "?";
+}
+
+const char* to_string(RejectReason r) {
+  switch (r) {
+    case RejectReason::Ok: return "ok";
+    case RejectReason::UnknownId: return "unknown_id";
+    case RejectReason::ForeignParticipant: return "foreign_participant";
+    case RejectReason::ForeignWorld: return "foreign_world";
+    case RejectReason::WrongMission: return "wrong_mission";
+    case RejectReason::DuplicateId: return "duplicate_id";
+    case RejectReason::Duplicate: return "duplicate";
+    case RejectReason::WrongStep: return "wrong_step";
+    case RejectReason::WrongRecipient: return "wrong_recipient";
+    case RejectReason::Lost: return "lost";
+    case RejectReason::BadSize: return "bad_size";
+    case RejectReason::NonFinite: return "non_finite";
+    case RejectReason::BadObservation: return "bad_observation";
+    case RejectReason::BadPose: return "bad_pose";
+    case RejectReason::BadTurn: return "bad_turn";
+    case RejectReason::BadLink: return "bad_link";
+    case RejectReason::BadState: return "bad_state";
+    case RejectReason::NonViableTurn: return "non_viable_turn";
+  }
+  return "?";
+}
+
+std::string rejection_key(MessageKind k, RejectReason r) { return std::string(to_string(k)) + "." + to_string(r); }
+
+MissionShape shape_of(const MissionConfig& cfg) { return {cfg.team.size, cfg.grid.cells_x, cfg.grid.cells_y}; }
+
+namespace {
+RejectReason check_observations(const std::vector<Observation>& obs, const MissionShape& shape) {
+  const auto cells = static_cast<std::uint32_t>(shape.cells());
+  for (const auto& o : obs)
+    if (o.cell_index >= cells) return RejectReason::BadObservation;
+  return RejectReason::Ok;
+}
+}  // namespace
+
+RejectReason check_message(const SensorReading& r, const MissionShape& shape) {
+  if (!shape.in_team(r.agent)) return RejectReason::UnknownId;
+  if (!shape.valid(r.pose)) return RejectReason::BadPose;
+  return check_observations(r.observations, shape);
+}
+
+RejectReason check_message(const Share& s, const MissionShape& shape) {
+  if (!shape.in_team(s.src)) return RejectReason::UnknownId;
+  if (!shape.valid(s.pose)) return RejectReason::BadPose;
+  if (static_cast<int>(s.h.size()) != shape.cells()) return RejectReason::BadSize;
+  if (!all_finite(s.h)) return RejectReason::NonFinite;
+  if (const auto r = check_observations(s.observations, shape); r != RejectReason::Ok) return r;
+  for (auto l : s.links)
+    if (!shape.in_team(l) || l == s.src) return RejectReason::BadLink;
+  return RejectReason::Ok;
+}
+
+RejectReason check_message(const Inbox& b, const MissionShape& shape) {
+  return shape.in_team(b.dst) ? RejectReason::Ok : RejectReason::UnknownId;
+}
+
+RejectReason check_message(const AgentOutput& a, const MissionShape& shape) {
+  const Command& c = a.command;
+  if (!shape.in_team(c.agent) || c.agent != a.telemetry.agent) return RejectReason::UnknownId;
+  if (c.step != a.telemetry.step) return RejectReason::WrongStep;
+  if (static_cast<int>(c.turn) > 2) return RejectReason::BadTurn;
+  for (const auto& p : c.planned)
+    if (!shape.valid(p)) return RejectReason::BadPose;
+  if (static_cast<int>(c.stats.plan_status) > 2) return RejectReason::BadState;
+  if (static_cast<int>(a.telemetry.q.size()) != shape.cells()) return RejectReason::BadSize;
+  if (!all_finite(a.telemetry.q)) return RejectReason::NonFinite;
+  return RejectReason::Ok;
+}
+
+const char* to_string(ProcessState s) {
+  switch (s) {
+    case ProcessState::Ready: return "READY";
+    case ProcessState::Stopping: return "STOPPING";
+    case ProcessState::Waiting: return "WAITING";
+    case ProcessState::Running: return "RUNNING";
+    case ProcessState::Done: return "DONE";
+  }
+  return "?";
+}
+
+bool parse_state(const std::string& text, ProcessState& out) {
+  for (auto s : {ProcessState::Ready, ProcessState::Stopping, ProcessState::Waiting, ProcessState::Running,
+                 ProcessState::Done})
+    if (text == to_string(s)) {
+      out = s;
+      return true;
+    }
+  return false;
+}
+
+std::string text_hash(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+bool valid_world_id(const std::string& id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (char c : id)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+          c == '-'))
+      return false;
+  return true;
+}
+
+}  // namespace swarm
