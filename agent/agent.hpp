@@ -21,6 +21,7 @@ class Agent {
   Agent(const MissionConfig& cfg, int id);
 
   int id() const { return id_; }
+  const MissionConfig& config() const { return cfg_; }
 
   /// Phase 1-2: Bayesian update (9) of the own observations into H (12); returns the
   /// Share to send. Throws std::invalid_argument on a reading for another agent or with

@@ -1,8 +1,8 @@
 #include "run_options.hpp"
 
-#include <malloc.h>
-
 #include <ctime>
+
+#include <CLI/CLI.hpp>
 
 #include <fmt/format.h>
 
@@ -26,9 +26,24 @@ MissionConfig load_with_overrides(const std::string& path, const std::vector<std
   return cfg;
 }
 
-void tune_allocator() {
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+void add_run_options(CLI::App& app, RunOptions& opt) {
+  app.add_option("scenario", opt.scenario, "scenario YAML file (see launch/scenarios/)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--out,-o", opt.out_dir, "run folder (default runs/<name>-seed<seed>-<time>)");
+  app.add_option("--seed", opt.seed, "override the scenario's seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--set", opt.sets, "override a config key, e.g. --set sensor.p_detect=0.7 (repeatable)");
+  app.add_flag("--realtime", opt.realtime, "pace steps at time.dt_s of wall clock (runtime.realtime=true)");
+  app.add_option("--pace", opt.pace_s, "start a step every S seconds of wall clock (0: as fast as possible); the "
+                 "result does not depend on it")->check(CLI::NonNegativeNumber);
+  app.add_flag("--quiet,-q", opt.quiet, "no progress line and no summary table");
+}
+
+MissionConfig resolve_run_options(RunOptions& opt) {
+  MissionConfig cfg = load_with_overrides(opt.scenario, opt.sets, opt.seed);
+  if (opt.realtime) apply_override(cfg, "runtime.realtime=true");
+  if (opt.out_dir.empty()) opt.out_dir = default_run_dir(cfg);
+  return cfg;
 }
 
 std::string default_run_dir(const MissionConfig& cfg) {

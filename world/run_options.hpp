@@ -1,35 +1,52 @@
 // Command-line pieces shared by swarm-sim and swarm-world: the scenario, overrides,
-// the run folder and exit codes.
+// the run folder and the exit code of a mission status.
 #pragma once
 
 #include <string>
 #include <vector>
+#include <vector>
 
 #include "swarm/config.hpp"
+#include "swarm/exit_codes.hpp"
 #include "world.hpp"
+
+namespace CLI {
+class App;
+}
 
 namespace swarm {
 
-/// Exit codes of every swarm executable (documented in the README).
-enum ExitCode : int {
-  kExitComplete = 0,     ///< mission complete
-  kExitFailure = 1,      ///< runtime failure (DDS, files, a child died)
-  kExitBadInput = 2,     ///< configuration or command line rejected
-  kExitStepLimit = 3,    ///< mission ended at time.max_steps without completing
-  kExitInterrupted = 130 ///< SIGINT/SIGTERM; the run folder is still complete
+/// The options swarm-sim and swarm-world share (one meaning, one help text).
+struct RunOptions {
+  std::string scenario;
+  std::string out_dir;  ///< default_run_dir() when not given
+  std::vector<std::string> sets;
+  long long seed = -1;
+  bool realtime = false;
+  double pace_s = 0;
+  bool quiet = false;
 };
+void add_run_options(CLI::App& app, RunOptions& opt);
+/// Loads the scenario with --seed, --set and --realtime applied and fills in out_dir;
+/// throws ConfigError.
+MissionConfig resolve_run_options(RunOptions& opt);
 
 int exit_code_for(MissionStatus s);
 
 /// Loads the scenario file, applies --seed and --set overrides; throws ConfigError.
 MissionConfig load_with_overrides(const std::string& path, const std::vector<std::string>& sets, long long seed);
 
-/// Keeps freed memory in the process: every step frees and reallocates map-sized
-/// buffers, and glibc's default trimming returned them to the kernel each time, so page
-/// faults cost more than the algorithm (measured in docs/PERFORMANCE.md).
-void tune_allocator();
-
 /// runs/<name>-seed<seed>-<UTC timestamp> when no --out is given.
 std::string default_run_dir(const MissionConfig& cfg);
 
 }  // namespace swarm
+
+/// CLI11_PARSE, but a parse error exits with kExitBadInput (2), not CLI11's own codes.
+#define CLI11_PARSE_OR_BAD_INPUT(app, argc, argv)                   \
+  do {                                                              \
+    try {                                                           \
+      (app).parse((argc), (argv));                                  \
+    } catch (const CLI::ParseError& e) {                            \
+      return (app).exit(e) == 0 ? 0 : ::swarm::kExitBadInput;       \
+    }                                                               \
+  } while (0)

@@ -262,6 +262,7 @@ StepRecord World::finish_step(const std::vector<AgentOutput>& outputs) {
   row.lambda2 = algebraic_connectivity(nodes, edges);
   row.min_distance = positions.size() >= 2 ? min_pairwise_distance(positions) : 0.0;
   row.links = static_cast<int>(edges.size());
+  rec.edges = edges;
   row.maintained_links = maintained;
   row.active_agents = static_cast<int>(nodes.size());
   row.targets_confirmed = static_cast<int>(std::count_if(confirmed_at_.begin(), confirmed_at_.end(),

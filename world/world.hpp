@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "swarm/config.hpp"
+#include "swarm/graph.hpp"
 #include "swarm/grid.hpp"
 #include "swarm/messages.hpp"
 #include "swarm/protocol.hpp"
@@ -70,6 +71,7 @@ struct TrajectoryRow {
 
 struct StepRecord {
   MetricsRow metrics;
+  std::vector<Edge> edges;  ///< the communication graph (4) the metrics were computed on
   std::vector<TrajectoryRow> trajectory;  ///< poses at this step, then the turn taken
   std::vector<Event> events;
 };

@@ -1,7 +1,6 @@
 #include "convert.hpp"
 
 #include <utility>
-#include <vector>
 
 namespace swarm::dds {
 
@@ -21,11 +20,11 @@ Pose from_idl(const idl::GridPose& p) {
 }
 
 namespace {
-std::vector<idl::CellObservation> observations_to_idl(const std::vector<Observation>& in) {
-  std::vector<idl::CellObservation> out;
+std::vector<idl::Observation> observations_to_idl(const std::vector<Observation>& in) {
+  std::vector<idl::Observation> out;
   out.reserve(in.size());
   for (const auto& c : in) {
-    idl::CellObservation x;
+    idl::Observation x;
     x.cell_index(c.cell_index);
     x.detected(c.detected);
     out.push_back(x);
@@ -33,7 +32,7 @@ std::vector<idl::CellObservation> observations_to_idl(const std::vector<Observat
   return out;
 }
 
-std::vector<Observation> observations_from_idl(const std::vector<idl::CellObservation>& in) {
+std::vector<Observation> observations_from_idl(const std::vector<idl::Observation>& in) {
   std::vector<Observation> out;
   out.reserve(in.size());
   for (const auto& c : in) out.push_back({c.cell_index(), c.detected()});
@@ -41,43 +40,34 @@ std::vector<Observation> observations_from_idl(const std::vector<idl::CellObserv
 }
 }  // namespace
 
-idl::SensorReading to_idl(const SensorReading& r) {
+idl::SensorReading to_idl(SensorReading&& r) {
   idl::SensorReading o;
   o.step(r.step);
   o.agent(r.agent);
+  o.recipient(r.recipient);
   o.pose(to_idl(r.pose));
   o.observations(observations_to_idl(r.observations));
   return o;
 }
 
-SensorReading from_idl(const idl::SensorReading& r) {
+SensorReading from_idl(idl::SensorReading&& r) {
   SensorReading o;
   o.step = r.step();
   o.agent = r.agent();
+  o.recipient = r.recipient();
   o.pose = from_idl(r.pose());
   o.observations = observations_from_idl(r.observations());
   return o;
 }
 
-idl::Share to_idl(const Share& s) {
+idl::Share to_idl(Share&& s) {
   idl::Share o;
   o.step(s.step);
   o.src(s.src);
   o.pose(to_idl(s.pose));
-  o.h(s.h);
-  o.links(s.links);
+  o.h(std::move(s.h));
+  o.links(std::move(s.links));
   o.observations(observations_to_idl(s.observations));
-  return o;
-}
-
-Share from_idl(const idl::Share& s) {
-  Share o;
-  o.step = s.step();
-  o.src = s.src();
-  o.pose = from_idl(s.pose());
-  o.h = s.h();
-  o.links = s.links();
-  o.observations = observations_from_idl(s.observations());
   return o;
 }
 
@@ -92,25 +82,28 @@ Share from_idl(idl::Share&& s) {
   return o;
 }
 
-idl::Inbox to_idl(const Inbox& b) {
+idl::Inbox to_idl(Inbox&& b) {
   idl::Inbox o;
   o.step(b.step);
   o.dst(b.dst);
+  o.recipient(b.recipient);
   o.shares().reserve(b.shares.size());
-  for (const auto& s : b.shares) o.shares().push_back(to_idl(s));
+  for (auto& s : b.shares) o.shares().push_back(to_idl(std::move(s)));
   return o;
 }
 
-Inbox from_idl(const idl::Inbox& b) {
+Inbox from_idl(idl::Inbox&& b) {
   Inbox o;
   o.step = b.step();
   o.dst = b.dst();
+  o.recipient = b.recipient();
   o.shares.reserve(b.shares().size());
-  for (const auto& s : b.shares()) o.shares.push_back(from_idl(s));
+  for (auto& s : b.shares()) o.shares.push_back(from_idl(std::move(s)));
   return o;
 }
 
-idl::Command to_idl(const Command& c) {
+idl::Command to_idl(AgentOutput&& out) {
+  const Command& c = out.command;
   idl::Command o;
   o.step(c.step);
   o.agent(c.agent);
@@ -125,64 +118,110 @@ idl::Command to_idl(const Command& c) {
   st.neighbours(c.stats.neighbours);
   st.rejected(c.stats.rejected);
   o.stats(st);
-  return o;
-}
-
-Command from_idl(const idl::Command& c) {
-  Command o;
-  o.step = c.step();
-  o.agent = c.agent();
-  // Out-of-range values are kept: World::finish_step rejects them (bad_turn).
-  o.turn = static_cast<Turn>(c.turn());
-  o.planned.reserve(c.planned().size());
-  for (const auto& p : c.planned()) o.planned.push_back(from_idl(p));
-  const auto& st = c.stats();
-  o.stats.revisit_needed = st.revisit_needed();
-  o.stats.revisit_now = st.revisit_now();
-  o.stats.plan_status = static_cast<PlanStatus>(st.plan_status());
-  o.stats.plan_value = st.plan_value();
-  o.stats.neighbours = st.neighbours();
-  o.stats.rejected = st.rejected();
-  return o;
-}
-
-idl::Command to_idl(const AgentOutput& out) {
-  idl::Command o = to_idl(out.command);
-  o.q(out.telemetry.q);
+  o.q(std::move(out.telemetry.q));
   return o;
 }
 
 AgentOutput from_idl(idl::Command&& c) {
   AgentOutput o;
-  o.command = from_idl(static_cast<const idl::Command&>(c));
+  Command& cmd = o.command;
+  cmd.step = c.step();
+  cmd.agent = c.agent();
+  // Out-of-range values are kept: check_message refuses them (bad_turn, bad_state).
+  cmd.turn = static_cast<Turn>(c.turn());
+  cmd.planned.reserve(c.planned().size());
+  for (const auto& p : c.planned()) cmd.planned.push_back(from_idl(p));
+  const auto& st = c.stats();
+  cmd.stats.revisit_needed = st.revisit_needed();
+  cmd.stats.revisit_now = st.revisit_now();
+  cmd.stats.plan_status = static_cast<PlanStatus>(st.plan_status());
+  cmd.stats.plan_value = st.plan_value();
+  cmd.stats.neighbours = st.neighbours();
+  cmd.stats.rejected = st.rejected();
   o.telemetry.step = c.step();
   o.telemetry.agent = c.agent();
   o.telemetry.q = std::move(c.q());
   return o;
 }
 
-idl::MapTelemetry to_idl(const MapTelemetry& m) {
-  idl::MapTelemetry o;
-  o.step(m.step);
-  o.agent(m.agent);
-  o.q(m.q);
+idl::Status to_idl(const StatusMessage& s) {
+  idl::Status o;
+  o.agent(s.agent);
+  o.state(to_string(s.state));
+  o.step(s.step);
+  o.mission_hash(s.mission_hash);
+  o.world_id(s.world_id);
+  o.detail(s.detail);
   return o;
 }
 
-MapTelemetry from_idl(const idl::MapTelemetry& m) {
-  MapTelemetry o;
-  o.step = m.step();
-  o.agent = m.agent();
-  o.q = m.q();
+bool from_idl(const idl::Status& s, StatusMessage& out) {
+  out.agent = s.agent();
+  out.step = s.step();
+  out.mission_hash = s.mission_hash();
+  out.world_id = s.world_id();
+  out.detail = s.detail();
+  return parse_state(s.state(), out.state);
+}
+
+idl::MissionAnnouncement to_idl(const MissionAnnouncement& m) {
+  idl::MissionAnnouncement o;
+  o.config_yaml(m.config_yaml);
+  o.team_size(m.team_size);
+  o.world_id(m.world_id);
+  o.mission_hash(m.mission_hash);
   return o;
 }
 
-MapTelemetry from_idl(idl::MapTelemetry&& m) {
-  MapTelemetry o;
-  o.step = m.step();
-  o.agent = m.agent();
-  o.q = std::move(m.q());
-  return o;
+MissionAnnouncement from_idl(const idl::MissionAnnouncement& m) {
+  return {m.config_yaml(), m.team_size(), m.world_id(), m.mission_hash()};
+}
+
+idl::GroundTruth to_idl(const StepRecord& rec, const std::vector<TargetState>& targets) {
+  idl::GroundTruth gt;
+  gt.step(rec.metrics.step);
+  for (const auto& tr : rec.trajectory) {
+    idl::UavState u;
+    u.agent(static_cast<std::uint32_t>(tr.agent));
+    u.pose(to_idl(tr.pose));
+    u.x(tr.pos.x);
+    u.y(tr.pos.y);
+    u.active(true);
+    gt.poses().push_back(u);
+  }
+  for (const auto& t : targets) {
+    idl::TargetState ts;
+    ts.target(static_cast<std::uint32_t>(t.id));
+    ts.m(t.cell.m);
+    ts.n(t.cell.n);
+    ts.detected(t.detected);
+    ts.confirmed(t.confirmed);
+    gt.targets().push_back(ts);
+  }
+  for (const auto& [a, b] : rec.edges) {
+    idl::Link l;
+    l.a(static_cast<std::uint32_t>(a));
+    l.b(static_cast<std::uint32_t>(b));
+    gt.links().push_back(l);
+  }
+  const auto& m = rec.metrics;
+  gt.lambda2(m.lambda2);
+  idl::StepMetrics sm;
+  sm.t(m.t);
+  sm.avg_uncertainty(m.avg_uncertainty);
+  sm.deviation(m.deviation);
+  sm.coverage(m.coverage);
+  sm.revisited_rate(m.revisited_rate);
+  sm.lambda2(m.lambda2);
+  sm.min_distance(m.min_distance);
+  sm.links(m.links);
+  sm.maintained_links(m.maintained_links);
+  sm.active_agents(m.active_agents);
+  sm.targets_confirmed(m.targets_confirmed);
+  sm.messages_sent(m.messages_sent);
+  sm.messages_dropped(m.messages_dropped);
+  gt.metrics(sm);
+  return gt;
 }
 
 }  // namespace swarm::dds

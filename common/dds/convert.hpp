@@ -1,9 +1,15 @@
-// Conversions between the IDL types (swarm.idl, generated) and the plain core message
-// structs (swarm/messages.hpp). Lossless in both directions: maps are float on both
-// sides, so the DDS system hands Agent and World exactly what the embedded engine does.
+// Every conversion between the IDL types (swarm.idl, generated) and the plain structs of
+// the core and the protocol layers. Lossless in both directions (maps are float on both
+// sides), so the DDS system hands Agent and World exactly what the embedded engine does.
+// The rvalue overloads move the maps instead of copying them (one copy per map per
+// message was measurable at N = 16).
 #pragma once
 
+#include <vector>
+
+#include "lockstep.hpp"
 #include "swarm/messages.hpp"
+#include "swarm/protocol.hpp"
 #include "swarm_idl/swarm.h"
 
 namespace swarm::dds {
@@ -11,27 +17,34 @@ namespace swarm::dds {
 idl::GridPose to_idl(const Pose& p);
 Pose from_idl(const idl::GridPose& p);
 
-idl::SensorReading to_idl(const SensorReading& r);
-SensorReading from_idl(const idl::SensorReading& r);
+idl::SensorReading to_idl(SensorReading&& r);
+SensorReading from_idl(idl::SensorReading&& r);
 
-idl::Share to_idl(const Share& s);
-Share from_idl(const idl::Share& s);
+idl::Share to_idl(Share&& s);
+Share from_idl(idl::Share&& s);
 
-idl::Inbox to_idl(const Inbox& b);
-Inbox from_idl(const idl::Inbox& b);
+idl::Inbox to_idl(Inbox&& b);
+Inbox from_idl(idl::Inbox&& b);
 
-idl::Command to_idl(const Command& c);
-Command from_idl(const idl::Command& c);
 /// The act sample: the command with the fused map (telemetry.q) inside.
-idl::Command to_idl(const AgentOutput& out);
-/// Splits an act sample into the command and the telemetry World::finish_step takes.
+idl::Command to_idl(AgentOutput&& out);
 AgentOutput from_idl(idl::Command&& c);
 
-idl::MapTelemetry to_idl(const MapTelemetry& m);
-MapTelemetry from_idl(const idl::MapTelemetry& m);
+idl::Status to_idl(const StatusMessage& s);
+/// False when the state names no ProcessState (the caller counts status.bad_state).
+bool from_idl(const idl::Status& s, StatusMessage& out);
 
-/// Moving variants for the large maps (avoid one copy of H / Q per message).
-Share from_idl(idl::Share&& s);
-MapTelemetry from_idl(idl::MapTelemetry&& m);
+idl::MissionAnnouncement to_idl(const MissionAnnouncement& m);
+MissionAnnouncement from_idl(const idl::MissionAnnouncement& m);
+
+/// The ground truth of a finished step: poses from its trajectory rows, the edges of its
+/// communication graph, its metrics, and the targets' states.
+idl::GroundTruth to_idl(const StepRecord& rec, const std::vector<TargetState>& targets);
+
+/// Copies for callers that keep the original (tests, the spoofing tool).
+template <class T>
+auto to_idl_copy(T value) {
+  return to_idl(std::move(value));
+}
 
 }  // namespace swarm::dds

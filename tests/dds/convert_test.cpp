@@ -1,9 +1,9 @@
-// The IDL conversions of common/dds/convert.hpp: every field survives the round trip to
+// Every IDL conversion of common/dds/convert.hpp: each field survives the round trip to
 // the generated types and back, maps bit for bit (the DDS system must hand Agent and
-// World exactly what the embedded engine does), and the act sample carries the fused map.
+// World exactly what the embedded engine does), the act sample carries the fused map, and
+// the conversions that can meet a malformed sample say so instead of guessing.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstring>
 #include <limits>
 #include <utility>
@@ -17,6 +17,12 @@ bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
 
+PeerKey key(std::uint8_t first) {
+  PeerKey k{};
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = static_cast<std::uint8_t>(first + i);
+  return k;
+}
+
 Share sample_share() {
   Share s;
   s.step = 17;
@@ -28,10 +34,16 @@ Share sample_share() {
   return s;
 }
 
+TEST(Convert, PoseRoundTrip) {
+  const Pose p{{7, 3}, 6};
+  EXPECT_EQ(from_idl(to_idl(p)), p);
+}
+
 TEST(Convert, ShareRoundTripKeepsEveryFieldAndTheMapBits) {
   const Share s = sample_share();
-  const idl::Share wire = to_idl(s);
-  const Share back = from_idl(wire);
+  idl::Share wire = to_idl_copy(s);
+  EXPECT_EQ(wire.h().size(), s.h.size());
+  const Share back = from_idl(std::move(wire));
   EXPECT_EQ(back.step, 17u);
   EXPECT_EQ(back.src, 3u);
   EXPECT_EQ(back.pose, s.pose);
@@ -41,90 +53,129 @@ TEST(Convert, ShareRoundTripKeepsEveryFieldAndTheMapBits) {
   EXPECT_TRUE(back.observations[0].detected);
   EXPECT_FALSE(back.observations[1].detected);
   EXPECT_EQ(back.links, (std::vector<std::uint32_t>{1, 4}));
-  // The moving variant gives the same.
-  const Share moved = from_idl(to_idl(s));
-  EXPECT_TRUE(same_bits(moved.h, s.h));
-  EXPECT_EQ(moved.links, back.links);
 }
 
-TEST(Convert, InboxAndReadingRoundTrip) {
+TEST(Convert, InboxRoundTripKeepsTheRecipientAndEveryShare) {
   Inbox b;
   b.step = 9;
   b.dst = 2;
+  b.recipient = key(40);
   b.shares = {sample_share(), sample_share()};
   b.shares[1].src = 4;
-  const Inbox back = from_idl(to_idl(b));
+  const Inbox back = from_idl(to_idl_copy(b));
   EXPECT_EQ(back.step, 9u);
   EXPECT_EQ(back.dst, 2u);
+  EXPECT_EQ(back.recipient, key(40));
   ASSERT_EQ(back.shares.size(), 2u);
   EXPECT_EQ(back.shares[1].src, 4u);
   EXPECT_TRUE(same_bits(back.shares[0].h, b.shares[0].h));
+}
 
+TEST(Convert, ReadingRoundTripKeepsTheRecipient) {
   SensorReading r;
   r.step = 5;
-  r.agent = 1;
-  r.pose = {{1, 50}, 7};
-  r.observations = {{0, false}, {2499, true}};
-  const SensorReading rb = from_idl(to_idl(r));
-  EXPECT_EQ(rb.step, 5u);
-  EXPECT_EQ(rb.agent, 1u);
-  EXPECT_EQ(rb.pose, r.pose);
-  ASSERT_EQ(rb.observations.size(), 2u);
-  EXPECT_EQ(rb.observations[1].cell_index, 2499u);
-  EXPECT_TRUE(rb.observations[1].detected);
+  r.agent = 4;
+  r.recipient = key(7);
+  r.pose = {{2, 3}, 1};
+  r.observations = {{0, false}, {11, true}};
+  const SensorReading back = from_idl(to_idl_copy(r));
+  EXPECT_EQ(back.step, 5u);
+  EXPECT_EQ(back.agent, 4u);
+  EXPECT_EQ(back.recipient, key(7));
+  EXPECT_EQ(back.pose, r.pose);
+  ASSERT_EQ(back.observations.size(), 2u);
+  EXPECT_EQ(back.observations[1].cell_index, 11u);
+  EXPECT_TRUE(back.observations[1].detected);
+}
+
+AgentOutput sample_output() {
+  AgentOutput out;
+  out.command.step = 8;
+  out.command.agent = 2;
+  out.command.turn = Turn::Right;
+  out.command.planned = {{{1, 1}, 0}, {{2, 1}, 0}};
+  out.command.stats = {3, 1, PlanStatus::ConstraintsRelaxed, -1.25, 2, 1};
+  out.telemetry = {8, 2, {-1.5f, 0.25f, std::numeric_limits<float>::denorm_min()}};
+  return out;
 }
 
 TEST(Convert, ActSampleCarriesTheCommandAndTheFusedMap) {
-  AgentOutput out;
-  out.command.step = 33;
-  out.command.agent = 4;
-  out.command.turn = Turn::Right;
-  out.command.planned = {{{2, 3}, 1}, {{3, 4}, 1}};
-  out.command.stats.revisit_needed = 12;
-  out.command.stats.revisit_now = 2;
-  out.command.stats.plan_status = PlanStatus::ConstraintsRelaxed;
-  out.command.stats.plan_value = -1.25;
-  out.command.stats.neighbours = 3;
-  out.command.stats.rejected = 1;
-  out.telemetry.step = 33;
-  out.telemetry.agent = 4;
-  out.telemetry.q = {-2.5f, 6.0f, 0.0f};
-
-  idl::Command wire = to_idl(out);
+  const AgentOutput out = sample_output();
+  idl::Command wire = to_idl_copy(out);
   EXPECT_EQ(wire.q().size(), 3u);
   const AgentOutput back = from_idl(std::move(wire));
-  EXPECT_EQ(back.command.step, 33u);
-  EXPECT_EQ(back.command.agent, 4u);
+  EXPECT_EQ(back.command.step, 8u);
+  EXPECT_EQ(back.command.agent, 2u);
   EXPECT_EQ(back.command.turn, Turn::Right);
   EXPECT_EQ(back.command.planned, out.command.planned);
-  EXPECT_EQ(back.command.stats.revisit_needed, 12u);
-  EXPECT_EQ(back.command.stats.revisit_now, 2u);
+  EXPECT_EQ(back.command.stats.revisit_needed, 3u);
+  EXPECT_EQ(back.command.stats.revisit_now, 1u);
   EXPECT_EQ(back.command.stats.plan_status, PlanStatus::ConstraintsRelaxed);
   EXPECT_EQ(back.command.stats.plan_value, -1.25);
-  EXPECT_EQ(back.command.stats.neighbours, 3u);
+  EXPECT_EQ(back.command.stats.neighbours, 2u);
   EXPECT_EQ(back.command.stats.rejected, 1u);
-  // The telemetry half takes its step and agent from the command it rode in.
-  EXPECT_EQ(back.telemetry.step, 33u);
-  EXPECT_EQ(back.telemetry.agent, 4u);
+  EXPECT_EQ(back.telemetry.step, 8u);
+  EXPECT_EQ(back.telemetry.agent, 2u);
   EXPECT_TRUE(same_bits(back.telemetry.q, out.telemetry.q));
 }
 
-TEST(Convert, ACommandWithoutAMapArrivesWithAnEmptyOne) {
-  // What an old agent or a spoofer sends; the world refuses it as command.bad_size.
-  Command c;
-  c.step = 1;
-  c.agent = 2;
-  const AgentOutput back = from_idl(to_idl(c));
-  EXPECT_TRUE(back.telemetry.q.empty());
-  EXPECT_EQ(back.telemetry.agent, 2u);
+TEST(Convert, OutOfRangeTurnIsKeptForTheCheckToRefuse) {
+  idl::Command wire = to_idl_copy(sample_output());
+  wire.turn(7);
+  const AgentOutput back = from_idl(std::move(wire));
+  EXPECT_EQ(static_cast<int>(back.command.turn), 7);
+  EXPECT_EQ(check_message(back, MissionShape{2, 3, 1}), RejectReason::BadTurn);
 }
 
-TEST(Convert, OutOfRangeTurnIsKeptForTheWorldToRefuse) {
-  Command c;
-  c.turn = static_cast<Turn>(7);
-  const idl::Command wire = to_idl(c);
-  EXPECT_EQ(static_cast<int>(from_idl(wire).turn), 7);
-  EXPECT_EQ(static_cast<int>(from_idl(to_idl(c)).command.turn), 7);
+TEST(Convert, StatusRoundTripAndAnUnknownStateIsReported) {
+  const StatusMessage s{3, ProcessState::Stopping, 41, "abc", "w-1", "done"};
+  StatusMessage back;
+  ASSERT_TRUE(from_idl(to_idl(s), back));
+  EXPECT_EQ(back.agent, 3u);
+  EXPECT_EQ(back.state, ProcessState::Stopping);
+  EXPECT_EQ(back.step, 41u);
+  EXPECT_EQ(back.mission_hash, "abc");
+  EXPECT_EQ(back.world_id, "w-1");
+  EXPECT_EQ(back.detail, "done");
+  idl::Status odd = to_idl(s);
+  odd.state("FLYING");
+  EXPECT_FALSE(from_idl(odd, back));
+}
+
+TEST(Convert, MissionAnnouncementRoundTrip) {
+  const MissionAnnouncement m{"name: x\n", 4, "w-2", "0123456789abcdef"};
+  const MissionAnnouncement back = from_idl(to_idl(m));
+  EXPECT_EQ(back.config_yaml, m.config_yaml);
+  EXPECT_EQ(back.team_size, 4u);
+  EXPECT_EQ(back.world_id, "w-2");
+  EXPECT_EQ(back.mission_hash, m.mission_hash);
+}
+
+TEST(Convert, GroundTruthTakesPosesEdgesMetricsAndTargetsFromTheStep) {
+  StepRecord rec;
+  rec.metrics.step = 12;
+  rec.metrics.t = 1.2;
+  rec.metrics.lambda2 = 0.5;
+  rec.metrics.links = 1;
+  rec.metrics.messages_sent = 6;
+  rec.edges = {{1, 2}};
+  rec.trajectory = {{12, 1, {{3, 4}, 2}, {250, 350}, 's', PlanStatus::Ok},
+                    {12, 2, {{5, 4}, 0}, {450, 350}, 'l', PlanStatus::Ok}};
+  const idl::GroundTruth gt = to_idl(rec, {{1, {9, 9}, true, false}});
+  EXPECT_EQ(gt.step(), 12u);
+  ASSERT_EQ(gt.poses().size(), 2u);
+  EXPECT_EQ(gt.poses()[1].agent(), 2u);
+  EXPECT_EQ(gt.poses()[1].pose().m(), 5);
+  EXPECT_EQ(gt.poses()[1].x(), 450);
+  ASSERT_EQ(gt.links().size(), 1u);
+  EXPECT_EQ(gt.links()[0].a(), 1u);
+  EXPECT_EQ(gt.links()[0].b(), 2u);
+  ASSERT_EQ(gt.targets().size(), 1u);
+  EXPECT_TRUE(gt.targets()[0].detected());
+  EXPECT_FALSE(gt.targets()[0].confirmed());
+  EXPECT_EQ(gt.lambda2(), 0.5);
+  EXPECT_EQ(gt.metrics().t(), 1.2);
+  EXPECT_EQ(gt.metrics().messages_sent(), 6u);
 }
 
 }  // namespace

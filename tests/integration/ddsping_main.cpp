@@ -1,6 +1,6 @@
 // swarm-ddsping (test/benchmark only): DDS round-trip time between two processes with
 // the swarm step QoS (swarm_step_writer / swarm_step_reader of swarm_qos.xml: RELIABLE,
-// VOLATILE, KEEP_LAST). Samples are MapTelemetry (a sequence<float>), so a 10 KB sample
+// VOLATILE, KEEP_LAST). Samples are MapSample (a sequence<float>), so a 10 KB sample
 // is a 50 x 50 map and a 160 KB one a 200 x 200 map.
 //
 //   swarm-ddsping --domain D --pong &                   # echoes every ping back
@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "dds/node.hpp"
+#include "dds/participant.hpp"
 #include "dds/signals.hpp"
 #include "swarm_idl/swarmPubSubTypes.h"
 
@@ -25,8 +25,8 @@ namespace {
 namespace sd = swarm::dds;
 namespace idl = swarm::idl;
 using Clock = std::chrono::steady_clock;
-using Writer = sd::Writer<idl::MapTelemetry, idl::MapTelemetryPubSubType>;
-using Reader = sd::Reader<idl::MapTelemetry, idl::MapTelemetryPubSubType>;
+using Writer = sd::Writer<idl::MapSample, idl::MapSamplePubSubType>;
+using Reader = sd::Reader<idl::MapSample, idl::MapSamplePubSubType>;
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -65,17 +65,17 @@ int main(int argc, char** argv) {
   });
   int rc = 0;
   {
-    sd::Node node(domain, ping ? "swarm-ddsping" : "swarm-ddspong");
-    Writer w(node, ping ? "swarm_bench/ping" : "swarm_bench/pong", sd::profile::kStepWriter, wake);
+    sd::Participant node(domain, ping ? "swarm-ddsping" : "swarm-ddspong");
+    Writer w(node, ping ? "swarm_bench/ping" : "swarm_bench/pong", sd::profile::kStepWriter, "", wake);
     std::unique_ptr<Reader> r;
     if (pong) {
-      r = std::make_unique<Reader>(node, "swarm_bench/ping", sd::profile::kStepReader,
-                                   [&w](idl::MapTelemetry&& s, const auto&) { w.write(s); }, wake);
+      r = std::make_unique<Reader>(node, "swarm_bench/ping", sd::profile::kStepReader, "",
+                                   [&w](idl::MapSample&& s, const auto&) { w.write(s); }, wake);
       std::unique_lock<std::mutex> l(m);
       cv.wait_until(l, Clock::now() + std::chrono::duration<double>(timeout), [&] { return stop; });
     } else {
-      r = std::make_unique<Reader>(node, "swarm_bench/pong", sd::profile::kStepReader,
-                                   [&](idl::MapTelemetry&& s, const auto&) {
+      r = std::make_unique<Reader>(node, "swarm_bench/pong", sd::profile::kStepReader, "",
+                                   [&](idl::MapSample&& s, const auto&) {
                                      {
                                        std::lock_guard<std::mutex> l(m);
                                        got = s.step();
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
       } else {
         std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the pong's side matches too
       }
-      idl::MapTelemetry s;
+      idl::MapSample s;
       s.q().assign(bytes / 4, 0.5f);
       std::vector<double> us;
       for (int i = 1; rc == 0 && i <= warmup + count; ++i) {

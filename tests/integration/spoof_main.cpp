@@ -4,13 +4,13 @@
 //
 // --agent ID   plays agent ID faithfully (the same swarm::Agent as swarm-agent, so the
 //              mission equals swarm-sim), but at step K also writes, from its own (legit)
-//              participant: a Share, Command and MapTelemetry for a wrong step, maps of
+//              participant: a Share and a Command (with its map) for a wrong step, maps of
 //              the wrong size, NaN and +inf maps, a turn out of range, and a duplicate
 //              of each genuine sample. The world must refuse all of them before World.
 // --rogue CLAIM  a second participant that, once the world is RUNNING: announces READY
 //              for an unknown id (99), for CLAIM (an id a live agent holds), for CLAIM
 //              with a wrong mission hash and finally for another world; and writes
-//              Share/Command/MapTelemetry claiming id 99 and id CLAIM (well formed, wrong
+//              Share/Command claiming id 99 and id CLAIM (well formed, wrong
 //              size, NaN, inf) for the current step.
 // Exits 0 when the world announces DONE, 1 on timeout (--timeout, default 120 s).
 #include <CLI/CLI.hpp>
@@ -28,7 +28,7 @@
 
 #include "agent.hpp"
 #include "dds/convert.hpp"
-#include "dds/node.hpp"
+#include "dds/participant.hpp"
 #include "swarm/config.hpp"
 #include "swarm_idl/swarmPubSubTypes.h"
 
@@ -60,8 +60,8 @@ template <class T, class PST> using R = dds::Reader<T, PST>;
 
 /// Mission, status (RUNNING / DONE of our world) and ground truth (current step).
 struct Observer {
-  Observer(dds::Node& node, Shared& sh, const std::string& wid)
-      : mission(node, dds::topic::kMission, dds::profile::kStateReader,
+  Observer(dds::Participant& node, Shared& sh, const std::string& wid)
+      : mission(node, dds::topic::kMission, dds::profile::kStateReader, "",
                 [&sh, wid](idl::MissionAnnouncement&& m, const auto& info) {
                   std::lock_guard<std::mutex> l(sh.m);
                   if (m.world_id() == wid && !sh.mission) {
@@ -71,17 +71,17 @@ struct Observer {
                   sh.cv.notify_all();
                 },
                 sh.wake()),
-        status(node, dds::topic::kStatus, dds::profile::kStateReader,
+        status(node, dds::topic::kStatus, dds::profile::kStateReader, dds::mission_partition(wid),
                [&sh, wid](idl::Status&& s, const auto&) {
                  std::lock_guard<std::mutex> l(sh.m);
                  if (s.agent() == 0 && s.world_id() == wid) {
-                   if (s.state() == dds::state::kRunning) sh.running = true;
-                   if (s.state() == dds::state::kDone) sh.done = true;
+                   if (s.state() == "RUNNING") sh.running = true;
+                   if (s.state() == "DONE") sh.done = true;
                  }
                  sh.cv.notify_all();
                },
                sh.wake()),
-        truth(node, dds::topic::kGroundTruth, dds::profile::kTruthReader,
+        truth(node, dds::topic::kGroundTruth, dds::profile::kTruthReader, dds::mission_partition(wid),
               [&sh](idl::GroundTruth&& g, const auto&) {
                 std::lock_guard<std::mutex> l(sh.m);
                 sh.truth_step = std::max(sh.truth_step, g.step() + 1);
@@ -93,10 +93,10 @@ struct Observer {
 };
 
 struct StepWriters {
-  explicit StepWriters(dds::Node& node, Shared& sh)
-      : share(node, dds::topic::kShare, dds::profile::kStepWriter, sh.wake()),
-        command(node, dds::topic::kCommand, dds::profile::kStepWriter, sh.wake()),
-        status(node, dds::topic::kStatus, dds::profile::kStateWriter, sh.wake()) {}
+  StepWriters(dds::Participant& node, Shared& sh, const std::string& wid)
+      : share(node, dds::topic::kShare, dds::profile::kStepWriter, dds::mission_partition(wid), sh.wake()),
+        command(node, dds::topic::kCommand, dds::profile::kStepWriter, dds::mission_partition(wid), sh.wake()),
+        status(node, dds::topic::kStatus, dds::profile::kStateWriter, dds::mission_partition(wid), sh.wake()) {}
   W<idl::Share, idl::SharePubSubType> share;
   W<idl::Command, idl::CommandPubSubType> command;
   W<idl::Status, idl::StatusPubSubType> status;
@@ -104,25 +104,25 @@ struct StepWriters {
   void ready(std::uint32_t id, const std::string& wid, const std::string& hash) {
     idl::Status s;
     s.agent(id);
-    s.state(dds::state::kReady);
+    s.state(swarm::to_string(swarm::ProcessState::Ready));
     s.world_id(wid);
     s.mission_hash(hash);
     status.write(s);
     status.wait_acked(2.0);  // KEEP_LAST 1: the next write must not replace this one
   }
   void write(swarm::Share s) {
-    auto m = dds::to_idl(s);
+    auto m = dds::to_idl(std::move(s));
     share.write(m);
   }
   void write(const swarm::AgentOutput& o) {
-    auto m = dds::to_idl(o);
+    auto m = dds::to_idl_copy(o);
     command.write(m);
   }
 };
 
 /// Declared after a node's readers and writers: closes the node before they go away.
 struct Closer {
-  dds::Node& node;
+  dds::Participant& node;
   ~Closer() { node.close(); }
 };
 
@@ -137,9 +137,9 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 /// The rogue participant: claims, then samples; returns when done.
 void run_rogue(int domain, const std::string& wid, int claim, double timeout) {
   Shared sh;
-  dds::Node node(domain, "swarm-spoof-rogue");
+  dds::Participant node(domain, "swarm-spoof-rogue");
   Observer obs(node, sh, wid);
-  StepWriters out(node, sh);
+  StepWriters out(node, sh, wid);
   Closer closer{node};
   if (!wait_for(sh, timeout, [&] { return sh.mission && sh.running; })) {
     std::cerr << "swarm-spoof: rogue: world " << wid << " not RUNNING\n";
@@ -189,25 +189,25 @@ void run_rogue(int domain, const std::string& wid, int claim, double timeout) {
 /// A faithful agent `id` that also writes malformed samples at step `inject`.
 int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, double timeout) {
   Shared sh;
-  dds::Node node(domain, "swarm-spoof-agent-" + std::to_string(id));
+  dds::Participant node(domain, "swarm-spoof-agent-" + std::to_string(id));
   Observer obs(node, sh, wid);
   R<idl::SensorReading, idl::SensorReadingPubSubType> sensor(
-      node, dds::topic::sensor(id), dds::profile::kStepReader,
+      node, dds::topic::sensor(id), dds::profile::kStepReader, dds::mission_partition(wid),
       [&sh](idl::SensorReading&& r, const auto& info) {
         std::lock_guard<std::mutex> l(sh.m);
-        if (sh.world && dds::participant_of(info) == *sh.world) sh.readings.push_back(dds::from_idl(r));
+        if (sh.world && dds::participant_of(info) == *sh.world) sh.readings.push_back(dds::from_idl(std::move(r)));
         sh.cv.notify_all();
       },
       sh.wake());
   R<idl::Inbox, idl::InboxPubSubType> inbox(
-      node, dds::topic::inbox(id), dds::profile::kStepReader,
+      node, dds::topic::inbox(id), dds::profile::kStepReader, dds::mission_partition(wid),
       [&sh](idl::Inbox&& b, const auto& info) {
         std::lock_guard<std::mutex> l(sh.m);
-        if (sh.world && dds::participant_of(info) == *sh.world) sh.inboxes.push_back(dds::from_idl(b));
+        if (sh.world && dds::participant_of(info) == *sh.world) sh.inboxes.push_back(dds::from_idl(std::move(b)));
         sh.cv.notify_all();
       },
       sh.wake());
-  StepWriters out(node, sh);
+  StepWriters out(node, sh, wid);
   Closer closer{node};
   if (!wait_for(sh, timeout, [&] { return sh.mission.has_value(); })) {
     std::cerr << "swarm-spoof: no mission from world " << wid << "\n";

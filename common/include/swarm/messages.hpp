@@ -3,6 +3,7 @@
 // embedded engine and the distributed system run the same code.
 #pragma once
 
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <span>
@@ -24,10 +25,15 @@ inline bool all_finite(std::span<const float> values) {
   return non_finite == 0;
 }
 
+/// The identity of a process on the bus: for DDS, the GUID prefix of its participant
+/// (which process wrote a sample). All zeros in the embedded engine.
+using PeerKey = std::array<std::uint8_t, 12>;
+
 /// 1. sense: world -> A_i, the FoV (6) observations at step k.
 struct SensorReading {
   std::uint32_t step = 0;
   std::uint32_t agent = 0;
+  PeerKey recipient{};  ///< the process the world admitted for this id (others ignore it)
   Pose pose;
   std::vector<Observation> observations;
 };
@@ -46,6 +52,7 @@ struct Share {
 struct Inbox {
   std::uint32_t step = 0;
   std::uint32_t dst = 0;
+  PeerKey recipient{};  ///< as SensorReading::recipient
   std::vector<Share> shares;
 };
 

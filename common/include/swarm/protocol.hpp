@@ -13,10 +13,7 @@
 
 namespace swarm {
 
-/// The identity of a process on the bus: for DDS, the GUID prefix of its participant
-/// (which process wrote a sample). All zeros in the embedded engine.
-using PeerKey = std::array<std::uint8_t, 12>;
-/// 24 hex digits (logs).
+/// A PeerKey (messages.hpp) as 24 hex digits (logs).
 std::string to_hex(const PeerKey& k);
 
 enum class MessageKind : std::uint8_t { Mission, Ready, Status, Reading, Share, Inbox, Command };
@@ -94,6 +91,13 @@ struct MissionAnnouncement {
   std::uint32_t team_size = 0;
   std::string world_id;
   std::string mission_hash;
+};
+
+/// Something a protocol layer wants logged; the shell decides where.
+struct Notice {
+  enum class Level { Info, Warn, Error };
+  Level level;
+  std::string text;
 };
 
 /// FNV-1a 64 of a text, as 16 hex digits (the mission hash of config_yaml).

@@ -1,4 +1,4 @@
-#include "node.hpp"
+#include "participant.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -40,6 +40,8 @@ int resolve_domain(int cli) {
                                 std::to_string(kMaxDomain));
   return static_cast<int>(value);
 }
+
+std::string mission_partition(const std::string& world_id) { return "swarm.mission." + world_id; }
 
 namespace topic {
 std::string sensor(int agent_id) { return "swarm/uav/" + std::to_string(agent_id) + "/sensor"; }
@@ -120,7 +122,7 @@ void set_shm_segment(fdds::DomainParticipantQos& pqos, std::size_t segment_bytes
   t.use_builtin_transports = false;
 }
 
-Node::Node(int domain, const std::string& name, std::size_t shm_segment_bytes) : domain_(domain) {
+Participant::Participant(int domain, const std::string& name, std::size_t shm_segment_bytes) : domain_(domain) {
   load_qos_profiles();
   auto* factory = DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pqos;
@@ -130,27 +132,48 @@ Node::Node(int domain, const std::string& name, std::size_t shm_segment_bytes) :
   set_shm_segment(pqos, shm_segment_bytes);
   participant_ = factory->create_participant(domain, pqos);
   if (!participant_) throw DdsError("cannot create a DomainParticipant on domain " + std::to_string(domain));
-  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (!publisher_ || !subscriber_) {
-    close();
-    throw DdsError("cannot create the publisher/subscriber");
-  }
 }
 
-Node::~Node() { close(); }
+Participant::~Participant() { close(); }
 
-void Node::close() {
+void Participant::close() {
+  std::lock_guard<std::mutex> lock(m_);
   if (!participant_) return;
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
   participant_ = nullptr;
-  publisher_ = nullptr;
-  subscriber_ = nullptr;
+  publishers_.clear();
+  subscribers_.clear();
   topics_.clear();
 }
 
-fdds::Topic* Node::topic(const std::string& name, std::unique_ptr<fdds::TopicDataType> type) {
+ParticipantKey Participant::key() const {
+  ParticipantKey k{};
+  const auto prefix = participant_->guid().guidPrefix;
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = prefix.value[i];
+  return k;
+}
+
+fdds::Publisher* Participant::publisher(const std::string& partition) {
+  if (auto it = publishers_.find(partition); it != publishers_.end()) return it->second;
+  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+  if (!partition.empty()) qos.partition().push_back(partition.c_str());
+  fdds::Publisher* p = participant_->create_publisher(qos);
+  if (!p) throw DdsError("cannot create a publisher for partition '" + partition + "'");
+  return publishers_[partition] = p;
+}
+
+fdds::Subscriber* Participant::subscriber(const std::string& partition) {
+  if (auto it = subscribers_.find(partition); it != subscribers_.end()) return it->second;
+  fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  if (!partition.empty()) qos.partition().push_back(partition.c_str());
+  fdds::Subscriber* s = participant_->create_subscriber(qos);
+  if (!s) throw DdsError("cannot create a subscriber for partition '" + partition + "'");
+  return subscribers_[partition] = s;
+}
+
+fdds::Topic* Participant::topic(const std::string& name, std::unique_ptr<fdds::TopicDataType> type) {
+  std::lock_guard<std::mutex> lock(m_);
   if (auto it = topics_.find(name); it != topics_.end()) return it->second;
   const std::string type_name = type->getName();
   if (participant_->find_type(type_name).empty()) {
@@ -164,20 +187,26 @@ fdds::Topic* Node::topic(const std::string& name, std::unique_ptr<fdds::TopicDat
   return t;
 }
 
-fdds::DataWriter* Node::create_writer(fdds::Topic* t, const char* profile_name, fdds::DataWriterListener* l) {
+fdds::DataWriter* Participant::create_writer(fdds::Topic* t, const char* profile_name, const std::string& partition,
+                                            fdds::DataWriterListener* l) {
+  std::lock_guard<std::mutex> lock(m_);
+  fdds::Publisher* pub = publisher(partition);
   fdds::DataWriterQos qos;
-  if (publisher_->get_datawriter_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK)
+  if (pub->get_datawriter_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError(std::string("QoS profile '") + profile_name + "' not found");
-  fdds::DataWriter* w = publisher_->create_datawriter(t, qos, l, fdds::StatusMask::publication_matched());
+  fdds::DataWriter* w = pub->create_datawriter(t, qos, l, fdds::StatusMask::publication_matched());
   if (!w) throw DdsError("cannot create a writer on " + t->get_name() + " with profile " + profile_name);
   return w;
 }
 
-fdds::DataReader* Node::create_reader(fdds::Topic* t, const char* profile_name, fdds::DataReaderListener* l) {
+fdds::DataReader* Participant::create_reader(fdds::Topic* t, const char* profile_name, const std::string& partition,
+                                            fdds::DataReaderListener* l) {
+  std::lock_guard<std::mutex> lock(m_);
+  fdds::Subscriber* sub = subscriber(partition);
   fdds::DataReaderQos qos;
-  if (subscriber_->get_datareader_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK)
+  if (sub->get_datareader_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError(std::string("QoS profile '") + profile_name + "' not found");
-  fdds::DataReader* r = subscriber_->create_datareader(
+  fdds::DataReader* r = sub->create_datareader(
       t, qos, l, fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
   if (!r) throw DdsError("cannot create a reader on " + t->get_name() + " with profile " + profile_name);
   return r;

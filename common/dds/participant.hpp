@@ -1,6 +1,6 @@
-// libswarm_dds: one DomainParticipant with its publisher and subscriber, the topic names
-// and QoS profiles of DESIGN.md sec. 3, and small typed reader/writer wrappers. Only
-// common/dds and the two executables' main files include Fast DDS headers.
+// libswarm_dds: one DomainParticipant with a publisher and a subscriber per partition,
+// the topic names and QoS profiles of docs/DDS.md, and small typed reader/writer
+// wrappers. Only common/dds and the shells' main files include Fast DDS headers.
 #pragma once
 
 #include <array>
@@ -26,6 +26,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "swarm/messages.hpp"
 
 namespace swarm::dds {
 
@@ -64,15 +66,6 @@ inline constexpr const char* kTruthWriter = "swarm_truth_writer";
 inline constexpr const char* kTruthReader = "swarm_truth_reader";
 }  // namespace profile
 
-/// Status.state values.
-namespace state {
-inline constexpr const char* kReady = "READY";
-inline constexpr const char* kWaiting = "WAITING";
-inline constexpr const char* kRunning = "RUNNING";
-inline constexpr const char* kDone = "DONE";
-inline constexpr const char* kStopping = "STOPPING";
-}  // namespace state
-
 /// Shared-memory segment of a participant that keeps Fast DDS's builtin transports
 /// (UDPv4 + shared memory): the builtin segment is 512 KB, and a sample that finds no
 /// free buffer in it is lost and repaired only after a heartbeat (50 ms), which stalls
@@ -88,9 +81,13 @@ void set_shm_segment(eprosima::fastdds::dds::DomainParticipantQos& pqos, std::si
 /// of what was loaded (for the log); throws DdsError when no file can be loaded.
 std::string load_qos_profiles();
 
-/// The GUID prefix of the participant that wrote a sample: tells which process sent it,
-/// so a world and its agents ignore samples of another mission on the same domain.
-using ParticipantKey = std::array<std::uint8_t, 12>;
+/// The DDS partition of one mission's step topics (status, sensor, share, inbox, command,
+/// ground truth): missions on one domain never match each other's endpoints. The mission
+/// topic stays in the default partition: it is the directory of the missions.
+std::string mission_partition(const std::string& world_id);
+
+/// The GUID prefix of the participant that wrote a sample: tells which process sent it.
+using ParticipantKey = swarm::PeerKey;
 inline ParticipantKey participant_of(const eprosima::fastdds::dds::SampleInfo& info) {
   ParticipantKey k{};
   for (std::size_t i = 0; i < k.size(); ++i) k[i] = info.publication_handle.value[i];
@@ -127,47 +124,55 @@ class MatchCount {
   std::atomic<int> total_{0};
 };
 
-/// A participant with one publisher and one subscriber; owns every entity it creates
-/// and deletes them in order (delete_contained_entities, then delete_participant).
-/// `on_change` is called (from DDS threads) whenever a match count changes or a sample
-/// arrives, so the owner can wake its condition variable.
-class Node {
+/// A DomainParticipant with one publisher and one subscriber per partition ("" is the
+/// default partition); owns every entity it creates and deletes them in order
+/// (delete_contained_entities, then delete_participant).
+class Participant {
  public:
   /// `shm_segment_bytes`: see set_shm_segment (0: Fast DDS's builtin transports).
-  Node(int domain, const std::string& name, std::size_t shm_segment_bytes = 0);
-  ~Node();
+  Participant(int domain, const std::string& name, std::size_t shm_segment_bytes = 0);
+  ~Participant();
   /// Deletes every entity (idempotent). Owners call it first in their destructor, so no
   /// listener callback runs while the listeners and what they touch are destroyed.
   void close();
-  Node(const Node&) = delete;
-  Node& operator=(const Node&) = delete;
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
 
   int domain() const { return domain_; }
-  eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
+  /// This process's key, as the samples it writes carry it.
+  ParticipantKey key() const;
 
   /// Registers the type (once) and creates the topic (once per name).
   eprosima::fastdds::dds::Topic* topic(const std::string& name, std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
 
   eprosima::fastdds::dds::DataWriter* create_writer(eprosima::fastdds::dds::Topic* t, const char* profile_name,
+                                                    const std::string& partition,
                                                     eprosima::fastdds::dds::DataWriterListener* l);
   eprosima::fastdds::dds::DataReader* create_reader(eprosima::fastdds::dds::Topic* t, const char* profile_name,
+                                                    const std::string& partition,
                                                     eprosima::fastdds::dds::DataReaderListener* l);
 
  private:
+  eprosima::fastdds::dds::Publisher* publisher(const std::string& partition);
+  eprosima::fastdds::dds::Subscriber* subscriber(const std::string& partition);
+
   int domain_;
+  std::mutex m_;  // entities may be created while listener threads run
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
-  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
-  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Publisher*> publishers_;
+  std::map<std::string, eprosima::fastdds::dds::Subscriber*> subscribers_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
 };
 
-/// Typed writer. T is a generated IDL type, PST its PubSubType.
+/// Typed writer. T is a generated IDL type, PST its PubSubType. `on_change` is called
+/// (from DDS threads) whenever its match count changes, so the owner can wake its loop.
 template <class T, class PST>
 class Writer : public eprosima::fastdds::dds::DataWriterListener {
  public:
-  Writer(Node& node, const std::string& topic_name, const char* profile_name, std::function<void()> on_change = {})
+  Writer(Participant& p, const std::string& topic_name, const char* profile_name, const std::string& partition,
+         std::function<void()> on_change = {})
       : on_change_(std::move(on_change)) {
-    writer_ = node.create_writer(node.topic(topic_name, std::make_unique<PST>()), profile_name, this);
+    writer_ = p.create_writer(p.topic(topic_name, std::make_unique<PST>()), profile_name, partition, this);
   }
   /// Returns false when the middleware refused the sample (logged by the caller).
   bool write(T& sample) { return writer_->write(&sample); }
@@ -187,7 +192,7 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
   }
 
  private:
-  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;  // owned by the Node
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;  // owned by the Participant
   MatchCount matches_;
   std::function<void()> on_change_;
 };
@@ -197,10 +202,10 @@ template <class T, class PST>
 class Reader : public eprosima::fastdds::dds::DataReaderListener {
  public:
   using Handler = std::function<void(T&&, const eprosima::fastdds::dds::SampleInfo&)>;
-  Reader(Node& node, const std::string& topic_name, const char* profile_name, Handler on_sample,
-         std::function<void()> on_change = {})
+  Reader(Participant& p, const std::string& topic_name, const char* profile_name, const std::string& partition,
+         Handler on_sample, std::function<void()> on_change = {})
       : on_sample_(std::move(on_sample)), on_change_(std::move(on_change)) {
-    reader_ = node.create_reader(node.topic(topic_name, std::make_unique<PST>()), profile_name, this);
+    reader_ = p.create_reader(p.topic(topic_name, std::make_unique<PST>()), profile_name, partition, this);
   }
   int matched() const { return matches_.current(); }
   int matched_total() const { return matches_.total(); }
@@ -222,7 +227,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   }
 
  private:
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;  // owned by the Node
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;  // owned by the Participant
   MatchCount matches_;
   Handler on_sample_;
   std::function<void()> on_change_;

@@ -1,0 +1,58 @@
+#include "process.hpp"
+
+#include <malloc.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <vector>
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+#include "world.hpp"
+
+namespace swarm {
+
+void tune_allocator() {
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+}
+
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::filesystem::path& file, bool append) {
+  std::vector<spdlog::sink_ptr> sinks{std::make_shared<spdlog::sinks::stderr_color_sink_mt>()};
+  if (!file.empty()) {
+    if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+    sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), !append));
+  }
+  auto log = std::make_shared<spdlog::logger>(name, sinks.begin(), sinks.end());
+  log->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
+  log->flush_on(spdlog::level::info);
+  return log;
+}
+
+ProgressLine::ProgressLine(bool quiet, std::size_t targets)
+    : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), targets_(targets) {}
+
+void ProgressLine::update(const MetricsRow& m) {
+  if (quiet_ || (!tty_ && m.step % 200 != 0)) return;
+  std::fprintf(stderr, "%sstep %6u  t=%7.1fs  uncertainty=%.4f  coverage=%5.1f%%  targets=%d/%zu  lambda2=%.3g%s",
+               tty_ ? "\r" : "", m.step, m.t, m.avg_uncertainty, 100 * m.coverage, m.targets_confirmed, targets_,
+               m.lambda2, tty_ ? "   " : "\n");
+  printed_ = true;
+}
+
+void ProgressLine::finish() {
+  if (printed_ && tty_) std::fputc('\n', stderr);
+  printed_ = false;
+}
+
+std::uint64_t peak_rss_kb() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::strtoull(line.c_str() + 6, nullptr, 10);
+  return 0;
+}
+
+}  // namespace swarm
