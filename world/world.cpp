@@ -45,8 +45,8 @@ World::World(const MissionConfig& cfg) : cfg_(cfg), grid_(make_grid(cfg)) {
   missed_.assign(n, 0);
   pending_rejoin_.assign(n, 0);
   last_links_.assign(n, {});
-  is_target_.assign(grid_.cell_count(), 0);
-  for (const auto& t : resolved_.targets) is_target_[grid_.index(t)] = 1;
+  target_at_.assign(grid_.cell_count(), -1);  // at most one target per cell (validate)
+  for (std::size_t t = 0; t < resolved_.targets.size(); ++t) target_at_[grid_.index(resolved_.targets[t])] = static_cast<int>(t);
   covered_.assign(grid_.cell_count(), 0);
   detected_at_.assign(resolved_.targets.size(), -1);
   confirmed_at_.assign(resolved_.targets.size(), -1);
@@ -76,18 +76,14 @@ std::vector<SensorReading> World::sense() {
     r.agent = static_cast<std::uint32_t>(id);
     r.pose = poses_[id - 1];
     grid_.for_each_fov_cell(r.pose.cell, [&](int idx) {
-      const bool target = is_target_[idx] != 0;
+      const int t = target_at_[idx];
       const double u = counter_uniform(cfg_.seed, Purpose::Sensor, step_, id, idx);
-      const bool z = u < (target ? cfg_.sensor.p_detect : cfg_.sensor.p_false);
+      const bool z = u < (t >= 0 ? cfg_.sensor.p_detect : cfg_.sensor.p_false);
       r.observations.push_back({static_cast<std::uint32_t>(idx), z});
       covered_[idx] = 1;
-      if (target && z) {
-        for (std::size_t t = 0; t < resolved_.targets.size(); ++t)
-          if (grid_.index(resolved_.targets[t]) == idx && detected_at_[t] < 0) {
-            detected_at_[t] = step_;
-            pending_events_.push_back({step_, EventType::FirstDetection, id, static_cast<int>(t) + 1,
-                                       resolved_.targets[t], ""});
-          }
+      if (t >= 0 && z && detected_at_[t] < 0) {
+        detected_at_[t] = step_;
+        pending_events_.push_back({step_, EventType::FirstDetection, id, t + 1, resolved_.targets[t], ""});
       }
     });
     out.push_back(std::move(r));
@@ -215,13 +211,11 @@ StepRecord World::finish_step(const std::vector<AgentOutput>& outputs) {
       }
       e[c] = eta_seen[c];
       if (m->q[c] <= q_confirm) {
-        if (is_target_[c]) {
-          for (std::size_t t = 0; t < resolved_.targets.size(); ++t)
-            if (grid_.index(resolved_.targets[t]) == static_cast<int>(c) && confirmed_at_[t] < 0) {
-              confirmed_at_[t] = step_;
-              rec.events.push_back({step_, EventType::Confirmation, id, static_cast<int>(t) + 1,
-                                    resolved_.targets[t], ""});
-            }
+        if (const int t = target_at_[c]; t >= 0) {
+          if (confirmed_at_[t] < 0) {
+            confirmed_at_[t] = step_;
+            rec.events.push_back({step_, EventType::Confirmation, id, t + 1, resolved_.targets[t], ""});
+          }
         } else if (!false_confirmed_[c]) {
           false_confirmed_[c] = 1;
           rec.events.push_back({step_, EventType::FalseConfirmation, id, 0, grid_.cell_at(static_cast<int>(c)), ""});

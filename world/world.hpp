@@ -127,7 +127,7 @@ class World {
   Grid grid_;
   MissionShape shape_;
   ResolvedMission resolved_;
-  std::vector<std::uint8_t> is_target_;
+  std::vector<int> target_at_;  // per cell: index into resolved_.targets, -1 for none
   std::uint32_t step_ = 0;
   MissionStatus status_ = MissionStatus::Running;
   std::string abort_reason_;
