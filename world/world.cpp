@@ -232,14 +232,14 @@ StepRecord World::finish_step(const std::vector<AgentOutput>& outputs) {
     nodes.push_back({id, grid_.centre(poses_[id - 1].cell)});
     positions.push_back(nodes.back().pos);
   }
-  const auto edges = communication_edges(nodes, cfg_.comm.range_m);
-  int maintained = 0;
+  rec.edges = communication_edges(nodes, cfg_.comm.range_m);
+  const auto& edges = rec.edges;
   for (const auto& [a, b] : edges) {
     const auto& la = last_links_[a - 1];
     const auto& lb = last_links_[b - 1];
     if (std::find(la.begin(), la.end(), static_cast<std::uint32_t>(b)) != la.end() &&
         std::find(lb.begin(), lb.end(), static_cast<std::uint32_t>(a)) != lb.end())
-      ++maintained;
+      rec.maintained_edges.push_back({a, b});
   }
   for (std::size_t i = 0; i < nodes.size(); ++i)
     for (std::size_t j = i + 1; j < nodes.size(); ++j)
@@ -256,7 +256,7 @@ StepRecord World::finish_step(const std::vector<AgentOutput>& outputs) {
   row.lambda2 = algebraic_connectivity(nodes, edges);
   row.min_distance = positions.size() >= 2 ? min_pairwise_distance(positions) : 0.0;
   row.links = static_cast<int>(edges.size());
-  row.maintained_links = maintained;
+  row.maintained_links = static_cast<int>(rec.maintained_edges.size());
   row.active_agents = static_cast<int>(nodes.size());
   row.targets_confirmed = static_cast<int>(std::count_if(confirmed_at_.begin(), confirmed_at_.end(),
                                                          [](std::int64_t s) { return s >= 0; }));

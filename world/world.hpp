@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "swarm/config.hpp"
+#include "swarm/graph.hpp"
 #include "swarm/grid.hpp"
 #include "swarm/messages.hpp"
 #include "swarm/protocol.hpp"
@@ -72,6 +73,8 @@ struct StepRecord {
   MetricsRow metrics;
   std::vector<TrajectoryRow> trajectory;  ///< poses at this step, then the turn taken
   std::vector<Event> events;
+  std::vector<Edge> edges;             ///< E(k) of the metrics: active UAVs within R_c (Sec. 2.3)
+  std::vector<Edge> maintained_edges;  ///< of those, the links both ends keep (from the shares)
 };
 
 /// A message the world refused (summary.json counts them by rejection_key).

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -90,6 +91,11 @@ RC_GTEST_PROP(EngineProperty, UavsNeverLeaveTheRegion, ()) {
       for (std::size_t c = 0; c < a.q().size(); ++c) RC_ASSERT(a.eta()[c] == uncertainty(a.q()[c], cfg.maps.k_eta));
       for (double s : a.pheromone()) RC_ASSERT(std::isfinite(s) && s >= 0.0);
     }
+    // The record carries the graph behind the link counts; maintained links are a subset.
+    RC_ASSERT(rec.edges.size() == static_cast<std::size_t>(rec.metrics.links));
+    RC_ASSERT(rec.maintained_edges.size() == static_cast<std::size_t>(rec.metrics.maintained_links));
+    for (const auto& e : rec.maintained_edges)
+      RC_ASSERT(std::find(rec.edges.begin(), rec.edges.end(), e) != rec.edges.end());
     RC_ASSERT(rec.metrics.coverage >= 0.0 && rec.metrics.coverage <= 1.0);
     RC_ASSERT(rec.metrics.avg_uncertainty > 0.0 && rec.metrics.avg_uncertainty <= 1.0);
   }
@@ -116,6 +122,8 @@ void assert_same_metrics(const MetricsRow& a, const MetricsRow& b) {
 
 void assert_same_record(const StepRecord& a, const StepRecord& b) {
   assert_same_metrics(a.metrics, b.metrics);
+  RC_ASSERT(a.edges == b.edges);
+  RC_ASSERT(a.maintained_edges == b.maintained_edges);
   RC_ASSERT(a.trajectory.size() == b.trajectory.size());
   for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
     const auto &x = a.trajectory[i], &y = b.trajectory[i];

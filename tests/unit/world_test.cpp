@@ -27,6 +27,7 @@ MissionConfig two_uavs_apart() {
 
 struct Step {
   MetricsRow metrics;
+  std::vector<Edge> edges, maintained_edges;
   double distance;
 };
 
@@ -42,7 +43,8 @@ Step scripted_step(World& world, Agent& a1, Agent& a2, Turn t1, Turn t2) {
   }
   const Vec2 p1 = world.grid().centre(world.pose(1).cell), p2 = world.grid().centre(world.pose(2).cell);
   const double d = std::hypot(p1.x - p2.x, p1.y - p2.y);
-  return {world.finish_step(outputs).metrics, d};
+  StepRecord rec = world.finish_step(outputs);
+  return {rec.metrics, std::move(rec.edges), std::move(rec.maintained_edges), d};
 }
 
 TEST(RangeLimit, SharesOnlyInsideRcAndDeviationFollowsTheLinks) {
@@ -63,6 +65,10 @@ TEST(RangeLimit, SharesOnlyInsideRcAndDeviationFollowsTheLinks) {
     // Delivered exactly when within R_c (both directions share the distance).
     EXPECT_EQ(s.metrics.messages_dropped, s.distance <= cfg.comm.range_m ? 0u : 2u) << "step " << k;
     EXPECT_EQ(s.metrics.links, s.distance <= cfg.comm.range_m ? 1 : 0) << "step " << k;
+    // The record carries the graph of the metrics; connectivity 'none' keeps no links.
+    const std::vector<Edge> in_range{{1, 2}};
+    EXPECT_EQ(s.edges, s.distance <= cfg.comm.range_m ? in_range : std::vector<Edge>()) << "step " << k;
+    EXPECT_TRUE(s.maintained_edges.empty()) << "step " << k;
     if (s.distance > cfg.comm.range_m) {
       saw_apart = true;
       deviation_apart_max = std::max(deviation_apart_max, s.metrics.deviation);
