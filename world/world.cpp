@@ -165,39 +165,58 @@ void World::abort(const std::string& why) {
 
 StepRecord World::finish_step(const std::vector<AgentOutput>& outputs) {
   if (done()) throw std::logic_error("World::finish_step after the mission ended");
-  const int n = cfg_.team.size;
-  const std::size_t cells = static_cast<std::size_t>(grid_.cell_count());
   StepRecord rec;
-  rec.events = std::exchange(pending_events_, {});
+  rec.events = std::exchange(pending_events_, {});  // first detections of sense()
+  const Admitted in = accept_outputs(outputs);
+  map_metrics(in, rec);
+  const CommGraph g = communication_graph(rec);
+  metrics_row(in, g, rec);
+  kinematics(in, rec);
+  apply_rejoins(rec);
+  end_of_mission(rec);
+  ++step_;
+  return rec;
+}
 
-  std::vector<const Command*> cmd(n, nullptr);
-  std::vector<const MapTelemetry*> tel(n, nullptr);
+/// Admission of the act outputs of step k: one per active agent, well-formed (protocol
+/// content check) and for this step. Anything else is rejected and counted; the agent
+/// then flies autopilot as if it had sent nothing.
+World::Admitted World::accept_outputs(const std::vector<AgentOutput>& outputs) {
+  const int n = cfg_.team.size;
+  Admitted in{std::vector<const Command*>(n, nullptr), std::vector<const MapTelemetry*>(n, nullptr)};
   for (const auto& a : outputs) {
     const Command& c = a.command;
     const int id = static_cast<int>(c.agent);
     if (const auto why = check_message(a, shape_); why != RejectReason::Ok) { reject(MessageKind::Command, why, id); continue; }
     if (lost_[id - 1]) { reject(MessageKind::Command, RejectReason::Lost, id); continue; }
     if (c.step != step_) { reject(MessageKind::Command, RejectReason::WrongStep, id); continue; }
-    if (cmd[id - 1]) { reject(MessageKind::Command, RejectReason::Duplicate, id); continue; }
-    cmd[id - 1] = &c;
-    tel[id - 1] = &a.telemetry;
+    if (in.cmd[id - 1]) { reject(MessageKind::Command, RejectReason::Duplicate, id); continue; }
+    in.cmd[id - 1] = &c;
+    in.tel[id - 1] = &a.telemetry;
   }
+  return in;
+}
 
-  // Metrics of step k over the maps received.
+/// The uncertainty maps (15) of the fused maps received, in id order, into eta_buffer_
+/// for (33) and (35); and the confirmation events: the first p >= p_max on a target cell
+/// (Confirmation) or on an empty one (FalseConfirmation), in any UAV's map. exp() runs
+/// only where a map's Q changed since the last step (q_seen_/eta_seen_), which is exact.
+void World::map_metrics(const Admitted& in, StepRecord& rec) {
+  const int n = cfg_.team.size;
+  const std::size_t cells = static_cast<std::size_t>(grid_.cell_count());
   std::vector<std::vector<double>>& eta = eta_buffer_;  // reused: no per-step allocation
   std::size_t maps = 0;
-  std::vector<RevisitCounts> revisit;
   const double q_confirm = log_odds(cfg_.maps.p_max);  // p >= p_max  <=>  Q <= q_confirm
+  if (q_seen_.size() < static_cast<std::size_t>(n)) {
+    q_seen_.resize(n);
+    eta_seen_.resize(n);
+  }
   for (int id = 1; id <= n; ++id) {
-    const MapTelemetry* m = tel[id - 1];
+    const MapTelemetry* m = in.tel[id - 1];
     if (!m) continue;
     if (eta.size() <= maps) eta.emplace_back();
     std::vector<double>& e = eta[maps++];
     e.resize(cells);
-    if (q_seen_.size() < static_cast<std::size_t>(n)) {
-      q_seen_.resize(n);
-      eta_seen_.resize(n);
-    }
     std::vector<float>& q_seen = q_seen_[id - 1];
     std::vector<double>& eta_seen = eta_seen_[id - 1];
     if (q_seen.size() != cells) {
@@ -222,29 +241,42 @@ StepRecord World::finish_step(const std::vector<AgentOutput>& outputs) {
         }
       }
     }
-    if (cmd[id - 1]) revisit.push_back({cmd[id - 1]->stats.revisit_needed, cmd[id - 1]->stats.revisit_now});
   }
-
   eta.resize(maps);
-  std::vector<Node> nodes;
-  std::vector<Vec2> positions;
+}
+
+/// The communication graph of Sec. 2.3 at step k over the active UAVs: its edges E(k)
+/// (pairs within R_c, by the world's poses), the maintained subset (links kept by both
+/// ends, as their last shares said), and the collisions (two UAVs in one cell).
+World::CommGraph World::communication_graph(StepRecord& rec) {
+  CommGraph g;
   for (int id : active_agents()) {
-    nodes.push_back({id, grid_.centre(poses_[id - 1].cell)});
-    positions.push_back(nodes.back().pos);
+    g.nodes.push_back({id, grid_.centre(poses_[id - 1].cell)});
+    g.positions.push_back(g.nodes.back().pos);
   }
-  rec.edges = communication_edges(nodes, cfg_.comm.range_m);
-  const auto& edges = rec.edges;
-  for (const auto& [a, b] : edges) {
+  rec.edges = communication_edges(g.nodes, cfg_.comm.range_m);
+  for (const auto& [a, b] : rec.edges) {
     const auto& la = last_links_[a - 1];
     const auto& lb = last_links_[b - 1];
     if (std::find(la.begin(), la.end(), static_cast<std::uint32_t>(b)) != la.end() &&
         std::find(lb.begin(), lb.end(), static_cast<std::uint32_t>(a)) != lb.end())
       rec.maintained_edges.push_back({a, b});
   }
+  const auto& nodes = g.nodes;
   for (std::size_t i = 0; i < nodes.size(); ++i)
     for (std::size_t j = i + 1; j < nodes.size(); ++j)
       if (poses_[nodes[i].id - 1].cell == poses_[nodes[j].id - 1].cell)
         rec.events.push_back({step_, EventType::Collision, nodes[i].id, nodes[j].id, poses_[nodes[i].id - 1].cell, ""});
+  return g;
+}
+
+/// The metrics.csv row of step k: (33), (35), (34), (32) over the maps and commands
+/// received, lambda_2 (4) of the graph, the message counters (which restart per step).
+void World::metrics_row(const Admitted& in, const CommGraph& g, StepRecord& rec) {
+  const std::vector<std::vector<double>>& eta = eta_buffer_;
+  std::vector<RevisitCounts> revisit;
+  for (const Command* c : in.cmd)  // id order
+    if (c) revisit.push_back({c->stats.revisit_needed, c->stats.revisit_now});
 
   auto& row = rec.metrics;
   row.step = step_;
@@ -253,11 +285,11 @@ StepRecord World::finish_step(const std::vector<AgentOutput>& outputs) {
   row.deviation = uncertainty_deviation(eta);
   row.coverage = aggregated_coverage(covered_);
   row.revisited_rate = global_revisited_rate(revisit);
-  row.lambda2 = algebraic_connectivity(nodes, edges);
-  row.min_distance = positions.size() >= 2 ? min_pairwise_distance(positions) : 0.0;
-  row.links = static_cast<int>(edges.size());
+  row.lambda2 = algebraic_connectivity(g.nodes, rec.edges);
+  row.min_distance = g.positions.size() >= 2 ? min_pairwise_distance(g.positions) : 0.0;
+  row.links = static_cast<int>(rec.edges.size());
   row.maintained_links = static_cast<int>(rec.maintained_edges.size());
-  row.active_agents = static_cast<int>(nodes.size());
+  row.active_agents = static_cast<int>(g.nodes.size());
   row.targets_confirmed = static_cast<int>(std::count_if(confirmed_at_.begin(), confirmed_at_.end(),
                                                          [](std::int64_t s) { return s >= 0; }));
   row.messages_sent = sent_this_step_;
@@ -265,15 +297,20 @@ StepRecord World::finish_step(const std::vector<AgentOutput>& outputs) {
   total_sent_ += sent_this_step_;
   total_dropped_ += dropped_this_step_;
   sent_this_step_ = dropped_this_step_ = 0;
+}
 
-  // Kinematics (1) for the next step. The world is physics: a turn into a non-viable
-  // state is replaced by the autopilot, so no UAV ever leaves the region.
+/// Kinematics (1) for the next step, and the trajectory rows of this one. The world is
+/// physics: a turn into a non-viable state is replaced by the autopilot, so no UAV ever
+/// leaves the region; an agent without a command flies autopilot and, after
+/// runtime.lost_after such steps in a row, is LOST (no more trajectory rows).
+void World::kinematics(const Admitted& in, StepRecord& rec) {
+  const int n = cfg_.team.size;
   for (int id = 1; id <= n; ++id) {
     const Pose cur = poses_[id - 1];
     char turn_ch = 'a';
     PlanStatus plan = PlanStatus::Ok;
     Pose next;
-    const Command* c = cmd[id - 1];
+    const Command* c = in.cmd[id - 1];
     if (c) {
       next = grid_.advance(cur, c->turn);
       turn_ch = "lsr"[static_cast<int>(c->turn)];
@@ -295,20 +332,28 @@ StepRecord World::finish_step(const std::vector<AgentOutput>& outputs) {
     if (!lost_[id - 1] || c) rec.trajectory.push_back({step_, id, cur, grid_.centre(cur.cell), turn_ch, plan});
     poses_[id - 1] = next;
   }
-  for (int id = 1; id <= n; ++id)
+}
+
+/// The agents that came back (rejoin()) during step k are active from step k + 1, at the
+/// pose the autopilot flew them to.
+void World::apply_rejoins(StepRecord& rec) {
+  for (int id = 1; id <= cfg_.team.size; ++id)
     if (pending_rejoin_[id - 1]) {
       pending_rejoin_[id - 1] = 0;
       lost_[id - 1] = 0;
       missed_[id - 1] = 0;
       rec.events.push_back({step_, EventType::Rejoin, id, 0, poses_[id - 1].cell, ""});
     }
+}
 
-  if (!eta.empty() && row.avg_uncertainty <= cfg_.mission.stop_uncertainty) status_ = MissionStatus::Complete;
-  else if (step_ + 1 >= static_cast<std::uint32_t>(cfg_.time.max_steps)) status_ = MissionStatus::StepLimit;
-  if (done())
-    rec.events.push_back({step_, EventType::MissionEnd, 0, 0, {0, 0}, to_string(status_)});
-  ++step_;
-  return rec;
+/// Stop criterion: the average uncertainty (33) over the maps received at or below
+/// mission.stop_uncertainty (Complete), or time.max_steps reached (StepLimit).
+void World::end_of_mission(StepRecord& rec) {
+  if (!eta_buffer_.empty() && rec.metrics.avg_uncertainty <= cfg_.mission.stop_uncertainty)
+    status_ = MissionStatus::Complete;
+  else if (step_ + 1 >= static_cast<std::uint32_t>(cfg_.time.max_steps))
+    status_ = MissionStatus::StepLimit;
+  if (done()) rec.events.push_back({step_, EventType::MissionEnd, 0, 0, {0, 0}, to_string(status_)});
 }
 
 }  // namespace swarm

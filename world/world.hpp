@@ -123,8 +123,27 @@ class World {
   const std::string& abort_reason() const { return abort_reason_; }
 
  private:
+  /// The outputs finish_step admitted, by id - 1; null where none was admissible.
+  struct Admitted {
+    std::vector<const Command*> cmd;
+    std::vector<const MapTelemetry*> tel;
+  };
+  /// The communication graph of the step, over the active UAVs at their current cells.
+  struct CommGraph {
+    std::vector<Node> nodes;  ///< id order
+    std::vector<Vec2> positions;
+  };
+
   void reject(MessageKind kind, RejectReason reason, int agent);
   Pose autopilot(const Pose& p) const;
+  // The steps of finish_step, in call order (documented in world.cpp).
+  Admitted accept_outputs(const std::vector<AgentOutput>& outputs);
+  void map_metrics(const Admitted& in, StepRecord& rec);
+  CommGraph communication_graph(StepRecord& rec);
+  void metrics_row(const Admitted& in, const CommGraph& g, StepRecord& rec);
+  void kinematics(const Admitted& in, StepRecord& rec);
+  void apply_rejoins(StepRecord& rec);
+  void end_of_mission(StepRecord& rec);
 
   MissionConfig cfg_;
   Grid grid_;
