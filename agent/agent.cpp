@@ -44,26 +44,44 @@ Share Agent::sense(const SensorReading& reading) {
   apply_observations(h_work_, reading.observations, cfg_.sensor.p_detect, cfg_.sensor.p_false, cfg_.maps.q_max);  // (12)
   for (std::size_t c = 0; c < h_work_.size(); ++c) h_[c] = static_cast<float>(h_work_[c]);
   mark_seen(pose_.cell, step_ * cfg_.time.dt_s);
+  own_obs_ = reading.observations;
+  return make_share();
+}
 
+/// The Share of this step: H (12) as float, the pose, the links kept at the last act.
+/// Only evidence fusion needs the observations; the literal modes keep shares small.
+Share Agent::make_share() const {
   Share share;
   share.step = step_;
   share.src = static_cast<std::uint32_t>(id_);
   share.pose = pose_;
   share.h = h_;
   share.links.assign(links_.begin(), links_.end());
-  own_obs_ = reading.observations;
-  // Only evidence fusion needs the observations; the literal modes keep shares small.
-  if (cfg_.maps.fusion == FusionMode::Evidence) share.observations = reading.observations;
+  if (cfg_.maps.fusion == FusionMode::Evidence) share.observations = own_obs_;
   return share;
 }
 
 AgentOutput Agent::act(const Inbox& inbox) {
   if (!sensed_) throw std::invalid_argument("Agent::act before sense");
   const double t = step_ * cfg_.time.dt_s;
-
-  // Accept each neighbour once, in id order so that the sums of (13) are reproducible.
-  std::vector<const Share*> shares;
   std::uint32_t rejected = 0;
+  const std::vector<const Share*> shares = accept_shares(inbox, rejected);
+  fuse(shares);
+  AgentStats stats = update_revisit_and_pheromone(shares, t);
+  const std::vector<Vec2> disks = choose_links(shares);
+  const PlanResult plan = plan_path(shares, disks);
+  stats.plan_status = plan.status;
+  stats.plan_value = plan.value;
+  stats.neighbours = static_cast<std::uint32_t>(shares.size());
+  stats.rejected = rejected;
+  return make_output(plan, stats);
+}
+
+/// The shares of the inbox this agent uses: well-formed (the protocol's content check),
+/// from another UAV, each neighbour once (the first share wins), in id order so that
+/// the sums of (13) are reproducible. The others are counted in `rejected`.
+std::vector<const Share*> Agent::accept_shares(const Inbox& inbox, std::uint32_t& rejected) {
+  std::vector<const Share*> shares;
   for (const auto& s : inbox.shares) {
     const bool ok = check_message(s, shape_) == RejectReason::Ok && static_cast<int>(s.src) != id_ &&
                     std::none_of(shares.begin(), shares.end(), [&](const Share* o) { return o->src == s.src; });
@@ -72,8 +90,13 @@ AgentOutput Agent::act(const Inbox& inbox) {
   }
   rejected_total_ += rejected;
   std::sort(shares.begin(), shares.end(), [](const Share* a, const Share* b) { return a->src < b->src; });
+  return shares;
+}
 
-  // Fusion (13), the evidence-preserving variant, or the uncooperative update of Scenario 7.
+/// Q_{i,c,k} from the own H and the neighbours' H_j: fusion (13), the evidence-preserving
+/// variant (each observation counted once), or no fusion (the uncooperative update of
+/// Scenario 7: Q = H).
+void Agent::fuse(const std::vector<const Share*>& shares) {
   std::vector<std::span<const float>> hs;
   for (const Share* s : shares) hs.emplace_back(s->h);
   switch (cfg_.maps.fusion) {
@@ -89,20 +112,24 @@ AgentOutput Agent::act(const Inbox& inbox) {
       for (std::size_t c = 0; c < q_.size(); ++c) q_[c] = h_[c];
       break;
   }
-  // Neighbours' FoVs count as revisits of those cells (their poses are in the shares).
+}
+
+/// After fusion, at time t: the neighbours' FoVs count as revisits of those cells (their
+/// poses are in the shares); the revisit counts of (32) from the previous step's switches
+/// (cells that needed a revisit and are in the FoV now), returned in the stats; then the
+/// uncertainty map (15), the release switch k_i(c, k) (Cases 1 and 2) and the pheromone
+/// map (18)-(19). (15) is recomputed only where Q changed: same Q, same eta and p, exact.
+AgentStats Agent::update_revisit_and_pheromone(const std::vector<const Share*>& shares, double t) {
   for (const Share* s : shares) mark_seen(s->pose.cell, t);
 
-  // Revisit counts (32) use the switches of the previous step: the cells that needed a
-  // revisit and are in the FoV now.
   AgentStats stats;
   for (auto r : release_) stats.revisit_needed += r;
   grid_.for_each_fov_cell(pose_.cell, [&](int idx) { stats.revisit_now += release_[idx]; });
 
-  // Uncertainty map (15) and the release switch k_i(c, k) (Cases 1 and 2).
   const auto& mc = cfg_.maps;
   const auto& pc = cfg_.pheromone;
   for (std::size_t c = 0; c < q_.size(); ++c) {
-    if (q_[c] != q_cached_[c]) {  // same Q, same eta and p: the cache is exact
+    if (q_[c] != q_cached_[c]) {
       q_cached_[c] = q_[c];
       eta_[c] = uncertainty(q_[c], mc.k_eta);
       p_cached_[c] = probability_from_log_odds(q_[c]);
@@ -113,15 +140,16 @@ AgentOutput Agent::act(const Inbox& inbox) {
                   revisit_case2(last_seen_[c] >= 0, t, last_seen_[c], pc.t0_s, p, mc.p_min, mc.p_max, pc.case2_scope);
   }
   if (pc.revisit) pheromone_field_.step(pheromone_, release_, pc.g_s, pc.e_s, pc.d_s);  // (18)-(19)
+  return stats;
+}
 
-  // Connectivity maintenance: which links to keep, and their disks (26).
+/// Connectivity maintenance (Sec. 4.3.4): the links to keep (links_: the local MST, all
+/// neighbours, or none) and, per kept link, the centre of its disk (26), midway between
+/// the two UAVs, for the potential (28)-(29) and the constraints of the planner.
+std::vector<Vec2> Agent::choose_links(const std::vector<const Share*>& shares) {
   const Node self{id_, grid_.centre(pose_.cell)};
   std::vector<Node> nbr_nodes;
-  std::vector<NeighbourState> nbr_states;
-  for (const Share* s : shares) {
-    nbr_nodes.push_back({static_cast<int>(s->src), grid_.centre(s->pose.cell)});
-    nbr_states.push_back({static_cast<int>(s->src), s->pose});
-  }
+  for (const Share* s : shares) nbr_nodes.push_back({static_cast<int>(s->src), grid_.centre(s->pose.cell)});
   links_.clear();
   switch (cfg_.connectivity.mode) {
     case ConnectivityMode::Mst: links_ = local_mst_links(self, nbr_nodes, cfg_.comm.range_m); break;
@@ -135,14 +163,20 @@ AgentOutput Agent::act(const Inbox& inbox) {
     const auto it = std::find_if(nbr_nodes.begin(), nbr_nodes.end(), [&](const Node& n) { return n.id == link; });
     disks.push_back({0.5 * (self.pos.x + it->pos.x), 0.5 * (self.pos.y + it->pos.y)});
   }
+  return disks;
+}
 
-  const PlanResult plan = planner_.plan(pose_, eta_, pheromone_, nbr_states, disks);
+/// Planning (20)-(31) over the uncertainty and pheromone maps, with the neighbours'
+/// states of the shares and the link disks.
+PlanResult Agent::plan_path(const std::vector<const Share*>& shares, const std::vector<Vec2>& disks) {
+  std::vector<NeighbourState> nbr_states;
+  for (const Share* s : shares) nbr_states.push_back({static_cast<int>(s->src), s->pose});
+  return planner_.plan(pose_, eta_, pheromone_, nbr_states, disks);
+}
 
-  stats.plan_status = plan.status;
-  stats.plan_value = plan.value;
-  stats.neighbours = static_cast<std::uint32_t>(shares.size());
-  stats.rejected = rejected;
-
+/// The act sample: the command (first turn of the plan, the plan, the stats) and the
+/// fused map Q as telemetry for the world's metrics.
+AgentOutput Agent::make_output(const PlanResult& plan, const AgentStats& stats) const {
   AgentOutput out;
   out.command.step = step_;
   out.command.agent = static_cast<std::uint32_t>(id_);

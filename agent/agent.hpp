@@ -42,6 +42,14 @@ class Agent {
 
  private:
   void mark_seen(const Cell& at, double t);
+  Share make_share() const;
+  // The steps of act, in call order (documented in agent.cpp).
+  std::vector<const Share*> accept_shares(const Inbox& inbox, std::uint32_t& rejected);
+  void fuse(const std::vector<const Share*>& shares);
+  AgentStats update_revisit_and_pheromone(const std::vector<const Share*>& shares, double t);
+  std::vector<Vec2> choose_links(const std::vector<const Share*>& shares);
+  PlanResult plan_path(const std::vector<const Share*>& shares, const std::vector<Vec2>& disks);
+  AgentOutput make_output(const PlanResult& plan, const AgentStats& stats) const;
 
   MissionConfig cfg_;
   int id_;
