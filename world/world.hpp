@@ -71,9 +71,10 @@ struct TrajectoryRow {
 
 struct StepRecord {
   MetricsRow metrics;
-  std::vector<Edge> edges;  ///< the communication graph (4) the metrics were computed on
   std::vector<TrajectoryRow> trajectory;  ///< poses at this step, then the turn taken
   std::vector<Event> events;
+  std::vector<Edge> edges;             ///< E(k) of the metrics: active UAVs within R_c (Sec. 2.3)
+  std::vector<Edge> maintained_edges;  ///< of those, the links both ends keep (from the shares)
 };
 
 /// A message the world refused (summary.json counts them by rejection_key).
@@ -122,14 +123,33 @@ class World {
   const std::string& abort_reason() const { return abort_reason_; }
 
  private:
+  /// The outputs finish_step admitted, by id - 1; null where none was admissible.
+  struct Admitted {
+    std::vector<const Command*> cmd;
+    std::vector<const MapTelemetry*> tel;
+  };
+  /// The communication graph of the step, over the active UAVs at their current cells.
+  struct CommGraph {
+    std::vector<Node> nodes;  ///< id order
+    std::vector<Vec2> positions;
+  };
+
   void reject(MessageKind kind, RejectReason reason, int agent);
   Pose autopilot(const Pose& p) const;
+  // The steps of finish_step, in call order (documented in world.cpp).
+  Admitted accept_outputs(const std::vector<AgentOutput>& outputs);
+  void map_metrics(const Admitted& in, StepRecord& rec);
+  CommGraph communication_graph(StepRecord& rec);
+  void metrics_row(const Admitted& in, const CommGraph& g, StepRecord& rec);
+  void kinematics(const Admitted& in, StepRecord& rec);
+  void apply_rejoins(StepRecord& rec);
+  void end_of_mission(StepRecord& rec);
 
   MissionConfig cfg_;
   Grid grid_;
   MissionShape shape_;
   ResolvedMission resolved_;
-  std::vector<std::uint8_t> is_target_;
+  std::vector<int> target_at_;  // per cell: index into resolved_.targets, -1 for none
   std::uint32_t step_ = 0;
   MissionStatus status_ = MissionStatus::Running;
   std::string abort_reason_;
