@@ -46,7 +46,10 @@ import subprocess
 import sys
 import time
 
+import pandas as pd
+
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import metrics as reg  # noqa: E402
 import swarmstats as st  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
@@ -135,8 +138,8 @@ def load_experiment(path):
     if not exp["scenario"]:
         raise ExperimentError(f"{path}: 'scenario' (the base scenario file) is required")
     for m in exp["metrics"]:
-        if not st.check_metric_name(m):
-            raise ExperimentError(f"{path}: unknown metric '{m}'; known: " + ", ".join(st.METRIC_HELP))
+        if not reg.is_metric(m):
+            raise ExperimentError(f"{path}: unknown metric '{m}'; known: " + ", ".join(reg.BY_KEY))
     if "completed" not in exp["metrics"]:
         exp["metrics"].append("completed")
     base_groups = doc.get("groups") or [{"label": "base"}]
@@ -361,10 +364,8 @@ def _num(v):
 
 def collect(exp, out):
     metrics, cols = exp["metrics"], exp["series"]
-    rows, per_group, series = [], {}, {}
+    rows, series = [], {}
     for g in exp["groups"]:
-        vals = {m: [] for m in metrics}
-        status = {"complete": 0, "step_limit": 0}
         runs_series = []
         for seed in exp["seeds"]:
             d = os.path.join(out, "runs", g["id"], f"seed{seed}")
@@ -372,13 +373,9 @@ def collect(exp, out):
             if s is None or s.get("status") not in st.FINISHED:
                 raise ExperimentError(f"run {d} is not finished")
             m = st.read_metrics_csv(d)
-            v = st.run_metrics_from(s, m, metrics)
-            status[s["status"]] += 1
-            for k in metrics:
-                vals[k].append(v[k])
+            v = reg.compute(s, m, metrics)
             rows.append([g["id"], seed, s["status"], s.get("steps")] + [v[k] for k in metrics])
             runs_series.append((m.get("t_s", []), {c: m.get(c, []) for c in cols}))
-        per_group[g["id"]] = (status, {k: st.describe(vals[k]) for k in metrics})
         # mean time series on a common grid up to the longest run (or series_until_s)
         t_end = max((ts[-1] for ts, _ in runs_series if ts), default=0.0)
         if exp["series_until_s"] is not None:
@@ -389,11 +386,17 @@ def collect(exp, out):
         for t in grid:
             row = [t]
             for c in cols:
-                xs = [st.value_at(ts, cs[c], t) for ts, cs in runs_series if cs[c]]
+                xs = [reg.value_at(ts, cs[c], t) for ts, cs in runs_series if cs[c]]
                 d = st.describe(xs)
                 row += [d["mean"], d["sd"]]
             sr.append(row)
         series[g["id"]] = sr
+    # per group: the status counts and every metric's mean with its CI
+    runs = pd.DataFrame(rows, columns=["group", "seed", "status", "steps"] + metrics)
+    per_group = {}
+    for gid, tab in runs.groupby("group", sort=False):
+        status = {"complete": 0, "step_limit": 0} | {k: int(v) for k, v in tab["status"].value_counts().items()}
+        per_group[gid] = (status, {k: st.describe(tab[k]) for k in metrics})
     return rows, per_group, series
 
 
@@ -412,7 +415,7 @@ def write_outputs(exp, out, rows, per_group, series):
             status, stats = per_group[g["id"]]
             for m in metrics:
                 d = stats[m]
-                w.writerow([g["id"], g["label"], sum(status.values()), status["step_limit"], m, st.metric_unit(m),
+                w.writerow([g["id"], g["label"], sum(status.values()), status["step_limit"], m, reg.unit(m),
                             d["n"]] + [_num(st.rounded(d[k])) for k in ("mean", "sd", "ci_low", "ci_high",
                                                                           "half_width")])
     doc = {
@@ -420,7 +423,7 @@ def write_outputs(exp, out, rows, per_group, series):
                                            "metrics", "series", "series_dt_s", "plots", "notes")},
         "seeds": [exp["seeds"][0], exp["seeds"][-1]] if exp["seeds"] else [],
         "confidence": "95% CI of the mean, two-sided Student t with n-1 degrees of freedom",
-        "metric_help": {m: st.METRIC_HELP.get(st.metric_family(m), "") for m in metrics},
+        "metric_help": {m: reg.help_text(m) for m in metrics},
         "groups": [],
     }
     for g in exp["groups"]:
@@ -428,7 +431,7 @@ def write_outputs(exp, out, rows, per_group, series):
         doc["groups"].append({
             "id": g["id"], "label": g["label"], "scenario": g["scenario"], "set": g["set"], "params": g["params"],
             "runs": sum(status.values()), "status": status,
-            "metrics": {m: {k: st.rounded(v) for k, v in stats[m].items()} | {"unit": st.metric_unit(m)}
+            "metrics": {m: {k: st.rounded(v) for k, v in stats[m].items()} | {"unit": reg.unit(m)}
                         for m in metrics},
         })
     with open(os.path.join(out, "summary.json"), "w", encoding="utf-8") as f:

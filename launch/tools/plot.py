@@ -10,7 +10,8 @@ DIR is either
                       confirmed, else the end), like Figures 11-13, 15-17, 21-23, 25-27.
                       Links: every pair within comm.range_m of config.yaml (dotted), and
                       the minimum spanning tree of those links (green dashed, the MST
-                      topology of Sec. 4.3.4).
+                      topology of Sec. 4.3.4), recomputed from the positions: the run
+                      records how many links the agents kept, not which.
       timeseries.png  global average uncertainty (33), uncertainty deviation (35),
                       revisited rate (32), aggregated coverage (34), lambda_2 and the
                       minimum pairwise distance (Figures 14, 18-20, 24, 28-30).
@@ -29,11 +30,15 @@ import os
 import sys
 
 import matplotlib
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import minimum_spanning_tree
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import metrics as reg  # noqa: E402
 import swarmstats as st  # noqa: E402
 
 SERIES_LABELS = {
@@ -58,25 +63,8 @@ def save_figure(fig, path, dpi):
 
 
 def metric_label(name):
-    """'t_eta_0.1_s' -> 'time to η̄ ≤ 0.1 (s)' and so on, with the unit."""
-    import re
-    unit = st.metric_unit(name)
-    fixed = {"mission_time_s": "mission completion time", "last_confirmation_s": "last target confirmed",
-             "deviation_mean": "mean uncertainty deviation (35)", "deviation_max": "max uncertainty deviation (35)",
-             "final_coverage": "final coverage", "revisited_rate_mean": "mean revisited rate (32)",
-             "unconfirmed_targets": "unconfirmed targets", "eta_auc_60s": "∫η̄ dt over 60 s"}
-    pats = [(r"t_eta_(.+)_s", "time to η̄ ≤ {}"), (r"t_dev_(.+)_s", "time to Δη̄ ≤ {} after its peak"),
-            (r"coverage_at_(.+)s", "coverage at t = {} s"), (r"deviation_at_(.+)s", "Δη̄ at t = {} s"),
-            (r"uncertainty_at_(.+)s", "η̄ at t = {} s"), (r"confirm_T(\d+)_s", "confirmation of T{}")]
-    pretty = fixed.get(name)
-    if pretty is None:
-        pretty = name
-        for pat, txt in pats:
-            mt = re.fullmatch(pat, name)
-            if mt:
-                pretty = txt.format(mt.group(1))
-                break
-    return f"{pretty} ({unit})" if unit else pretty
+    """'t_eta_0.1_s' -> 'time to η̄ ≤ 0.1 (s)' and so on, with the unit (the metric registry)."""
+    return reg.label(name)
 
 
 # --------------------------------------------------------------------------- run folder
@@ -88,24 +76,21 @@ def read_csv(path):
 
 
 def mst_edges(points, r_c):
-    """Kruskal on the edges within range, lengths as weights."""
+    """The minimum spanning forest (scipy.sparse.csgraph) of the links within range,
+    lengths as weights: (tree edges, all edges in range), as index pairs i < j."""
     n = len(points)
-    edges = sorted((math.dist(points[i], points[j]), i, j) for i in range(n) for j in range(i + 1, n)
-                   if math.dist(points[i], points[j]) <= r_c)
-    parent = list(range(n))
-
-    def find(a):
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
-    out = []
-    for _, i, j in edges:
-        a, b = find(i), find(j)
-        if a != b:
-            parent[a] = b
-            out.append((i, j))
-    return out, [(i, j) for _, i, j in edges]
+    if n < 2:
+        return [], []
+    p = np.asarray(points, dtype=float)
+    d = np.sqrt(((p[:, None, :] - p[None, :, :]) ** 2).sum(axis=2))
+    i, j = np.triu_indices(n, 1)
+    keep = d[i, j] <= r_c
+    in_range = [(int(a), int(b)) for a, b in zip(i[keep], j[keep])]
+    # csgraph reads a zero weight as "no edge": two UAVs in one cell still get their link
+    w = csr_matrix((d[i[keep], j[keep]] + 1e-9, (i[keep], j[keep])), shape=(n, n))
+    t = minimum_spanning_tree(w).tocoo()
+    tree = sorted((int(min(a, b)), int(max(a, b))) for a, b in zip(t.row, t.col))
+    return tree, in_range
 
 
 def plot_run(run_dir, out_dir, times, dpi):
@@ -276,7 +261,7 @@ def plot_experiment(exp_dir, out_dir, dpi):
                 mu = [scale * float(r[f"{c}_mean"]) for r in gr]
                 sd = [scale * float(r[f"{c}_sd"] or 0) for r in gr]
                 n = max(1, g["runs"])
-                q = st.t_quantile(0.975, n - 1) / math.sqrt(n) if n > 1 else 0.0
+                q = st.ci_half_width(1.0, n) or 0.0  # CI half width per unit sd
                 col = colors[i % len(colors)]
                 ax.plot(t, mu, lw=1.1, color=col, label=g["label"])
                 logy = c == "avg_uncertainty"
