@@ -12,6 +12,13 @@ foreach(_case StatsTest ResumeTest DeterminismTest PlotTest)
     ENVIRONMENT "SWARM_SIM=$<TARGET_FILE:swarm-sim>;SWARM_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/${_case}")
 endforeach()
 
+# results.py, the statistics and the metric registry: no simulation, the committed docs/results.
+foreach(_case StatisticsTest RegistryTest ClaimsTest ReportTest)
+  add_test(NAME tools.${_case}
+    COMMAND ${_py} -W ignore::ResourceWarning ${CMAKE_CURRENT_SOURCE_DIR}/test_results.py ${_case})
+  set_tests_properties(tools.${_case} PROPERTIES TIMEOUT 120 LABELS tools)
+endforeach()
+
 # --distributed: run_mission.sh (swarm-world + swarm-agent over DDS, domains 140..) against swarm-sim.
 if(TARGET swarm-world AND TARGET swarm-agent)
   add_test(NAME tools.DistributedTest
