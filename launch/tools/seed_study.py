@@ -1,81 +1,36 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Runs scenarios over many seeds with swarm-sim and prints a Markdown table of mean,
 standard deviation and 95% confidence interval per scenario.
 
     seed_study.py --sim build/world/swarm-sim --seeds 30 --out DIR A.yaml B.yaml ...
 
-Metrics per run: mission time (33) <= threshold, time the last target was confirmed
-(runs where a target stays unconfirmed count the mission end, a lower bound, and are
-counted), time for the global average uncertainty to reach 0.5 / 0.1, its area under
-the curve over the first 60 s, collisions, minimum lambda_2, steps disconnected.
+A quick comparison of scenario files without an experiment file; `swarm experiment`
+(experiment.py) is the tool for studies. The metrics and their computation are the metric
+registry's (metrics.py), the intervals swarmstats.describe (Student t, scipy): the same as
+every other tool. Counts (collisions, unconfirmed targets, steps disconnected) are summed,
+min_lambda2 is the smallest over the runs.
 """
 import argparse
-import csv
-import json
-import math
 import os
-import statistics
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import metrics as reg  # noqa: E402
+import swarmstats as st  # noqa: E402
+
+METRICS = ["mission_time_s", "last_confirmation_s", "unconfirmed_targets", "t_eta_0.5_s", "t_eta_0.1_s",
+           "eta_auc_60s", "collisions", "min_lambda2", "steps_disconnected", "final_coverage", "completed"]
+SUMMED = {"collisions", "unconfirmed_targets", "steps_disconnected"}
+
 
 def run_one(sim, scenario, seed, out):
     os.makedirs(out, exist_ok=True)
-    if not os.path.exists(os.path.join(out, "summary.json")) or \
-            json.load(open(os.path.join(out, "summary.json")))["status"] == "running":
+    if not st.run_finished(out):
         subprocess.run([sim, scenario, "--seed", str(seed), "--out", out, "-q"], check=False,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    s = json.load(open(os.path.join(out, "summary.json")))
-    rows = list(csv.DictReader(open(os.path.join(out, "metrics.csv"))))
-    eta = [float(r["avg_uncertainty"]) for r in rows]
-    dt = float(rows[1]["t_s"]) - float(rows[0]["t_s"]) if len(rows) > 1 else 0.1
-
-    def first_below(x):
-        for i, e in enumerate(eta):
-            if e <= x:
-                return i * dt
-        return math.nan
-
-    conf = [t["confirmed_s"] for t in s["targets"]]
-    unconfirmed = sum(c is None for c in conf)
-    last = max((c if c is not None else s["mission_time_s"]) for c in conf) if conf else 0.0
-    steps60 = int(round(60 / dt))
-    return {
-        "mission_time_s": s["mission_time_s"],
-        "last_confirmation_s": last,
-        "unconfirmed_targets": unconfirmed,
-        "t_eta_0.5_s": first_below(0.5),
-        "t_eta_0.1_s": first_below(0.1),
-        "eta_auc_60s": sum(eta[:steps60]) * dt,
-        "collisions": s["collisions"],
-        "min_lambda2": s["min_lambda2"] if s["min_lambda2"] is not None else 0.0,
-        "steps_disconnected": s["steps_disconnected"],
-        "final_coverage": s["final_coverage"],
-        "status_complete": 1.0 if s["status"] == "complete" else 0.0,
-    }
-
-
-T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262, 10: 2.228,
-       15: 2.131, 20: 2.086, 25: 2.060, 29: 2.045, 30: 2.042, 40: 2.021, 60: 2.000, 99: 1.984, 120: 1.980}
-
-
-def t95(df):
-    keys = sorted(T95)
-    for k in keys:
-        if df <= k:
-            return T95[k]
-    return 1.96
-
-
-def stats(values):
-    v = [x for x in values if not math.isnan(x)]
-    if not v:
-        return math.nan, math.nan, math.nan
-    m = statistics.fmean(v)
-    sd = statistics.stdev(v) if len(v) > 1 else 0.0
-    half = t95(len(v) - 1) * sd / math.sqrt(len(v)) if len(v) > 1 else 0.0
-    return m, sd, half
+    return st.run_metrics(out, METRICS)
 
 
 def main():
@@ -93,21 +48,24 @@ def main():
             futs = [pool.submit(run_one, a.sim, sc, seed, os.path.join(a.out, name, f"seed{seed}"))
                     for seed in range(1, a.seeds + 1)]
             results[name] = [f.result() for f in futs]
-    metrics = list(next(iter(results.values()))[0].keys())
     print(f"Seeds 1..{a.seeds} per scenario; mean ± sd [95% CI of the mean].\n")
     print("| metric | " + " | ".join(results) + " |")
     print("|---|" + "---|" * len(results))
-    for m in metrics:
+    for m in METRICS:
         cells = []
-        for name, runs in results.items():
-            if m in ("collisions", "unconfirmed_targets", "steps_disconnected"):
-                cells.append(f"{sum(r[m] for r in runs)} total")
+        for runs in results.values():
+            xs = [r[m] for r in runs]
+            if m in SUMMED:
+                cells.append(f"{sum(xs):g} total")
             elif m == "min_lambda2":
-                cells.append(f"min {min(r[m] for r in runs):.4g}")
+                cells.append(f"min {min(xs):.4g}")
             else:
-                mean, sd, half = stats([r[m] for r in runs])
-                cells.append(f"{mean:.2f} ± {sd:.2f} [{mean - half:.2f}, {mean + half:.2f}]")
-        print(f"| {m} | " + " | ".join(cells) + " |")
+                d = st.describe(xs)
+                if d["n"] < 2:
+                    cells.append("–" if d["n"] == 0 else f"{d['mean']:.2f}")
+                else:
+                    cells.append(f"{d['mean']:.2f} ± {d['sd']:.2f} [{d['ci_low']:.2f}, {d['ci_high']:.2f}]")
+        print(f"| {reg.label(m)} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
