@@ -32,15 +32,10 @@ StatusMessage StepDriver::status(ProcessState s, const std::string& detail) cons
 }
 
 bool StepDriver::on_mission(const PeerKey& from, const MissionAnnouncement& m, double /*now*/) {
-  if (state_ != State::WaitingForMission || exit_) {
-    if (m.world_id != world_id_)
-      notice_once("mission:" + m.world_id, Notice::Level::Info, "ignoring a mission from another world " + m.world_id);
-    return false;
-  }
-  if (!options_.world_filter.empty() && m.world_id != options_.world_filter) {
-    notice_once("mission:" + m.world_id, Notice::Level::Info, "ignoring a mission from another world " + m.world_id);
-    return false;
-  }
+  // The mission topic is the directory of every mission on the domain: the others are
+  // expected, not suspicious, and not logged.
+  if (state_ != State::WaitingForMission || exit_) return false;
+  if (!options_.world_filter.empty() && m.world_id != options_.world_filter) return false;
   if (!valid_world_id(m.world_id)) {
     notice_once("mission-id:" + m.world_id, Notice::Level::Warn, "ignoring a mission with an invalid world id");
     return false;

@@ -13,6 +13,8 @@ add_executable(swarm_unit_tests
   unit/planner_test.cpp
   unit/scenario_test.cpp
   unit/world_test.cpp
+  unit/lockstep_test.cpp
+  unit/step_driver_test.cpp
 )
 target_link_libraries(swarm_unit_tests PRIVATE swarm::engine GTest::gtest_main GTest::gmock)
 gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

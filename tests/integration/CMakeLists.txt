@@ -56,3 +56,18 @@ set_tests_properties(integration.spoof integration.two_worlds integration.range 
   TIMEOUT 180
   LABELS integration
   ENVIRONMENT "${_env}")
+# Admission of processes by sender (docs/DDS.md, "Admission"): a forged DONE, a READY
+# that pre-empts an unstarted agent, a restart inside the dead process's lease.
+foreach(_case forged_done preempt restart_in_lease)
+  if(_case STREQUAL forged_done)
+    set(_domain 108)
+  elseif(_case STREQUAL preempt)
+    set(_domain 109)
+  else()
+    set(_domain 110)
+  endif()
+  add_test(NAME integration.admission.${_case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/admission_test.sh ${_case} ${CMAKE_BINARY_DIR} $<TARGET_FILE:swarm-sim>
+            ${_scenarios}/scenario1.yaml ${_domain} ${CMAKE_CURRENT_BINARY_DIR}/admission_${_case})
+  set_tests_properties(integration.admission.${_case} PROPERTIES TIMEOUT 150 LABELS integration ENVIRONMENT "${_env}")
+endforeach()

@@ -12,6 +12,11 @@
 //              with a wrong mission hash and finally for another world; and writes
 //              Share/Command claiming id 99 and id CLAIM (well formed, wrong
 //              size, NaN, inf) for the current step.
+// --forge-done  a participant that, once the world is RUNNING, publishes a DONE status
+//              with the world's id and mission hash (anyone can read both): agents must
+//              ignore it, since it is not written by the world's participant.
+// --preempt ID  a participant that announces READY for ID before the real agent starts,
+//              with every endpoint the world matches, and then never sends a sample.
 // Exits 0 when the world announces DONE, 1 on timeout (--timeout, default 120 s).
 #include <CLI/CLI.hpp>
 
@@ -186,6 +191,48 @@ void run_rogue(int domain, const std::string& wid, int claim, double timeout) {
   out.ready(static_cast<std::uint32_t>(claim), "some-other-world", hash);
 }
 
+/// A forged DONE from a participant that is not the world.
+void run_forger(int domain, const std::string& wid, double timeout) {
+  Shared sh;
+  dds::Participant node(domain, "swarm-spoof-forger");
+  Observer obs(node, sh, wid);
+  StepWriters out(node, sh, wid);
+  Closer closer{node};
+  if (!wait_for(sh, timeout, [&] { return sh.mission && sh.running && sh.truth_step > 20; })) return;
+  idl::Status s;
+  s.agent(0);
+  s.state(swarm::to_string(swarm::ProcessState::Done));
+  s.step(sh.truth_step);
+  s.world_id(wid);
+  s.mission_hash(sh.mission->mission_hash());
+  s.detail("complete");
+  out.status.write(s);
+  out.status.wait_acked(2.0);
+  std::cerr << "swarm-spoof: forged DONE at step " << sh.truth_step << "\n";
+  wait_for(sh, timeout, [&] { return sh.done; });
+}
+
+/// READY for `id` with all the endpoints the world checks, before the real agent; silent after.
+void run_preempter(int domain, const std::string& wid, int id, double timeout) {
+  Shared sh;
+  dds::Participant node(domain, "swarm-spoof-preempt");
+  Observer obs(node, sh, wid);
+  R<idl::SensorReading, idl::SensorReadingPubSubType> sensor(node, dds::topic::sensor(id), dds::profile::kStepReader,
+                                                            dds::mission_partition(wid), [](auto&&, const auto&) {});
+  R<idl::Inbox, idl::InboxPubSubType> inbox(node, dds::topic::inbox(id), dds::profile::kStepReader,
+                                            dds::mission_partition(wid), [](auto&&, const auto&) {});
+  StepWriters out(node, sh, wid);
+  Closer closer{node};
+  if (!wait_for(sh, timeout, [&] { return sh.mission.has_value(); })) return;
+  const auto w = *sh.world;
+  wait_for(sh, timeout, [&] {
+    return sensor.matched_with(w) && inbox.matched_with(w) && out.share.matched_with(w) && out.command.matched_with(w);
+  });
+  out.ready(static_cast<std::uint32_t>(id), wid, sh.mission->mission_hash());
+  std::cerr << "swarm-spoof: READY for agent " << id << " announced\n";
+  wait_for(sh, timeout, [&] { return sh.done; });
+}
+
 /// A faithful agent `id` that also writes malformed samples at step `inject`.
 int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, double timeout) {
   Shared sh;
@@ -302,8 +349,14 @@ int main(int argc, char** argv) {
   app.add_option("--inject-step", inject, "step of the malformed extras (default 20)");
   app.add_option("--rogue", claim, "also run a rogue participant claiming this id");
   app.add_option("--timeout", timeout, "seconds");
+  bool forge_done = false;
+  int preempt = 0;
+  app.add_flag("--forge-done", forge_done, "publish a DONE as the world from another participant");
+  app.add_option("--preempt", preempt, "announce READY for this id before its agent, then stay silent");
   CLI11_PARSE(app, argc, argv);
   try {
+    if (forge_done) run_forger(domain, wid, timeout);
+    if (preempt > 0) run_preempter(domain, wid, preempt, timeout);
     std::thread rogue;
     if (claim > 0) rogue = std::thread([&] { run_rogue(domain, wid, claim, timeout); });
     int rc = 0;

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Two missions on one DDS domain at the same time: world A (the scenario, seed 1) and
 # world B (the same scenario, seed 2: another mission, so its 4 agents are agents of a
-# different mission_hash for A), each with its own agents (--world-id). Each world sees
-# the other's READYs and step samples on the shared topics: it must refuse them (READY
-# "ready.foreign_world", samples "*.foreign_world" / "*.foreign_participant"), log each
-# reason and source once and count it, and still produce exactly what swarm-sim does for
-# its seed. Nothing is left behind.
+# different mission_hash for A), each with its own agents (--world-id). Each mission's
+# step topics live in their own DDS partition (docs/DDS.md, "Isolation"), so neither
+# world nor any agent sees the other mission's READYs or step samples at all: no
+# rejection, no warning about another world, and each produces exactly what swarm-sim
+# does for its seed. Nothing is left behind.
 #
 #   two_worlds_test.sh BIN_DIR SWARM_SIM SCENARIO DOMAIN WORKDIR
 set -u
@@ -51,34 +51,22 @@ for w in A B; do
   echo "world $w: trajectories/metrics/events identical to swarm-sim seed $seed"
 done
 
-python3 - "$work" <<'EOF' || fail "rejections not as expected"
-import json, re, sys, collections
+python3 - "$work" <<'EOF' || fail "cross-mission traffic seen"
+import glob, json, sys
 ok = True
-pat = re.compile(r"rejected (\w+) claiming agent (-?\d+) from participant (\w+): (\w+)")
 for w in "AB":
     rej = json.load(open(f"{sys.argv[1]}/{w}/summary.json"))["rejections"]
     print(f"world {w} rejections:", json.dumps(rej, sort_keys=True))
-    # The other world's 4 agents announce READY on the shared status topic (TRANSIENT_LOCAL:
-    # also those announced before this world started).
-    if rej.get("ready.foreign_world", 0) < 1:
-        print(f"  world {w}: no ready.foreign_world"); ok = False
-    seen = collections.Counter(m.groups() for m in map(pat.search, open(f"{sys.argv[1]}/{w}/world.log")) if m)
-    for key, n in seen.items():
-        if n != 1:
-            print(f"  world {w}: logged {n} times: {key}"); ok = False
-    for k in rej:
-        if k.split(".")[1] in ("foreign_world", "foreign_participant") and not any(
-                kind == k.split(".")[0] and reason == k.split(".")[1] for kind, _, _, reason in seen):
-            print(f"  world {w}: {k} counted but not logged"); ok = False
-    bad = [k for k in rej if k.split(".")[1] not in ("foreign_world", "foreign_participant")]
-    if bad:
-        print(f"  world {w}: unexpected rejections {bad}"); ok = False
-# While both ran, each world received the other's step samples on the shared topics.
-total = sum(v for w in "AB" for k, v in json.load(open(f"{sys.argv[1]}/{w}/summary.json"))["rejections"].items()
-            if k.split(".")[0] in ("share", "command"))
-print("foreign step samples refused (both worlds):", total)
-if total < 1:
-    print("  the missions did not overlap: no foreign step sample seen"); ok = False
+    if rej:
+        print(f"  world {w}: rejections, expected none"); ok = False
+    for log in [f"{sys.argv[1]}/{w}/world.log"] + glob.glob(f"{sys.argv[1]}/logs-{w}/*.log"):
+        for line in open(log):
+            if "another world" in line or "foreign" in line or "rejected" in line or "ignoring" in line:
+                print(f"  {log}: {line.rstrip()}"); ok = False
+    for stats in glob.glob(f"{sys.argv[1]}/logs-{w}/*.stats.json"):
+        r = json.load(open(stats))["rejections"]
+        if r:
+            print(f"  {stats}: rejections {r}"); ok = False
 sys.exit(0 if ok else 1)
 EOF
 echo "PASS"
