@@ -29,14 +29,6 @@ namespace {
 namespace wire = swarm::dds;  // the DDS side: participant, topics, conversions
 namespace idl = swarm::idl;
 using Clock = std::chrono::steady_clock;
-const Clock::time_point kEpoch = Clock::now();
-double now_s() { return std::chrono::duration<double>(Clock::now() - kEpoch).count(); }
-
-void log_notices(spdlog::logger& log, std::vector<swarm::Notice>&& notices) {
-  for (const auto& n : notices)
-    log.log(n.level == swarm::Notice::Level::Info ? spdlog::level::info
-            : n.level == swarm::Notice::Level::Warn ? spdlog::level::warn : spdlog::level::err, n.text);
-}
 
 class AgentShell {
  public:
@@ -44,11 +36,11 @@ class AgentShell {
       : log_(std::move(log)),
         wait_s_(wait_s),
         participant_(domain, "swarm-agent-" + std::to_string(id)),
-        driver_({id, participant_.key(), world_filter, wait_s}, now_s()) {
+        driver_({id, participant_.key(), world_filter, wait_s}, swarm::now_s()) {
     mission_r_ = std::make_unique<MissionReader>(participant_, wire::topic::kMission, wire::profile::kStateReader, "",
         [this](idl::MissionAnnouncement&& m, const auto& info) {
           std::lock_guard<std::mutex> lock(m_);
-          if (driver_.on_mission(wire::participant_of(info), wire::from_idl(m), now_s())) cv_.notify_all();
+          if (driver_.on_mission(wire::participant_of(info), wire::from_idl(m), swarm::now_s())) cv_.notify_all();
         }, wake());
   }
   ~AgentShell() { participant_.close(); }  // no callback may run while the members go away
@@ -69,7 +61,7 @@ class AgentShell {
     lock.unlock();
     create_step_entities(wire::mission_partition(driver_.world_id()));
     lock.lock();
-    const double t0 = now_s();
+    const double t0 = swarm::now_s();
     if (!cv_.wait_for(lock, std::chrono::duration<double>(wait_s_), [&] { return stop_ || matched(); })) {
       const auto& w = driver_.world();
       log_->error("the world's endpoints did not match within {} s (sensor {}, inbox {}, share {}, command {})",
@@ -78,10 +70,10 @@ class AgentShell {
       return swarm::kExitFailure;
     }
     if (stop_) return swarm::kExitInterrupted;
-    const auto ready = driver_.ready(now_s());
+    const auto ready = driver_.ready(swarm::now_s());
     lock.unlock();  // our own status reader gets the sample in this thread, and takes m_
     publish(ready);
-    log_->info("READY (matched the world's endpoints in {:.2f} s)", now_s() - t0);
+    log_->info("READY (matched the world's endpoints in {:.2f} s)", swarm::now_s() - t0);
     lock.lock();
     // 3. The steps run in the listener threads; here: DONE, signals, silence, a vanished world.
     for (;;)
@@ -118,13 +110,13 @@ class AgentShell {
         [this](idl::SensorReading&& r, const auto& info) {
           auto core = wire::from_idl(std::move(r));
           std::lock_guard<std::mutex> lock(m_);
-          if (driver_.on_reading(wire::participant_of(info), std::move(core), now_s()) == swarm::RejectReason::Ok) work();
+          if (driver_.on_reading(wire::participant_of(info), std::move(core), swarm::now_s()) == swarm::RejectReason::Ok) work();
         }, wake());
     inbox_r_ = std::make_unique<InboxReader>(participant_, wire::topic::inbox(id), wire::profile::kStepReader, partition,
         [this](idl::Inbox&& b, const auto& info) {
           auto core = wire::from_idl(std::move(b));
           std::lock_guard<std::mutex> lock(m_);
-          if (driver_.on_inbox(wire::participant_of(info), std::move(core), now_s()) == swarm::RejectReason::Ok) work();
+          if (driver_.on_inbox(wire::participant_of(info), std::move(core), swarm::now_s()) == swarm::RejectReason::Ok) work();
         }, wake());
   }
   /// Senses and acts on what arrived, publishing the share and the command (m_ held).
@@ -154,8 +146,8 @@ class AgentShell {
   /// whether to exit. Returns the exit code once the process should exit (m_ held).
   std::optional<int> idle(std::unique_lock<std::mutex>& lock, bool world_present) {
     cv_.wait_for(lock, std::chrono::milliseconds(500));
-    auto tick = driver_.tick(now_s(), world_present);
-    log_notices(*log_, driver_.take_notices());
+    auto tick = driver_.tick(swarm::now_s(), world_present);
+    swarm::log_notices(*log_, driver_.take_notices());
     if (stop_ && !tick.exit_code) {
       tick.announce = driver_.stopping("signal");
       tick.exit_code = swarm::kExitInterrupted;

@@ -52,9 +52,7 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     recorder.summary().extra["wall_time_s"] = wall;
     recorder.finish(swarm::to_string(status), engine.world().abort_reason(), engine.world().rejection_counts());
-    if (!opt.quiet)
-      std::cout << swarm::summary_table(recorder.summary()) << "  wall time         " << wall
-                << " s\n  run folder        " << opt.out_dir << "\n";
+    if (!opt.quiet) swarm::print_summary(recorder.summary(), wall, opt.out_dir);
     return swarm::exit_code_for(status);
   } catch (const swarm::ConfigError& e) {
     std::cerr << "swarm-sim: " << e.what() << "\n";

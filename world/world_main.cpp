@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <iostream>
@@ -26,26 +25,6 @@ namespace {
 namespace wire = swarm::dds;  // the DDS side: participant, topics, conversions
 namespace idl = swarm::idl;
 using Clock = std::chrono::steady_clock;
-const Clock::time_point kEpoch = Clock::now();
-double now_s() { return std::chrono::duration<double>(Clock::now() - kEpoch).count(); }
-Clock::time_point at(double s) { return kEpoch + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); }
-
-std::string make_world_id() {
-  char host[256] = {0};
-  gethostname(host, sizeof host - 1);
-  std::string id = std::string(host) + "-" + std::to_string(getpid()) + "-" +
-                   std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
-                                      std::chrono::system_clock::now().time_since_epoch()).count());
-  for (char& c : id)
-    if (!isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '.' && c != '_') c = '_';
-  return id.substr(0, 64);
-}
-
-void log_notices(spdlog::logger& log, std::vector<swarm::Notice>&& notices) {
-  for (const auto& n : notices)
-    log.log(n.level == swarm::Notice::Level::Info ? spdlog::level::info
-            : n.level == swarm::Notice::Level::Warn ? spdlog::level::warn : spdlog::level::err, n.text);
-}
 
 class WorldShell {
  public:
@@ -88,7 +67,6 @@ class WorldShell {
     cv_.notify_all();
   }
   bool stopped() { std::lock_guard<std::mutex> lock(m_); return stop_; }
-  const swarm::LockstepCoordinator& coordinator() const { return coord_; }
   std::map<std::string, std::uint64_t> rejections() { std::lock_guard<std::mutex> lock(m_); return coord_.rejections(); }
 
   /// The handshake, the lock-step loop until the mission ends or stop(), then DONE.
@@ -99,56 +77,56 @@ class WorldShell {
     log_->info("mission {} published (world {}); waiting for {} agents", coord_.announcement().mission_hash,
                coord_.world_id(), coord_.announcement().team_size);
     std::unique_lock<std::mutex> lock(m_);
-    const double t0 = now_s();
-    cv_.wait_until(lock, at(t0 + coord_.options().wait_timeout_s), [&] { return stop_ || coord_.ready_to_start(); });
+    const double t0 = swarm::now_s();
+    cv_.wait_until(lock, swarm::at_s(t0 + coord_.options().wait_timeout_s), [&] { return stop_ || coord_.ready_to_start(); });
     if (stop_) coord_.abort("interrupted");
-    else if (!coord_.ready_to_start()) coord_.fail_handshake(now_s() - t0);
-    else log_->info("all {} agents READY after {:.2f} s", coord_.announcement().team_size, now_s() - t0);
+    else if (!coord_.ready_to_start()) coord_.fail_handshake(swarm::now_s() - t0);
+    else log_->info("all {} agents READY after {:.2f} s", coord_.announcement().team_size, swarm::now_s() - t0);
     if (!coord_.done()) {
-      const auto running = coord_.start(now_s());
+      const auto running = coord_.start(swarm::now_s());
       lock.unlock();  // our own status reader gets the sample in this thread, and takes m_
       publish(running);
       lock.lock();
     }
-    const double t_start = now_s();
+    const double t_start = swarm::now_s();
     while (!coord_.done()) {
-      cv_.wait_until(lock, at(coord_.next_step_at(now_s())), [&] { return stop_; });
+      cv_.wait_until(lock, swarm::at_s(coord_.next_step_at(swarm::now_s())), [&] { return stop_; });
       if (stop_) { coord_.abort("interrupted"); break; }
-      auto start = coord_.begin_step(now_s());
+      auto start = coord_.begin_step(swarm::now_s());
       if (start.idle) { cv_.wait_for(lock, std::chrono::milliseconds(100)); continue; }
-      double lap = now_s();
+      phases_.restart(swarm::now_s());
       lock.unlock();
       for (auto& r : start.readings) write(*sensor_w_[r.agent - 1], wire::to_idl(std::move(r)));
       lock.lock();
-      lap_to(0, lap);
+      phases_.lap(0, swarm::now_s());
       if (!await_phase(lock)) break;
-      lap_to(1, lap);
-      auto inboxes = coord_.relay(now_s());
-      lap_to(2, lap);
+      phases_.lap(1, swarm::now_s());
+      auto inboxes = coord_.relay(swarm::now_s());
+      phases_.lap(2, swarm::now_s());
       lock.unlock();
       for (auto& b : inboxes) write(*inbox_w_[b.dst - 1], wire::to_idl(std::move(b)));
       lock.lock();
-      lap_to(3, lap);
+      phases_.lap(3, swarm::now_s());
       if (!await_phase(lock)) break;
-      lap_to(4, lap);
-      const swarm::StepRecord rec = coord_.finish(now_s());
+      phases_.lap(4, swarm::now_s());
+      const swarm::StepRecord rec = coord_.finish(swarm::now_s());
       auto truth = wire::to_idl(rec, coord_.target_states());
       auto notices = coord_.take_notices();
       lock.unlock();
-      log_notices(*log_, std::move(notices));
+      swarm::log_notices(*log_, notices);
       recorder.record(rec);
       truth_w_.write(truth);
       progress.update(rec.metrics);
       lock.lock();
-      lap_to(5, lap);
+      phases_.lap(5, swarm::now_s());
       ++steps_;
     }
-    const double wall = now_s() - t_start;
+    const double wall = swarm::now_s() - t_start;
     auto done = coord_.done_status();
     auto notices = coord_.take_notices();
     lock.unlock();
     progress.finish();
-    log_notices(*log_, std::move(notices));
+    swarm::log_notices(*log_, notices);
     publish(done);
     lock.lock();
     if (!cv_.wait_for(lock, std::chrono::seconds(3), [&] { return coord_.done_acknowledged(); }))
@@ -158,10 +136,7 @@ class WorldShell {
     extra["steps_per_s"] = wall > 0 ? steps_ / wall : 0;
     extra["payload_bytes_to_agents_per_step"] = bytes_out_ / steps;
     extra["payload_bytes_from_agents_per_step"] = coord_.bytes_in() / steps;
-    static const std::array<const char*, 6> kPhases = {"readings", "wait_shares", "relay", "inboxes", "wait_commands",
-                                                       "finish"};
-    for (std::size_t i = 0; i < kPhases.size(); ++i)
-      extra[std::string("phase_ms_per_step.") + kPhases[i]] = 1000 * phase_s_[i] / steps;
+    phases_.write(extra, "phase_ms_per_step", steps);
   }
 
  private:
@@ -186,18 +161,13 @@ class WorldShell {
     std::lock_guard<std::mutex> lock(m_);
     if (!wire::from_idl(s, msg)) return coord_.on_malformed(swarm::MessageKind::Status, s.agent(), from,
                                                            swarm::RejectReason::BadState);
-    if (coord_.on_status(from, msg, now_s())) cv_.notify_all();
+    if (coord_.on_status(from, msg, swarm::now_s())) cv_.notify_all();
   }
   /// Waits for the phase's samples or its deadline; false when stopped (the mission is aborted).
   bool await_phase(std::unique_lock<std::mutex>& lock) {
-    cv_.wait_until(lock, at(coord_.deadline()), [&] { return stop_ || coord_.phase_complete(); });
+    cv_.wait_until(lock, swarm::at_s(coord_.deadline()), [&] { return stop_ || coord_.phase_complete(); });
     if (stop_) coord_.abort("interrupted");
     return !stop_;
-  }
-  void lap_to(int phase, double& lap) {
-    const double t = now_s();
-    phase_s_[phase] += t - lap;
-    lap = t;
   }
   template <class W, class T>
   void write(W& w, T&& msg) {
@@ -216,7 +186,7 @@ class WorldShell {
   swarm::LockstepCoordinator coord_;  // guarded by m_
   std::string partition_;
   std::uint64_t bytes_out_ = 0, steps_ = 0;
-  std::array<double, 6> phase_s_{};
+  swarm::PhaseClock phases_{{"readings", "wait_shares", "relay", "inboxes", "wait_commands", "finish"}, 0};
 
   // DDS entities last: constructed after, closed before, the state their callbacks touch.
   wire::Participant participant_;
@@ -253,7 +223,7 @@ int main(int argc, char** argv) {
   try {
     cfg = swarm::resolve_run_options(opt);
     domain = wire::resolve_domain(domain_cli);
-    if (world_id.empty()) world_id = make_world_id();
+    if (world_id.empty()) world_id = swarm::make_world_id();
     if (!swarm::valid_world_id(world_id))
       throw std::invalid_argument("--world-id '" + world_id + "': expected 1..64 characters of [A-Za-z0-9._-]");
   } catch (const std::exception& e) {
@@ -286,20 +256,16 @@ int main(int argc, char** argv) {
     recorder.summary().extra["wall_time_s"] = wall;
     recorder.finish(swarm::to_string(world.status()), world.abort_reason(), shell.rejections());
     log->info("mission {} after {} steps, wall {:.2f} s", swarm::to_string(world.status()), world.step(), wall);
-    if (!opt.quiet) std::cout << swarm::summary_table(recorder.summary()) << "  wall time         " << wall
-                              << " s\n  run folder        " << opt.out_dir << "\n";
+    if (!opt.quiet) swarm::print_summary(recorder.summary(), wall, opt.out_dir);
     signals.set_handler(nullptr);
     if (shell.stopped()) return swarm::kExitInterrupted;
     // Aborted without a signal: the handshake timed out or every agent was lost.
     return world.status() == swarm::MissionStatus::Aborted ? swarm::kExitFailure : swarm::exit_code_for(world.status());
-  } catch (const swarm::ConfigError& e) {
-    signals.set_handler(nullptr);
-    std::cerr << "swarm-world: " << e.what() << "\n";
-    return swarm::kExitBadInput;
   } catch (const std::exception& e) {
     signals.set_handler(nullptr);
+    const bool bad_input = dynamic_cast<const swarm::ConfigError*>(&e) != nullptr;
     if (log) log->error("{}", e.what());
-    else std::cerr << "swarm-world: error: " << e.what() << "\n";
-    return swarm::kExitFailure;
+    else std::cerr << "swarm-world: " << (bad_input ? "" : "error: ") << e.what() << "\n";
+    return bad_input ? swarm::kExitBadInput : swarm::kExitFailure;
   }
 }

@@ -3,13 +3,17 @@
 #include <malloc.h>
 #include <unistd.h>
 
+#include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <vector>
 
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include "recorder.hpp"
 #include "world.hpp"
 
 namespace swarm {
@@ -46,6 +50,39 @@ void ProgressLine::update(const MetricsRow& m) {
 void ProgressLine::finish() {
   if (printed_ && tty_) std::fputc('\n', stderr);
   printed_ = false;
+}
+
+namespace {
+const std::chrono::steady_clock::time_point kEpoch = std::chrono::steady_clock::now();
+}
+
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - kEpoch).count(); }
+
+std::chrono::steady_clock::time_point at_s(double s) {
+  return kEpoch + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+}
+
+void print_summary(const RunSummary& s, double wall_s, const std::string& dir) {
+  std::cout << summary_table(s) << "  wall time         " << wall_s << " s\n  run folder        " << dir << "\n";
+}
+
+void log_notices(spdlog::logger& log, const std::vector<Notice>& notices) {
+  for (const auto& n : notices)
+    log.log(n.level == Notice::Level::Info ? spdlog::level::info
+            : n.level == Notice::Level::Warn ? spdlog::level::warn
+                                              : spdlog::level::err,
+            n.text);
+}
+
+std::string make_world_id() {
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::chrono::system_clock::now().time_since_epoch());
+  std::string id = std::string(host) + "-" + std::to_string(getpid()) + "-" + std::to_string(ms.count());
+  for (char& c : id)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '.' && c != '_') c = '_';
+  return id.substr(0, 64);
 }
 
 std::uint64_t peak_rss_kb() {

@@ -6,7 +6,8 @@
 #     early), with the world's per-phase timing;
 #   * CDR payload bytes per step (world -> agents, agents -> world; from the world's
 #     summary.json, computed from the serialized sizes of the samples it wrote/accepted);
-#   * peak resident memory (VmHWM, logged by each swarm-agent at exit) of agent 1;
+#   * peak resident memory of agent 1 (peak_rss_kb of its agent-1.stats.json);
+#   * the world's time per phase (summary.json "process" phase_ms_per_step.*);
 #   * DDS round-trip time between two processes (swarm-ddsping, swarm step QoS,
 #     RELIABLE) with 10 KB and 160 KB samples: median and p99.
 #
@@ -42,20 +43,15 @@ for grid in 50 100; do
     rc=$?
     "$bin/world/swarm-sim" "$scenario" --out "$work/sim-$grid-$n" --quiet "${sets[@]}" >/dev/null 2>&1
     row=$(python3 - "$run" "$work/sim-$grid-$n" "$grid" "$n" "$rc" <<'EOF'
-import json, re, sys
+import json, sys
 run, sim, grid, n, rc = sys.argv[1:]
 s = json.load(open(f"{run}/summary.json"))
 p = s.get("process", {})
 w = json.load(open(f"{sim}/summary.json")).get("process", {}).get("wall_time_s", 0)
 sim_sps = s["steps"] / w if w else 0
-hwm = "?"
-for line in open(f"{run}/agent-1.log"):
-    m = re.search(r"VmHWM (\d+) kB", line)
-    if m: hwm = f"{int(m.group(1)) / 1024:.1f}"
-phases = "?"
-for line in open(f"{run}/world.log"):
-    m = re.search(r"per step \(ms\): (.*)", line)
-    if m: phases = ", ".join(x.split()[-1] for x in m.group(1).split(", "))
+hwm = f"{json.load(open(f'{run}/agent-1.stats.json'))['peak_rss_kb'] / 1024:.1f}"
+phases = ", ".join(f"{p[f'phase_ms_per_step.{k}']:.3f}" for k in
+                   ("readings", "wait_shares", "relay", "inboxes", "wait_commands", "finish"))
 same = all(open(f"{run}/{f}").read() == open(f"{sim}/{f}").read()
            for f in ("trajectories.csv", "metrics.csv", "events.csv"))
 print(f"| {grid}x{grid} | {n} | {p.get('steps_per_s', 0):.0f} | {sim_sps:.0f} | "
