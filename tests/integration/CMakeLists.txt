@@ -18,6 +18,10 @@ endfunction()
 swarm_equivalence_test(scenario1 ${_scenarios}/scenario1.yaml 101)
 # Scenario 2 (Sec. 5.2): R_c = 1000 m, range-limited relaying and connectivity control.
 swarm_equivalence_test(scenario2 ${_scenarios}/scenario1.yaml 102 --set comm.range_m=1000)
+# With loss and delay on the links (the world decides both from its counter-based
+# generator, so the distributed run still equals the embedded one).
+swarm_equivalence_test(loss_delay ${_scenarios}/scenario1.yaml 115 --set comm.range_m=1000 --set comm.loss_prob=0.2
+                       --set comm.delay_steps=2)
 
 # Ctrl-C to the launcher: exit 130, run folder written, nothing left behind.
 add_test(NAME integration.interrupt

@@ -17,14 +17,6 @@ rm -rf "$work"
 mkdir -p "$work"
 # shellcheck source=lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-wait_for() {  # seconds file pattern
-  local t
-  for ((t = 0; t < $1 * 10; t++)); do
-    grep -q -- "$3" "$2" 2>/dev/null && return 0
-    sleep 0.1
-  done
-  return 1
-}
 
 wid="rejoin-test-$$-$(date +%s%N)"
 # Paced at 10 ms a step (Scenario 1 takes ~12 s), so there is time to kill and restart.
