@@ -90,11 +90,12 @@ class WorldShell {
     }
     const double t_start = swarm::now_s();
     while (!coord_.done()) {
-      cv_.wait_until(lock, swarm::at_s(coord_.next_step_at(swarm::now_s())), [&] { return stop_; });
+      const double t = swarm::now_s(), start_at = coord_.next_step_at(t);
+      if (start_at > t) cv_.wait_until(lock, swarm::at_s(start_at), [&] { return stop_; });
       if (stop_) { coord_.abort("interrupted"); break; }
+      phases_.restart(swarm::now_s());
       auto start = coord_.begin_step(swarm::now_s());
       if (start.idle) { cv_.wait_for(lock, std::chrono::milliseconds(100)); continue; }
-      phases_.restart(swarm::now_s());
       lock.unlock();
       for (auto& r : start.readings) write(*sensor_w_[r.agent - 1], wire::to_idl(std::move(r)));
       lock.lock();

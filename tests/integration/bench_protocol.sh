@@ -8,12 +8,14 @@
 # Every figure is read from the run folders' summary.json ("process" steps_per_s).
 #
 #   bench_protocol.sh OUT.md STEPS BEFORE_ROOT BEFORE_BIN AFTER_ROOT AFTER_BIN
-#   (ROOT: a source tree, for its launch/run_mission.sh; BIN: its build directory)
+#   (ROOT: a source tree, for its launch/run_mission.sh; BIN: its build directory;
+#    env ROUNDS: alternations per N, default 3; BENCH_DOMAIN, default 161)
 set -u
 (($# == 6)) || { echo "usage: $0 OUT.md STEPS BEFORE_ROOT BEFORE_BIN AFTER_ROOT AFTER_BIN" >&2; exit 2; }
 out=$1 steps=$2
 declare -A root=([before]=$3 [after]=$5) bin=([before]=$4 [after]=$6)
 domain=${BENCH_DOMAIN:-161}
+rounds=${ROUNDS:-3}
 work=$(mktemp -d /tmp/bench_protocol.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 sps() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["process"]["steps_per_s"])' "$1/summary.json"; }
@@ -27,18 +29,21 @@ mission() {  # which n out
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 rows=()
 for n in 4 16; do
-  for round in 1 2; do
+  for round in $(seq 1 "$rounds"); do
     for which in before after; do
       mission "$which" "$n" "$work/$which-$n-$round"
-      v=$(sps "$work/$which-$n-$round")
-      echo "N=$n round $round $which: $v steps/s"
-      eval "r_${which}_${n}_${round}=$v"
+      echo "N=$n round $round $which: $(sps "$work/$which-$n-$round") steps/s"
     done
   done
-  rows+=("$(python3 -c 'import sys; b=[float(x) for x in sys.argv[2:4]]; a=[float(x) for x in sys.argv[4:6]];
-print(f"| {sys.argv[1]} | {b[0]:.0f}, {b[1]:.0f} | {a[0]:.0f}, {a[1]:.0f} | {sum(a)/sum(b):.2f} |")' \
-    "$n" "$(eval echo \$r_before_${n}_1)" "$(eval echo \$r_before_${n}_2)" "$(eval echo \$r_after_${n}_1)" \
-    "$(eval echo \$r_after_${n}_2)")")
+  rows+=("$(python3 - "$work" "$n" "$rounds" <<'PY'
+import json, sys
+w, n, rounds = sys.argv[1], sys.argv[2], int(sys.argv[3])
+v = {k: [json.load(open(f"{w}/{k}-{n}-{r}/summary.json"))["process"]["steps_per_s"] for r in range(1, rounds + 1)]
+     for k in ("before", "after")}
+print(f"| {n} | {', '.join(f'{x:.0f}' for x in v['before'])} | {', '.join(f'{x:.0f}' for x in v['after'])} | "
+      f"{sum(v['after']) / sum(v['before']):.2f} |")
+PY
+)")
 done
 mission after 4 "$work/alone1"
 mission after 4 "$work/pairA" &
@@ -62,7 +67,7 @@ echo "isolation: $iso"
   echo "Run $(date -u +%Y-%m-%dT%H:%M:%SZ) on $(hostname): nproc $(nproc), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'),"
   echo "load average before $load_before, after $(cut -d' ' -f1-3 /proc/loadavg). $steps steps per mission, 50 x 50 cells."
   echo
-  echo "| N | before steps/s (2 runs) | after steps/s (2 runs) | after / before |"
+  echo "| N | before steps/s (each run) | after steps/s (each run) | after / before (sums) |"
   echo "|---|---|---|---|"
   printf '%s\n' "${rows[@]}"
   echo
