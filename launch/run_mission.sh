@@ -2,12 +2,22 @@
 # run_mission.sh: start one distributed mission on this host: swarm-world plus one
 # swarm-agent process per UAV, all on one DDS domain. `swarm run` calls this.
 #
-#   run_mission.sh SCENARIO [--agents N] [--domain D] [--realtime] [--out DIR]
-#                           [--seed S] [--set KEY=VALUE]... [--quiet]
+#   run_mission.sh SCENARIO [options]
 #
-#   --agents N   team size (passed to the world as --set team.size=N); default: the
-#                scenario's team.size. One agent process is started per id 1..N.
-#   --domain D   DDS domain id 0..232 (default $SWARM_DOMAIN_ID, else 42)
+#   SCENARIO        a scenario file, or the name of one in launch/scenarios/ (scenario2)
+#   --agents N      team size (passed to the world as --set team.size=N); default: the
+#                   scenario's team.size. One agent process is started per id 1..N.
+#                   A scenario with team.placement 'table' (fixed start poses) needs
+#                   N = the table's length: add --set team.placement=random otherwise.
+#   --domain D      DDS domain id 0..232 (default $SWARM_DOMAIN_ID, else 42)
+#   --out, -o DIR   run folder (default runs/<name>-seed<seed>-<time>)
+#   --seed S        override the scenario's seed
+#   --set KEY=VALUE override a config key, e.g. --set sensor.p_detect=0.7 (repeatable)
+#   --realtime      pace steps at time.dt_s of wall clock (runtime.realtime=true)
+#   --pace S        start a step every S seconds of wall clock (0: as fast as possible)
+#   --quiet, -q     no progress line, no summary table, no messages but errors, from
+#                   this script and every process it starts
+#   --help, -h      this help
 #
 # Binaries: $SWARM_BIN_DIR (default: build/ of this checkout), at DIR/swarm-world or
 # DIR/world/swarm-world, and DIR/swarm-agent or DIR/agent/swarm-agent.
@@ -19,16 +29,15 @@
 # 1 failure, 2 bad input, 3 step limit, 130 interrupted). Agent logs: DIR/agent-<id>.log.
 set -u
 
-prog=run_mission
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 bin_dir=${SWARM_BIN_DIR:-$here/../build}
+cli_prog=${SWARM_PROG:-run_mission}  # "swarm run" when called by launch/swarm
+# shellcheck source=launch/cli.sh
+source "$here/cli.sh"
+prog=$cli_prog
 
 usage() {
-  sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
-}
-die() {
-  echo "$prog: $*" >&2
-  exit 2
+  sed -n '2,/^set -u$/p' "${BASH_SOURCE[0]}" | sed '$d' | sed 's/^# \{0,1\}//'
 }
 
 find_bin() {  # name subdir
@@ -39,44 +48,22 @@ find_bin() {  # name subdir
       return 0
     fi
   done
-  echo "$prog: $1 not found in $bin_dir or $bin_dir/$2 (build the project or set SWARM_BIN_DIR)" >&2
+  echo "$prog: error: $1 not found in $bin_dir or $bin_dir/$2 (build the project or set SWARM_BIN_DIR)" >&2
   return 1
 }
 
-scenario=""
-agents=""
-domain=""
-out=""
-world_opts=()
-while (($#)); do
-  case $1 in
-    -h | --help) usage; exit 0 ;;
-    --agents) (($# >= 2)) || die "--agents needs a value"; agents=$2; shift 2 ;;
-    --agents=*) agents=${1#*=}; shift ;;
-    --domain) (($# >= 2)) || die "--domain needs a value"; domain=$2; shift 2 ;;
-    --domain=*) domain=${1#*=}; shift ;;
-    --out | -o) (($# >= 2)) || die "--out needs a value"; out=$2; shift 2 ;;
-    --out=*) out=${1#*=}; shift ;;
-    --seed) (($# >= 2)) || die "--seed needs a value"; world_opts+=(--seed "$2"); shift 2 ;;
-    --seed=*) world_opts+=(--seed "${1#*=}"); shift ;;
-    --set) (($# >= 2)) || die "--set needs KEY=VALUE"; world_opts+=(--set "$2"); shift 2 ;;
-    --set=*) world_opts+=(--set "${1#*=}"); shift ;;
-    --realtime) world_opts+=(--realtime); shift ;;
-    --quiet | -q) world_opts+=(--quiet); shift ;;
-    -*) die "unknown option $1 (see --help)" ;;
-    *) [[ -z $scenario ]] || die "more than one scenario given: $scenario, $1"; scenario=$1; shift ;;
-  esac
-done
-[[ -n $scenario ]] || die "no scenario given (see --help)"
-if [[ -n $agents ]]; then
-  [[ $agents =~ ^[1-9][0-9]*$ ]] || die "--agents $agents: expected a positive integer"
-  world_opts+=(--set "team.size=$agents")
+parse_run_options "$@"
+if ((opt_help)); then
+  usage
+  exit 0
 fi
+scenario=$opt_scenario
+out=$opt_out
+engine_options
+world_opts=("${cli_engine_opts[@]}")
 domain_opts=()
-if [[ -n $domain ]]; then
-  [[ $domain =~ ^[0-9]+$ ]] && ((domain <= 232)) || die "--domain $domain: domain ids are 0..232"
-  domain_opts=(--domain "$domain")
-fi
+[[ -n $opt_domain ]] && domain_opts=(--domain "$opt_domain")
+quiet=$opt_quiet
 
 world_bin=$(find_bin swarm-world world) || exit 1
 agent_bin=$(find_bin swarm-agent agent) || exit 1
@@ -87,7 +74,7 @@ out_opts=()
 plan=$("$world_bin" "$scenario" "${world_opts[@]}" "${out_opts[@]}" --print-plan) || exit $?
 team=$(awk '$1 == "team_size" {print $2}' <<<"$plan")
 out=$(awk '$1 == "run_dir" {sub(/^run_dir /, ""); print}' <<<"$plan")
-[[ $team =~ ^[0-9]+$ && -n $out ]] || { echo "$prog: unexpected answer from swarm-world --print-plan: $plan" >&2; exit 1; }
+[[ $team =~ ^[0-9]+$ && -n $out ]] || { echo "$prog: error: unexpected answer from swarm-world --print-plan: $plan" >&2; exit 1; }
 mkdir -p "$out" || exit 1
 
 # The agents accept only this world's mission, and the world only their step messages,
@@ -116,7 +103,7 @@ world_pid=$!
     i=${ids[$done_pid]}
     unset "ids[$done_pid]"
     if ((rc != 0)) && ! ((shutting && (rc == 130 || rc == 143))); then
-      echo "$prog: agent $i (pid $done_pid) exited with code $rc; last log lines ($out/agent-$i.log):" >&2
+      echo "$prog: error: agent $i (pid $done_pid) exited with code $rc; last log lines ($out/agent-$i.log):" >&2
       tail -n 5 "$out/agent-$i.log" "$out/agent-$i.stderr" 2>/dev/null | sed 's/^/    /' >&2
     fi
     [[ -s $out/agent-$i.stderr ]] || rm -f "$out/agent-$i.stderr"
@@ -126,7 +113,7 @@ agents_pgid=$!
 
 forward() {  # signal
   trap '' INT TERM  # forward once
-  echo "$prog: $1: stopping the world and the agents" >&2
+  ((quiet)) || echo "$prog: $1: stopping the world and the agents" >&2
   kill -s "$1" "$world_pid" 2>/dev/null
   kill -s "$1" -- "-$agents_pgid" 2>/dev/null
 }
@@ -141,7 +128,7 @@ while :; do
 done
 case $world_rc in
   0 | 3 | 130) ;;
-  *) echo "$prog: swarm-world exited with code $world_rc (log: $out/world.log)" >&2 ;;
+  *) echo "$prog: error: swarm-world exited with code $world_rc (log: $out/world.log)" >&2 ;;
 esac
 
 # The agents exit by themselves on DONE; give them a moment, then end their group.
