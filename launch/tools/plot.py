@@ -1,17 +1,19 @@
 #!/usr/bin/python3
 """swarm plot: figures in the style of the paper's Section 5, as PNGs in DIR/plots/.
 
-    plot.py DIR [--times T1,T2,...] [--dpi 90] [--out PLOTDIR]
+    plot.py DIR [--times T1,T2,...] [--trail S] [--dpi 90] [--out PLOTDIR]
 
 DIR is either
   - a run folder (swarm sim / swarm run / one run of an experiment):
-      snapshots.png   the grid with the targets, the UAV paths so far, the UAVs and the
-                      communication links at chosen times (default: when each target was
-                      confirmed, else the end), like Figures 11-13, 15-17, 21-23, 25-27.
-                      Links: every pair within comm.range_m of config.yaml (dotted), and
-                      the minimum spanning tree of those links (green dashed, the MST
-                      topology of Sec. 4.3.4), recomputed from the positions: the run
-                      records how many links the agents kept, not which.
+      snapshots.png   the grid with the targets, the last --trail seconds of each UAV's
+                      path (default 20 s; 0 = the whole path), the start poses (triangles),
+                      the UAVs and the communication links at chosen times (default: when
+                      each target was confirmed, else the end), like Figures 11-13, 15-17,
+                      21-23, 25-27. Links: the run's links.csv (step,a,b,maintained) when
+                      it has one: the links the agents kept (green dashed) and the others
+                      in range (dotted); otherwise recomputed from the positions: every
+                      pair within comm.range_m of config.yaml (dotted) and the minimum
+                      spanning tree of those (green dashed, the MST topology of Sec. 4.3.4).
       timeseries.png  global average uncertainty (33), uncertainty deviation (35),
                       revisited rate (32), aggregated coverage (34), lambda_2 and the
                       minimum pairwise distance (Figures 14, 18-20, 24, 28-30).
@@ -36,6 +38,12 @@ from scipy.sparse.csgraph import minimum_spanning_tree
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
+
+# Readable in a paper at the default size: no text below 9 pt.
+plt.rcParams.update({"font.size": 10, "axes.titlesize": 10, "axes.labelsize": 10, "legend.fontsize": 9,
+                     "xtick.labelsize": 9, "ytick.labelsize": 9, "figure.titlesize": 11})
+SMALL = 9  # annotations
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import metrics as reg  # noqa: E402
@@ -54,12 +62,28 @@ SERIES_LABELS = {
 PERCENT = {"coverage", "revisited_rate"}
 
 
+def figure(*args, **kwargs):
+    """plt.subplots with constrained layout: titles, labels and outside legends fit."""
+    return plt.subplots(*args, layout="constrained", **kwargs)
+
+
 def save_figure(fig, path, dpi):
-    """Lays out, writes and closes a figure; returns the path."""
-    fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
+    """Writes and closes a figure (nothing clipped: bbox_inches='tight'); returns the path."""
+    fig.savefig(path, dpi=dpi, bbox_inches="tight", pad_inches=0.05)
     plt.close(fig)
     return path
+
+
+def keep_zero_visible(ax, values, bottom_at_zero=True):
+    """A series that is identically zero would lie on the x axis and be hidden by it:
+    the y range then starts a little below zero (and has a height if all is zero)."""
+    finite = [v for v in values if v is not None and not math.isnan(v)]
+    lo, hi = ax.get_ylim()
+    top = max([hi] + finite) if finite else hi
+    if finite and max(abs(v) for v in finite) == 0:
+        top = 1.0  # nothing but zeros: a unit range, the line just above the axis
+    if bottom_at_zero:
+        ax.set_ylim(-0.03 * top if top > 0 else -0.03, top)
 
 
 def metric_label(name):
@@ -73,6 +97,32 @@ def metric_label(name):
 def read_csv(path):
     with open(path, newline="", encoding="utf-8") as f:
         return list(csv.DictReader(f))
+
+
+def read_links(run_dir):
+    """The run's links.csv (step,a,b,maintained: the links between agents a and b at each
+    step, maintained = 1 for the ones the agents kept) as {step: [(a, b, kept)]}, or None
+    when the run has no such file."""
+    path = os.path.join(run_dir, "links.csv")
+    if not os.path.exists(path):
+        return None
+    links = {}
+    for r in read_csv(path):
+        links.setdefault(int(r["step"]), []).append(
+            (int(r["a"]), int(r["b"]), str(r["maintained"]).strip().lower() in ("1", "true", "yes")))
+    return links
+
+
+def links_at(recorded, step, now, r_c):
+    """The links to draw at a step, as (kept, other) lists of agent-id pairs: from the run's
+    links.csv when it has one, else recomputed (the MST of the pairs within range)."""
+    if recorded is not None:
+        rows = recorded.get(step, [])
+        return ([(a, b) for a, b, k in rows if k], [(a, b) for a, b, k in rows if not k])
+    ids = [a for a, *_ in now]
+    tree, in_range = mst_edges([(x, y) for _, x, y, _ in now], r_c)
+    kept = [(ids[i], ids[j]) for i, j in tree]
+    return kept, [(ids[i], ids[j]) for i, j in in_range if (i, j) not in tree]
 
 
 def mst_edges(points, r_c):
@@ -93,7 +143,7 @@ def mst_edges(points, r_c):
     return tree, in_range
 
 
-def plot_run(run_dir, out_dir, times, dpi):
+def plot_run(run_dir, out_dir, times, dpi, trail_s=20.0):
     cfg = st.load_yaml(os.path.join(run_dir, "config.yaml"))
     summary = st.read_summary(run_dir)
     traj = read_csv(os.path.join(run_dir, "trajectories.csv"))
@@ -112,35 +162,44 @@ def plot_run(run_dir, out_dir, times, dpi):
         times = times[:4] or [last_step * dt]
     files = []
     k = len(times)
-    fig, axes = plt.subplots(1, k, figsize=(3.6 * k, 3.9), squeeze=False)
+    recorded = read_links(run_dir)
+    fig, axes = figure(1, k, figsize=(3.4 * k + 1.6, 3.9), squeeze=False)
     agents = sorted({a for rows in by_step.values() for a, *_ in rows})
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for ax, t in zip(axes[0], times):
         step = min(last_step, int(round(t / dt)))
         paths = {a: ([], []) for a in agents}
-        for s in range(0, step + 1):
+        first = step - int(round(trail_s / dt)) if trail_s > 0 else 0
+        for s in range(max(0, first), step + 1):
             for a, x, y, _ in by_step.get(s, []):
                 paths[a][0].append(x)
                 paths[a][1].append(y)
         ax.set_xlim(-w / 2, w / 2)
         ax.set_ylim(-h / 2, h / 2)
         ax.set_aspect("equal")
-        if lx <= 60:
-            ax.set_xticks([-w / 2 + i * cs for i in range(0, lx + 1, 5)], minor=False)
-            ax.set_yticks([-h / 2 + i * cs for i in range(0, ly + 1, 5)], minor=False)
-        ax.grid(True, lw=0.3, alpha=0.4)
+        # labels on a few round values, the grid on every 5th cell line
+        ax.xaxis.set_major_locator(MaxNLocator(5))
+        ax.yaxis.set_major_locator(MaxNLocator(5))
+        if lx <= 60 and ly <= 60:
+            ax.set_xticks([-w / 2 + i * cs for i in range(0, lx + 1, 5)], minor=True)
+            ax.set_yticks([-h / 2 + i * cs for i in range(0, ly + 1, 5)], minor=True)
+            ax.grid(True, which="minor", lw=0.3, alpha=0.4)
+        else:
+            ax.grid(True, lw=0.3, alpha=0.4)
         for a in agents:
             c = colors[(a - 1) % len(colors)]
-            ax.plot(paths[a][0], paths[a][1], "-", lw=0.8, color=c, label=f"A{a}")
+            ax.plot(paths[a][0], paths[a][1], "-", lw=1.0, color=c, label=f"A{a}")
+            for _a, x0, y0, _h in (r for r in by_step.get(0, []) if r[0] == a):
+                ax.plot(x0, y0, "^", ms=6, mfc="none", mec=c, mew=1.2)
         now = sorted(by_step.get(step, []))
-        pts = [(x, y) for _, x, y, _ in now]
-        tree, in_range = mst_edges(pts, r_c)
-        for i, j in in_range:
-            if (i, j) not in tree:
-                ax.plot([pts[i][0], pts[j][0]], [pts[i][1], pts[j][1]], ":", color="0.6", lw=0.7)
-        for n_e, (i, j) in enumerate(tree):
-            ax.plot([pts[i][0], pts[j][0]], [pts[i][1], pts[j][1]], "--", color="green", lw=1.0,
-                    label="MST link" if n_e == 0 else None)
+        pos = {a: (x, y) for a, x, y, _ in now}
+        kept, other = links_at(recorded, step, now, r_c)
+        for a, b in other:
+            if a in pos and b in pos:
+                ax.plot([pos[a][0], pos[b][0]], [pos[a][1], pos[b][1]], ":", color="0.5", lw=0.8)
+        for a, b in kept:
+            if a in pos and b in pos:
+                ax.plot([pos[a][0], pos[b][0]], [pos[a][1], pos[b][1]], "--", color="green", lw=1.1)
         for a, x, y, hd in now:
             c = colors[(a - 1) % len(colors)]
             ax.plot(x, y, "o", color=c, ms=5)
@@ -151,38 +210,49 @@ def plot_run(run_dir, out_dir, times, dpi):
             ty = -h / 2 + (tg["n"] - 0.5) * cs
             conf = tg.get("confirmed_s") is not None and tg["confirmed_s"] <= t + 1e-9
             ax.plot(tx, ty, "s", ms=7, mfc="red" if conf else "none", mec="red")
-            ax.annotate(f"T{tg['id']}", (tx, ty), textcoords="offset points", xytext=(4, 4), fontsize=7, color="red")
-        ax.set_title(f"t = {step * dt:.1f} s", fontsize=9)
+            ax.annotate(f"T{tg['id']}", (tx, ty), textcoords="offset points", xytext=(4, 4), fontsize=SMALL,
+                        color="red")
+        ax.set_title(f"t = {step * dt:.1f} s")
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
-        ax.tick_params(labelsize=6)
-    axes[0][0].legend(fontsize=6, loc="upper right")
-    fig.suptitle(f"{summary.get('name')} seed {summary.get('seed')}: paths, targets (filled = confirmed), "
-                 f"links within R_c = {r_c:g} m", fontsize=9)
+    # one legend for every panel, outside the axes (right of the last panel)
+    from matplotlib.lines import Line2D
+    handles = [Line2D([], [], color=colors[(a - 1) % len(colors)], lw=1.0, label=f"A{a}") for a in agents]
+    handles += [Line2D([], [], ls="none", marker="^", mfc="none", mec="0.3", label="start"),
+                Line2D([], [], ls="none", marker="s", mfc="none", mec="red", label="target"),
+                Line2D([], [], ls="none", marker="s", mfc="red", mec="red", label="confirmed"),
+                Line2D([], [], ls="--", color="green", label="link kept" if recorded is not None else "MST link"),
+                Line2D([], [], ls=":", color="0.5", label="in range")]
+    axes[0][-1].legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0)
+    trail = f"last {trail_s:g} s of each path" if trail_s > 0 else "paths"
+    source = "links kept (links.csv)" if recorded is not None else f"links within R_c = {r_c:g} m"
+    fig.suptitle(f"{summary.get('name')} seed {summary.get('seed')}: {trail}, targets, {source}")
     files.append(save_figure(fig, os.path.join(out_dir, "snapshots.png"), dpi))
 
     cols = ["avg_uncertainty", "deviation", "revisited_rate", "coverage", "lambda2", "min_distance_m"]
-    fig, axes = plt.subplots(3, 2, figsize=(9, 7.5))
+    fig, axes = figure(3, 2, figsize=(9, 8))
     ts = metrics["t_s"]
     for ax, c in zip(axes.flat, cols):
         ys = metrics.get(c, [])
         if c in PERCENT:
             ys = [100 * y for y in ys]
-        ax.plot(ts, ys, lw=1)
+        ax.plot(ts, ys, lw=1.2, zorder=3, clip_on=False)
         title, ylab = SERIES_LABELS[c]
-        ax.set_title(title, fontsize=9)
+        ax.set_title(title)
         ax.set_xlabel("t (s)")
         ax.set_ylabel(ylab)
         ax.grid(True, lw=0.3)
         if c == "min_distance_m":
             ax.axhline(cs, color="red", ls="--", lw=0.8, label=f"collision distance {cs:g} m")
-            ax.legend(fontsize=7)
+            ax.legend()
         if c == "avg_uncertainty":
             thr = float(cfg["mission"]["stop_uncertainty"])
             ax.axhline(thr, color="gray", ls=":", lw=0.8, label=f"stop at η̄ ≤ {thr:g}")
-            ax.legend(fontsize=7)
+            ax.legend()
+        if c in ("deviation", "revisited_rate", "coverage"):
+            keep_zero_visible(ax, ys)
     fig.suptitle(f"{summary.get('name')} seed {summary.get('seed')}: {summary.get('status')} at "
-                 f"{summary.get('mission_time_s')} s", fontsize=10)
+                 f"{summary.get('mission_time_s')} s")
     files.append(save_figure(fig, os.path.join(out_dir, "timeseries.png"), dpi))
     return files
 
@@ -206,7 +276,7 @@ def plot_experiment(exp_dir, out_dir, dpi):
 
     bars = [b for b in bars if b in groups[0]["metrics"]]
     if bars:
-        fig, axes = plt.subplots(1, len(bars), figsize=(max(4.0, 0.75 * len(groups) + 2) * len(bars) ** 0.8 + 1, 3.8),
+        fig, axes = figure(1, len(bars), figsize=(max(4.0, 0.75 * len(groups) + 2) * len(bars) ** 0.8 + 1, 3.8),
                                  squeeze=False)
         for ax, m in zip(axes[0], bars):
             if two_way:  # grouped bars: first parameter on the axis, second as colours (Figure 33)
@@ -224,27 +294,28 @@ def plot_experiment(exp_dir, out_dir, dpi):
                         es.append(d["half_width"] or 0)
                         if g["status"].get("step_limit"):
                             ax.annotate(f"{g['status']['step_limit']}×lim", (xs[-1], ys[-1] + es[-1]),
-                                        ha="center", va="bottom", fontsize=6, color="red")
+                                        ha="center", va="bottom", fontsize=SMALL, color="red")
                     ax.bar(xs, ys, width, yerr=es, capsize=3, color=colors[j % len(colors)], label=f"{k2} = {b}")
                 ax.set_xticks(range(len(v1)))
-                ax.set_xticklabels([f"{k1} = {a}" for a in v1], fontsize=8)
-                ax.legend(fontsize=7)
+                ax.set_xticklabels([f"{k1} = {a}" for a in v1])
+                ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0)
             else:
                 ys = [g["metrics"][m]["mean"] if g["metrics"][m]["mean"] is not None else 0 for g in groups]
                 es = [g["metrics"][m]["half_width"] or 0 for g in groups]
                 ax.bar(range(len(groups)), ys, 0.6, yerr=es, capsize=4,
                        color=[colors[i % len(colors)] for i in range(len(groups))])
                 ax.set_xticks(range(len(groups)))
-                ax.set_xticklabels([g["label"] for g in groups], fontsize=8, rotation=20 if len(groups) > 4 else 0)
+                ax.set_xticklabels([g["label"] for g in groups], rotation=30 if len(groups) > 4 else 0,
+                                   ha="right" if len(groups) > 4 else "center")
                 for i, g in enumerate(groups):
                     lim = g["status"].get("step_limit")
                     if lim:
                         ax.annotate(f"{lim} step-limited", (i, ys[i] + es[i]), ha="center", va="bottom",
-                                    fontsize=7, color="red")
-            ax.set_ylabel(metric_label(m), fontsize=8)
-            ax.set_title(metric_label(m).split(" (")[0], fontsize=9)
+                                    fontsize=SMALL, color="red")
+            ax.set_ylabel(metric_label(m))
+            ax.set_title(metric_label(m).split(" (")[0])
             ax.grid(True, axis="y", lw=0.3)
-        fig.suptitle(f"{title}: mean and 95% CI over {groups[0]['runs']} runs per group", fontsize=9)
+        fig.suptitle(f"{title}: mean and 95% CI over {groups[0]['runs']} runs per group")
         files.append(save_figure(fig, os.path.join(out_dir, "bars.png"), dpi))
 
     series_path = os.path.join(exp_dir, "series.csv")
@@ -253,7 +324,8 @@ def plot_experiment(exp_dir, out_dir, dpi):
         for c in series_cols:
             if f"{c}_mean" not in rows[0]:
                 continue
-            fig, ax = plt.subplots(figsize=(6.4, 4.0))
+            fig, ax = figure(figsize=(7.4, 4.2))
+            all_mu = []
             for i, g in enumerate(groups):
                 gr = [r for r in rows if r["group"] == g["id"] and r[f"{c}_mean"] != ""]
                 t = [float(r["t_s"]) for r in gr]
@@ -263,20 +335,21 @@ def plot_experiment(exp_dir, out_dir, dpi):
                 n = max(1, g["runs"])
                 q = st.ci_half_width(1.0, n) or 0.0  # CI half width per unit sd
                 col = colors[i % len(colors)]
-                ax.plot(t, mu, lw=1.1, color=col, label=g["label"])
+                ax.plot(t, mu, lw=1.3, color=col, label=g["label"], zorder=3, clip_on=False)
+                all_mu += mu
                 logy = c == "avg_uncertainty"
                 lo = [max(m - q * s, m / 10 if logy else 0.0) for m, s in zip(mu, sd)]
                 ax.fill_between(t, lo, [m + q * s for m, s in zip(mu, sd)], color=col, alpha=0.2, lw=0)
             ttl, ylab = SERIES_LABELS.get(c, (c, c))
             ax.set_xlabel("t (s)")
             ax.set_ylabel(ylab)
-            ax.set_title(f"{title}\n{ttl}: mean over {groups[0]['runs']} runs, 95% CI band", fontsize=9)
+            ax.set_title(f"{title}\n{ttl}: mean over {groups[0]['runs']} runs, 95% CI band")
             if c == "avg_uncertainty":
                 ax.set_yscale("log")
             else:
-                ax.set_ylim(bottom=0)
+                keep_zero_visible(ax, all_mu)  # a zero series stays off the axis line
             ax.grid(True, lw=0.3)
-            ax.legend(fontsize=7)
+            ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0)
             files.append(save_figure(fig, os.path.join(out_dir, f"series_{c}.png"), dpi))
     return files
 
@@ -285,15 +358,17 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="swarm plot", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("dir", help="a run folder or an experiment folder")
-    ap.add_argument("--times", help="snapshot times in s, comma separated (run folders; default: confirmations)")
-    ap.add_argument("--dpi", type=int, default=90)
-    ap.add_argument("--out", help="where the PNGs go (default DIR/plots)")
+    ap.add_argument("--times", metavar="T1,T2,...", help="snapshot times in s, comma separated (run folders; default: confirmations)")
+    ap.add_argument("--trail", type=float, default=20.0, metavar="S",
+                    help="snapshots (run folders): draw the last S seconds of each path (default 20; 0 = all)")
+    ap.add_argument("--dpi", type=int, default=90, help="resolution of the PNGs in dots per inch (default 90)")
+    ap.add_argument("--out", metavar="PLOTDIR", help="where the PNGs go (default DIR/plots)")
     a = ap.parse_args(argv)
     d = a.dir
     out = a.out or os.path.join(d, "plots")
     summary_path = os.path.join(d, "summary.json")
     if not os.path.exists(summary_path):
-        sys.stderr.write(f"plot: {d}: no summary.json (not a run or experiment folder)\n")
+        sys.stderr.write(f"swarm plot: error: {d}: no summary.json (not a run or experiment folder)\n")
         return 2
     os.makedirs(out, exist_ok=True)
     with open(summary_path, encoding="utf-8") as f:
@@ -303,9 +378,9 @@ def main(argv=None):
             files = plot_experiment(d, out, a.dpi)
         else:
             times = [float(x) for x in a.times.split(",")] if a.times else None
-            files = plot_run(d, out, times, a.dpi)
+            files = plot_run(d, out, times, a.dpi, a.trail)
     except (OSError, KeyError, ValueError) as e:
-        sys.stderr.write(f"plot: {d}: {e}\n")
+        sys.stderr.write(f"swarm plot: error: {d}: {e}\n")
         return 1
     for p in files:
         print(p)
