@@ -2,7 +2,8 @@
 """swarm experiment: Monte Carlo studies of the paper's Section 5.
 
     experiment.py EXPERIMENT.yaml [--runs R] [--jobs J] [--out DIR] [--distributed]
-                  [--sim PATH] [--seed-start S] [--domain-base D]
+                  [--sim PATH] [--seed-start S] [--domain-base D] [--nice N] [--list]
+                  [--allow-other-revision] [--quiet]
 
 An experiment file (launch/experiments/*.yaml) names a base scenario, the groups to
 compare (each a label and a list of --set overrides, and/or a sweep: the cartesian
@@ -19,11 +20,20 @@ Outputs in OUT (default runs/experiments/<name>):
                 on a common time grid (a finished run keeps its last value)
   timing.json   wall time of this invocation, per-run times, machine (not deterministic)
   launch.log    one line per launched run (appended)
+  provenance.json  where the runs come from: git revision and dirty flag of the
+                source tree, the swarm-sim --version line, host, first and later
+                invocations
 runs.csv, summary.* and series.csv hold no timestamps: the same seeds give identical files.
+
+Before a single run is launched, every group's scenario and overrides are checked
+(swarm-sim SCENARIO --set ... --check); a bad one is reported with exit code 2.
 
 Resume: a run is finished when its summary.json has status 'complete' or 'step_limit'.
 Finished runs are never redone; a rerun of the same command does only the rest
 ('running' = killed mid-run, 'aborted' = interrupted: both are redone).
+Resuming in a folder whose provenance.json names another source revision (or a
+dirty tree where it was clean, or the other way round) is refused, so runs of two
+versions are not mixed silently, unless --allow-other-revision is given.
 
 Ctrl-C: the first stops launching and waits for the running runs to finish; a second
 one terminates them (they are redone next time). Exit codes: 0 done, 1 a run failed,
@@ -212,6 +222,101 @@ def machine():
             "python": platform.python_version()}
 
 
+def check_overrides(exp, sim):
+    """Every group's scenario and overrides, checked by swarm-sim SCENARIO --set ... --check
+    (exit 0 valid, 2 invalid with the error on stderr) before a single run is launched."""
+    seen = set()
+    errors = []
+    for g in exp["groups"]:
+        key = (g["scenario_path"], tuple(g["set"]))
+        if key in seen:
+            continue
+        seen.add(key)
+        cmd = [sim, g["scenario_path"]] + [a for s in g["set"] for a in ("--set", s)] + ["--check"]
+        try:
+            p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
+        except (OSError, subprocess.TimeoutExpired) as e:
+            raise ExperimentError(f"cannot check the overrides with {sim}: {e}")
+        if p.returncode != 0:
+            msg = (p.stderr.strip() or p.stdout.strip() or f"exit code {p.returncode}").splitlines()
+            errors.append(f"group '{g['label']}' ({g['scenario']} " + " ".join(f"--set {s}" for s in g["set"])
+                          + "):\n    " + "\n    ".join(msg))
+    if errors:
+        raise ExperimentError("invalid overrides, nothing was run:\n  " + "\n  ".join(errors))
+
+
+# --------------------------------------------------------------------------- provenance
+
+
+def _git(*args):
+    try:
+        p = subprocess.run(["git", "-C", ROOT, *args], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                           text=True, timeout=30)
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    return p.stdout.strip() if p.returncode == 0 else None
+
+
+def sim_version(sim):
+    """The first line of `swarm-sim --version` (None if it has no --version)."""
+    try:
+        p = subprocess.run([sim, "--version"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                           timeout=30)
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    line = p.stdout.strip().splitlines()[0] if p.stdout.strip() else ""
+    return line if p.returncode == 0 and line else None
+
+
+def provenance(sim):
+    """Where this invocation's runs come from."""
+    rev = _git("rev-parse", "HEAD")
+    status = _git("status", "--porcelain", "--untracked-files=no")
+    return {
+        "git_revision": rev,
+        "git_describe": _git("describe", "--always", "--dirty"),
+        "git_dirty": bool(status) if status is not None else None,
+        "sim": sim,
+        "sim_version": sim_version(sim) if sim else None,
+        "host": platform.node(),
+        "python": platform.python_version(),
+        "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+    }
+
+
+def record_provenance(out, prov, allow_other):
+    """Writes OUT/provenance.json on the first invocation; on a resume, refuses another
+    source revision (or dirty flag) unless allow_other, and appends to 'resumed'."""
+    path = os.path.join(out, "provenance.json")
+    doc = None
+    if os.path.exists(path):
+        try:
+            with open(path, encoding="utf-8") as f:
+                doc = json.load(f)
+        except (OSError, ValueError) as e:
+            raise ExperimentError(f"{path}: {e}")
+    if doc is None:
+        doc = {"created": prov, "resumed": []}
+    else:
+        first = doc.get("created") or {}
+        was = (first.get("git_revision"), first.get("git_dirty"))
+        now = (prov["git_revision"], prov["git_dirty"])
+        if was != now:
+            def fmt(r, d):
+                return f"{r or 'unknown'}{' (dirty tree)' if d else ''}"
+            if not allow_other:
+                raise ExperimentError(
+                    f"{out} holds runs of revision {fmt(*was)}; this is {fmt(*now)}. Mixing runs of two "
+                    "versions in one summary is refused: use another --out, or resume anyway with "
+                    "--allow-other-revision (recorded in provenance.json)")
+            prov = prov | {"other_revision_allowed": True}
+        doc.setdefault("resumed", []).append(prov)
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(doc, f, indent=1, sort_keys=True)
+        f.write("\n")
+    return doc
+
+
 # --------------------------------------------------------------------------- running
 
 
@@ -225,8 +330,8 @@ def fmt_duration(s):
 
 
 class Runner:
-    def __init__(self, exp, out, args):
-        self.exp, self.out, self.args = exp, out, args
+    def __init__(self, exp, out, args, sim):
+        self.exp, self.out, self.args, self.sim = exp, out, args, sim
         self.stop = False      # first Ctrl-C: launch nothing more
         self.kill = False      # second Ctrl-C: terminate the running runs
         self.failed = []
@@ -237,7 +342,7 @@ class Runner:
     def on_signal(self, signum, _frame):
         if not self.stop and signum == signal.SIGINT:
             self.stop = True
-            sys.stderr.write("\nexperiment: interrupted - launching no more runs; waiting for the running ones "
+            sys.stderr.write("\nswarm experiment: interrupted - launching no more runs; waiting for the running ones "
                              "(Ctrl-C again terminates them)\n")
         else:
             self.stop = self.kill = True
@@ -255,6 +360,8 @@ class Runner:
         return (["nice", "-n", str(self.args.nice)] if self.args.nice else []) + cmd
 
     def progress(self, done_now, to_run, skipped, running, t0, force=False):
+        if self.args.quiet:
+            return
         now = time.monotonic()
         if not force and now - self.last_print < (0.5 if self.tty else 15.0):
             return
@@ -277,8 +384,6 @@ class Runner:
                     skipped += 1
                 else:
                     tasks.append((g, seed, d))
-        if not self.args.distributed:
-            self.sim = find_sim(self.args)
         total = len(tasks)
         jobs = self.args.jobs
         old_int = signal.signal(signal.SIGINT, self.on_signal)
@@ -332,7 +437,7 @@ class Runner:
                         except OSError:
                             tail = ""
                         self.failed.append((g["id"], seed, rc))
-                        sys.stderr.write(f"\nexperiment: run {g['id']} seed {seed} failed with exit code {rc} "
+                        sys.stderr.write(f"\nswarm experiment: error: run {g['id']} seed {seed} failed with exit code {rc} "
                                          f"({d}/run.log):\n{tail}\n")
                         self.stop = True
                 running = still
@@ -344,7 +449,7 @@ class Runner:
             signal.signal(signal.SIGINT, old_int)
             signal.signal(signal.SIGTERM, old_term)
         self.progress(done_now, total, skipped, 0, t0, force=True)
-        if self.tty:
+        if self.tty and not self.args.quiet:
             sys.stderr.write("\n")
         return {"launched_finished": done_now, "already_finished": skipped, "to_run": total,
                 "wall_s": time.monotonic() - t0, "run_wall_s": walls}
@@ -449,18 +554,23 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="swarm experiment", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("experiment", help="experiment file (launch/experiments/*.yaml)")
-    ap.add_argument("--runs", type=int, help="seeds per group (default: the file's 'runs', else 100)")
-    ap.add_argument("--seed-start", type=int, help="first seed (default: the file's 'seed_start', else 1)")
-    ap.add_argument("--jobs", "-j", type=int, help="parallel runs (default 2; 1 with --distributed)")
-    ap.add_argument("--out", "-o", help="output folder (default runs/experiments/<name>)")
+    ap.add_argument("--runs", type=int, metavar="R", help="seeds per group (default: the file's 'runs', else 100)")
+    ap.add_argument("--seed-start", type=int, metavar="S", help="first seed (default: the file's 'seed_start', else 1)")
+    ap.add_argument("--jobs", "-j", type=int, metavar="J", help="parallel runs (default 2; 1 with --distributed)")
+    ap.add_argument("--out", "-o", metavar="DIR", help="output folder (default runs/experiments/<name>)")
     ap.add_argument("--distributed", action="store_true",
                     help="run launch/run_mission.sh (world + N agent processes over DDS) instead of swarm-sim")
-    ap.add_argument("--domain-base", type=int, default=120,
+    ap.add_argument("--domain-base", type=int, default=120, metavar="D",
                     help="with --distributed: the k-th launched run uses DDS domain base + k mod (233 - base), "
                          "so consecutive and concurrent runs never share a domain (default 120)")
-    ap.add_argument("--sim", help="swarm-sim executable (default $SWARM_BIN_DIR/world/swarm-sim)")
-    ap.add_argument("--nice", type=int, default=10, help="niceness of the runs (default 10; 0 = do not renice)")
+    ap.add_argument("--sim", metavar="PATH", help="swarm-sim executable (default $SWARM_BIN_DIR/world/swarm-sim)")
+    ap.add_argument("--nice", type=int, default=10, metavar="N", help="niceness of the runs (default 10; 0 = do not renice)")
     ap.add_argument("--list", action="store_true", help="print the expanded groups and exit")
+    ap.add_argument("--allow-other-revision", action="store_true",
+                    help="resume in an output folder whose runs come from another source revision "
+                         "(provenance.json); refused without it")
+    ap.add_argument("--quiet", "-q", action="store_true",
+                    help="no progress line and no closing message on stderr (errors only)")
     args = ap.parse_args(argv)
     try:
         exp = load_experiment(args.experiment)
@@ -482,14 +592,17 @@ def main(argv=None):
                 print(f"{g['id']:<32} {g['scenario']}  " + " ".join(f"--set {s}" for s in g["set"]))
             return 0
         out = os.path.abspath(args.out or os.path.join(ROOT, "runs", "experiments", exp["name"]))
+        sim = find_sim(args)
+        check_overrides(exp, sim)
         os.makedirs(out, exist_ok=True)
-        runner = Runner(exp, out, args)
+        record_provenance(out, provenance(sim), args.allow_other_revision)
+        runner = Runner(exp, out, args, sim)
         t_start = time.time()
         res = runner.run_all()
         if runner.failed:
             return 1
         if runner.stop:
-            sys.stderr.write(f"experiment: interrupted; {res['launched_finished']} run(s) finished this time. "
+            sys.stderr.write(f"swarm experiment: interrupted; {res['launched_finished']} run(s) finished this time. "
                              "Run the same command again to do the rest.\n")
             return 130
         rows, per_group, series = collect(exp, out)
@@ -511,12 +624,13 @@ def main(argv=None):
         with open(os.path.join(out, "timing.json"), "w", encoding="utf-8") as f:
             json.dump(timing, f, indent=1, sort_keys=True)
             f.write("\n")
-        sys.stderr.write(f"experiment: {exp['name']}: {len(rows)} runs, summary in {out}/summary.csv "
-                         f"({fmt_duration(timing['wall_time_s'])})\n")
+        if not args.quiet:
+            sys.stderr.write(f"swarm experiment: {exp['name']}: {len(rows)} runs, summary in {out}/summary.csv "
+                             f"({fmt_duration(timing['wall_time_s'])})\n")
         print_table(exp, per_group)
         return 0
     except ExperimentError as e:
-        sys.stderr.write(f"experiment: {e}\n")
+        sys.stderr.write(f"swarm experiment: error: {e}\n")
         return 2
 
 
