@@ -28,3 +28,14 @@ if(TARGET swarm-world AND TARGET swarm-agent)
     LABELS "tools;integration"
     ENVIRONMENT "SWARM_SIM=$<TARGET_FILE:swarm-sim>;SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_TEST_DOMAIN=140;SWARM_QOS_FILE=${PROJECT_SOURCE_DIR}/common/dds/swarm_qos.xml;SWARM_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/DistributedTest")
 endif()
+
+# The front door (launch/swarm, cli.sh, run_mission.sh) and swarm experiment's checks and
+# provenance (test_cli.py), against this build's swarm-sim.
+foreach(_case CliTest StaleBuildTest ExperimentCheckTest)
+  add_test(NAME tools.${_case}
+    COMMAND ${_py} -W ignore::ResourceWarning ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py ${_case})
+  set_tests_properties(tools.${_case} PROPERTIES
+    TIMEOUT 300
+    LABELS tools
+    ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/${_case}")
+endforeach()
