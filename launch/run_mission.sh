@@ -82,7 +82,10 @@ mkdir -p "$out" || exit 1
 world_id="run-$(hostname)-$$-$(date +%s%N)"
 
 set -m  # every background job in its own process group
-"$world_bin" "$scenario" "${world_opts[@]}" --out "$out" "${domain_opts[@]}" --world-id "$world_id" &
+# -q: the world's log lines (also in DIR/world.log) go to DIR/world.stderr, shown on failure
+world_err=/dev/stderr
+((quiet)) && world_err=$out/world.stderr
+"$world_bin" "$scenario" "${world_opts[@]}" --out "$out" "${domain_opts[@]}" --world-id "$world_id" 2>"$world_err" &
 world_pid=$!
 
 # All agents in one process group, watched by a subshell that reports every agent
@@ -128,8 +131,13 @@ while :; do
 done
 case $world_rc in
   0 | 3 | 130) ;;
-  *) echo "$prog: error: swarm-world exited with code $world_rc (log: $out/world.log)" >&2 ;;
+  *)
+    echo "$prog: error: swarm-world exited with code $world_rc (log: $out/world.log)" >&2
+    ((quiet)) && tail -n 5 "$out/world.stderr" 2>/dev/null | sed 's/^/    /' >&2
+    ;;
 esac
+# the same lines are in world.log: keep the copy only when the world failed
+((quiet)) && [[ $world_rc == 0 || $world_rc == 3 || $world_rc == 130 ]] && rm -f "$out/world.stderr"
 
 # The agents exit by themselves on DONE; give them a moment, then end their group.
 for ((t = 0; t < 50; t++)); do

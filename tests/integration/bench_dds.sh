@@ -42,25 +42,7 @@ for grid in 50 100; do
     "$root/launch/run_mission.sh" "$scenario" --domain "$domain" --out "$run" --quiet "${sets[@]}" >/dev/null 2>&1
     rc=$?
     "$bin/world/swarm-sim" "$scenario" --out "$work/sim-$grid-$n" --quiet "${sets[@]}" >/dev/null 2>&1
-    row=$(python3 - "$run" "$work/sim-$grid-$n" "$grid" "$n" "$rc" <<'EOF'
-import json, sys
-run, sim, grid, n, rc = sys.argv[1:]
-s = json.load(open(f"{run}/summary.json"))
-p = s.get("process", {})
-w = json.load(open(f"{sim}/summary.json")).get("process", {}).get("wall_time_s", 0)
-sim_sps = s["steps"] / w if w else 0
-hwm = f"{json.load(open(f'{run}/agent-1.stats.json'))['peak_rss_kb'] / 1024:.1f}"
-phases = ", ".join(f"{p[f'phase_ms_per_step.{k}']:.3f}" for k in
-                   ("readings", "wait_shares", "relay", "inboxes", "wait_commands", "finish"))
-same = all(open(f"{run}/{f}").read() == open(f"{sim}/{f}").read()
-           for f in ("trajectories.csv", "metrics.csv", "events.csv"))
-print(f"| {grid}x{grid} | {n} | {p.get('steps_per_s', 0):.0f} | {sim_sps:.0f} | "
-      f"{p.get('steps_per_s', 0) / sim_sps if sim_sps else 0:.2f} | "
-      f"{p.get('payload_bytes_to_agents_per_step', 0) / 1024:.0f} | "
-      f"{p.get('payload_bytes_from_agents_per_step', 0) / 1024:.0f} | {hwm} | {phases} | "
-      f"{'yes' if same else 'NO'} (exit {rc}) |")
-EOF
-)
+    row=$(/usr/bin/python3 "$root/launch/tools/bench_report.py" dds-row "$run" "$work/sim-$grid-$n" "$grid" "$n" "$rc")
     echo "$row"
     rows+=("$row")
   done

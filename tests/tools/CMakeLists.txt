@@ -37,5 +37,5 @@ foreach(_case CliTest StaleBuildTest ExperimentCheckTest)
   set_tests_properties(tools.${_case} PROPERTIES
     TIMEOUT 300
     LABELS tools
-    ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/${_case}")
+    ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_TEST_DOMAIN=150;SWARM_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/${_case}")
 endforeach()

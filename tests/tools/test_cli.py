@@ -72,6 +72,17 @@ class CliTest(unittest.TestCase):
         p = swarm("sim", "scenario3.yaml", "-q", "-o", os.path.join(d, "run2"), *SHORT)
         self.assertIn(p.returncode, (0, 3), p.stderr)
 
+    def test_run_quiet_quiets_every_process(self):
+        if not os.path.exists(os.path.join(BIN, "world", "swarm-world")):
+            self.skipTest("no swarm-world in SWARM_BIN_DIR")
+        out = os.path.join(fresh("runquiet"), "run")
+        p = swarm("run", "scenario3", "-q", "-o", out, "--domain", os.environ.get("SWARM_TEST_DOMAIN", "150"),
+                  "--agents", "2", "--set", "team.placement=random", *SHORT,
+                  env={"SWARM_QOS_FILE": os.path.join(ROOT, "common", "dds", "swarm_qos.xml")})
+        self.assertIn(p.returncode, (0, 3), p.stderr)
+        self.assertEqual((p.stdout, p.stderr), ("", ""), "swarm run -q left output")
+        self.assertTrue(os.path.exists(os.path.join(out, "agent-2.log")))
+
     def test_unknown_scenario_lists_the_names(self):
         for cmd in ("sim", "run"):
             p = swarm(cmd, "scenario99")
