@@ -237,6 +237,9 @@ def check_overrides(exp, sim):
             p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
         except (OSError, subprocess.TimeoutExpired) as e:
             raise ExperimentError(f"cannot check the overrides with {sim}: {e}")
+        if "--check" in p.stderr and "not expected" in p.stderr:
+            raise ExperimentError(f"{sim} has no --check option, which checks the overrides: rebuild it "
+                                  "from a newer source tree")
         if p.returncode != 0:
             msg = (p.stderr.strip() or p.stdout.strip() or f"exit code {p.returncode}").splitlines()
             errors.append(f"group '{g['label']}' ({g['scenario']} " + " ".join(f"--set {s}" for s in g["set"])
