@@ -135,6 +135,24 @@ class CliTest(unittest.TestCase):
         for cmd in pages:
             self.assertIn(f"swarm {cmd}", main)
 
+    def test_plot_links_from_the_run_or_recomputed(self):
+        sys.path.insert(0, os.path.join(ROOT, "launch", "tools"))
+        import plot
+        d = fresh("links")
+        self.assertIsNone(plot.read_links(d))
+        with open(os.path.join(d, "links.csv"), "w") as f:
+            f.write("step,a,b,maintained\n7,1,2,1\n7,2,3,0\n8,1,3,1\n")
+        rec = plot.read_links(d)
+        now = [(1, 0.0, 0.0, 0.0), (2, 10.0, 0.0, 0.0), (3, 500.0, 0.0, 0.0)]
+        self.assertEqual(plot.links_at(rec, 7, now, 100.0), ([(1, 2)], [(2, 3)]))
+        self.assertEqual(plot.links_at(rec, 9, now, 100.0), ([], []))
+        self.assertEqual(plot.links_at(None, 7, now, 100.0), ([(1, 2)], []))  # recomputed: only 1-2 in range
+        fig, ax = plot.figure()
+        ax.plot([0, 1], [0, 0])
+        plot.keep_zero_visible(ax, [0.0, 0.0])
+        self.assertLess(ax.get_ylim()[0], 0.0)
+        self.assertGreater(ax.get_ylim()[1], 0.0)
+
     def test_version(self):
         p = swarm("--version")
         self.assertEqual(p.returncode, 0)
