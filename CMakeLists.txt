@@ -18,6 +18,7 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

@@ -1,8 +1,10 @@
 #include "recorder.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -17,20 +19,44 @@ std::ofstream open_or_throw(const std::filesystem::path& p) {
   return out;
 }
 
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      out += fmt::format("\\u{:04x}", static_cast<int>(c));
-      continue;
+// nlohmann-json prints a double in a form that reads back exactly but is not always the
+// shortest (Grisu2: 0.0007450778059999999 for 0.000745077806). summary.json keeps the
+// text it has always had, format_number (%.9g), so the embedded engine and the
+// distributed system stay byte-identical and readers see the same figures: each number
+// goes into the document as a placeholder string, replaced by its text after dump().
+class Numbers {
+ public:
+  /// `texts`: every free-text string of the document; the placeholder prefix occurs in none.
+  explicit Numbers(const std::vector<std::string>& texts) {
+    for (bool clash = true; clash;) {
+      prefix_ += '#';
+      clash = false;
+      for (const auto& t : texts) clash = clash || t.find(prefix_) != std::string::npos;
     }
-    out += c;
   }
-  return out;
-}
+  /// A finite figure as its placeholder; non-finite as null.
+  nlohmann::ordered_json operator()(double v) {
+    if (!std::isfinite(v)) return nullptr;
+    texts_.push_back(format_number(v));
+    return prefix_ + std::to_string(texts_.size() - 1);
+  }
+  std::string substitute(const std::string& doc) const {
+    std::string out;
+    const std::string quoted = '"' + prefix_;
+    std::size_t from = 0;
+    for (auto at = doc.find(quoted); at != std::string::npos; at = doc.find(quoted, from)) {
+      const auto close = doc.find('"', at + 1);
+      out.append(doc, from, at - from);
+      out += texts_.at(std::stoul(doc.substr(at + quoted.size(), close - at - quoted.size())));
+      from = close + 1;
+    }
+    return out.append(doc, from);
+  }
 
-std::string json_number(double v) { return std::isfinite(v) ? format_number(v) : "null"; }
+ private:
+  std::string prefix_;
+  std::vector<std::string> texts_;
+};
 
 }  // namespace
 
@@ -140,52 +166,46 @@ void RunRecorder::finish(const std::string& status, const std::string& reason,
 }
 
 std::string summary_json(const RunSummary& s) {
-  std::ostringstream o;
-  o << "{\n";
-  o << "  \"name\": \"" << json_escape(s.name) << "\",\n";
-  o << "  \"seed\": " << s.seed << ",\n";
-  o << "  \"status\": \"" << json_escape(s.status) << "\",\n";
-  o << "  \"reason\": \"" << json_escape(s.reason) << "\",\n";
-  o << "  \"steps\": " << s.steps << ",\n";
-  o << "  \"mission_time_s\": " << json_number(s.mission_time_s) << ",\n";
-  o << "  \"final_uncertainty\": " << json_number(s.final_uncertainty) << ",\n";
-  o << "  \"final_coverage\": " << json_number(s.final_coverage) << ",\n";
-  o << "  \"final_deviation\": " << json_number(s.final_deviation) << ",\n";
-  o << "  \"min_distance_m\": " << json_number(s.min_distance_m) << ",\n";
-  o << "  \"min_lambda2\": " << json_number(s.min_lambda2) << ",\n";
-  o << "  \"steps_disconnected\": " << s.steps_disconnected << ",\n";
-  o << "  \"collisions\": " << s.collisions << ",\n";
-  o << "  \"false_confirmations\": " << s.false_confirmations << ",\n";
-  o << "  \"lost_events\": " << s.lost_events << ",\n";
-  o << "  \"rejoin_events\": " << s.rejoin_events << ",\n";
-  o << "  \"messages_sent\": " << s.messages_sent << ",\n";
-  o << "  \"messages_dropped\": " << s.messages_dropped << ",\n";
-  o << "  \"all_targets_confirmed\": " << (s.all_confirmed() ? "true" : "false") << ",\n";
-  o << "  \"targets\": [";
-  for (std::size_t i = 0; i < s.targets.size(); ++i) {
-    const auto& t = s.targets[i];
-    o << (i ? "," : "") << "\n    {\"id\": " << t.id << ", \"m\": " << t.cell.m << ", \"n\": " << t.cell.n
-      << ", \"first_detection_s\": " << (t.first_detection_s < 0 ? "null" : json_number(t.first_detection_s))
-      << ", \"detected_by\": " << t.detected_by
-      << ", \"confirmed_s\": " << (t.confirmed_s < 0 ? "null" : json_number(t.confirmed_s))
-      << ", \"confirmed_by\": " << t.confirmed_by << "}";
-  }
-  o << (s.targets.empty() ? "" : "\n  ") << "],\n";
-  o << "  \"rejections\": {";
-  bool first = true;
-  for (const auto& [k, v] : s.rejections) {
-    o << (first ? "" : ", ") << "\"" << json_escape(k) << "\": " << v;
-    first = false;
-  }
-  o << "},\n";
-  o << "  \"process\": {";
-  first = true;
-  for (const auto& [k, v] : s.extra) {
-    o << (first ? "" : ", ") << "\"" << json_escape(k) << "\": " << json_number(v);
-    first = false;
-  }
-  o << "}\n}\n";
-  return o.str();
+  using json = nlohmann::ordered_json;
+  std::vector<std::string> texts = {s.name, s.status, s.reason};
+  for (const auto& [k, v] : s.rejections) texts.push_back(k);
+  for (const auto& [k, v] : s.extra) texts.push_back(k);
+  Numbers json_number(texts);
+  json j;
+  j["name"] = s.name;
+  j["seed"] = s.seed;
+  j["status"] = s.status;
+  j["reason"] = s.reason;
+  j["steps"] = s.steps;
+  j["mission_time_s"] = json_number(s.mission_time_s);
+  j["final_uncertainty"] = json_number(s.final_uncertainty);
+  j["final_coverage"] = json_number(s.final_coverage);
+  j["final_deviation"] = json_number(s.final_deviation);
+  j["min_distance_m"] = json_number(s.min_distance_m);
+  j["min_lambda2"] = json_number(s.min_lambda2);
+  j["steps_disconnected"] = s.steps_disconnected;
+  j["collisions"] = s.collisions;
+  j["false_confirmations"] = s.false_confirmations;
+  j["lost_events"] = s.lost_events;
+  j["rejoin_events"] = s.rejoin_events;
+  j["messages_sent"] = s.messages_sent;
+  j["messages_dropped"] = s.messages_dropped;
+  j["all_targets_confirmed"] = s.all_confirmed();
+  j["targets"] = json::array();
+  for (const auto& t : s.targets)
+    j["targets"].push_back({{"id", t.id},
+                            {"m", t.cell.m},
+                            {"n", t.cell.n},
+                            {"first_detection_s", t.first_detection_s < 0 ? json() : json_number(t.first_detection_s)},
+                            {"detected_by", t.detected_by},
+                            {"confirmed_s", t.confirmed_s < 0 ? json() : json_number(t.confirmed_s)},
+                            {"confirmed_by", t.confirmed_by}});
+  j["rejections"] = json::object();
+  for (const auto& [k, v] : s.rejections) j["rejections"][k] = v;
+  j["process"] = json::object();
+  for (const auto& [k, v] : s.extra) j["process"][k] = json_number(v);
+  // Invalid UTF-8 (a scenario name is free text) becomes U+FFFD: the file stays valid JSON.
+  return json_number.substitute(j.dump(2, ' ', false, json::error_handler_t::replace)) + "\n";
 }
 
 std::string summary_table(const RunSummary& s) {

@@ -1,0 +1,78 @@
+// summary.json through nlohmann-json: valid JSON for any name, and figures printed as
+// format_number (%.9g) has always printed them.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <random>
+
+#include "recorder.hpp"
+
+namespace swarm {
+namespace {
+
+TEST(SummaryJson, InvalidUtf8NameStillYieldsValidJson) {
+  RunSummary s;
+  s.name = std::string("bad\xff\xfe name \"quoted\" \\ \x01", 22);
+  const std::string text = summary_json(s);
+  nlohmann::json j;
+  ASSERT_NO_THROW(j = nlohmann::json::parse(text)) << text;
+  EXPECT_NE(j["name"].get<std::string>().find("\xEF\xBF\xBD"), std::string::npos);  // U+FFFD
+  EXPECT_NE(j["name"].get<std::string>().find("\"quoted\""), std::string::npos);
+}
+
+TEST(SummaryJson, NamesThatLookLikePlaceholdersStayText) {
+  RunSummary s;
+  s.name = "#0";
+  s.reason = "##1 \"#2\"";
+  s.mission_time_s = 12.5;
+  const auto j = nlohmann::json::parse(summary_json(s));
+  EXPECT_EQ(j["name"], "#0");
+  EXPECT_EQ(j["reason"], "##1 \"#2\"");
+  EXPECT_EQ(j["mission_time_s"], 12.5);
+}
+
+TEST(SummaryJson, KeysInTheirFixedOrder) {
+  RunSummary s;
+  s.targets.push_back({1, {2, 3}});
+  s.rejections["share.stale"] = 4;
+  s.extra["wall_time_s"] = 1.5;
+  const auto j = nlohmann::ordered_json::parse(summary_json(s));
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : j.items()) keys.push_back(k);
+  const std::vector<std::string> want = {
+      "name", "seed", "status", "reason", "steps", "mission_time_s", "final_uncertainty", "final_coverage",
+      "final_deviation", "min_distance_m", "min_lambda2", "steps_disconnected", "collisions", "false_confirmations",
+      "lost_events", "rejoin_events", "messages_sent", "messages_dropped", "all_targets_confirmed", "targets",
+      "rejections", "process"};
+  EXPECT_EQ(keys, want);
+  EXPECT_TRUE(j["targets"][0]["first_detection_s"].is_null());
+  EXPECT_EQ(j["rejections"]["share.stale"], 4);
+}
+
+// Every figure reads back as the value %.9g prints, with the same text for integral values
+// (exactly the text of format_number).
+TEST(SummaryJson, NumbersAsFormatNumber) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> mant(-1, 1);
+  std::uniform_int_distribution<int> exp10(-12, 8);
+  for (int i = 0; i < 20000; ++i) {
+    const double v = mant(rng) * std::pow(10.0, exp10(rng));
+    RunSummary s;
+    s.mission_time_s = v;
+    const std::string text = summary_json(s);
+    const auto key = text.find("\"mission_time_s\": ");
+    const auto end = text.find(',', key);
+    const std::string printed = text.substr(key + 18, end - key - 18);
+    ASSERT_EQ(printed, format_number(v)) << v;
+  }
+  RunSummary s;
+  s.mission_time_s = 40;
+  s.final_uncertainty = std::numeric_limits<double>::infinity();
+  const auto j = nlohmann::json::parse(summary_json(s));
+  EXPECT_TRUE(j["mission_time_s"].is_number_integer());
+  EXPECT_TRUE(j["final_uncertainty"].is_null());
+}
+
+}  // namespace
+}  // namespace swarm
