@@ -16,6 +16,9 @@ LockstepCoordinator::LockstepCoordinator(World& world, std::string world_id, Opt
   if (!valid_world_id(world_id))
     throw std::invalid_argument("world id '" + world_id + "': expected 1..64 characters of [A-Za-z0-9._-]");
   announcement_.config_yaml = to_yaml(world.config());
+  // The agents rebuild the mission from this text: it must describe exactly this world's config.
+  if (to_yaml(load_mission_yaml(announcement_.config_yaml, "mission text")) != announcement_.config_yaml)
+    throw std::logic_error("the mission text does not round-trip through load_mission_yaml");
   announcement_.team_size = static_cast<std::uint32_t>(n_);
   announcement_.world_id = std::move(world_id);
   announcement_.mission_hash = text_hash(announcement_.config_yaml);

@@ -280,10 +280,7 @@ class Writer {
       visit(*this, v);
       out_ << YAML::EndMap;
     } else if constexpr (std::is_floating_point_v<T>) {
-      std::ostringstream os;
-      os.precision(17);
-      os << v;
-      out_ << os.str();
+      out_ << format_shortest(v);
     } else {
       out_ << v;
     }
@@ -303,6 +300,12 @@ void require(bool ok, const std::string& field, double value, const std::string&
 }
 
 }  // namespace
+
+std::string format_shortest(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back as v
+  return std::string(buf, r.ptr);
+}
 
 const char* to_string(FusionMode m) { return enum_name(m); }
 const char* to_string(Case2Scope s) { return enum_name(s); }

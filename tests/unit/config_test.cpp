@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <string>
 
@@ -302,6 +303,41 @@ TEST(ConfigToYaml, RoundTripOfAChangedConfig) {
   EXPECT_EQ(back.team.uavs[1].heading_deg, 90);
   ASSERT_EQ(back.targets.cells.size(), 2u);
   EXPECT_EQ(back.targets.cells[1].m, 9);
+}
+
+TEST(ConfigToYaml, ShortestExactNumbers) {
+  EXPECT_EQ(format_shortest(0.1), "0.1");
+  EXPECT_EQ(format_shortest(1e-9), "1e-09");
+  EXPECT_EQ(format_shortest(1000), "1000");
+  EXPECT_EQ(format_shortest(0.3), "0.3");
+  EXPECT_EQ(format_shortest(1.0 / 3.0), "0.3333333333333333");
+  EXPECT_EQ(std::stod(format_shortest(1.0 / 3.0)), 1.0 / 3.0);
+  const std::string text = to_yaml(MissionConfig{});
+  EXPECT_NE(text.find("dt_s: 0.1\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("cell_size_m: 40\n"), std::string::npos) << text;
+  EXPECT_EQ(text.find("0000000"), std::string::npos) << text;
+  MissionConfig cfg;
+  cfg.comm.loss_prob = 1e-9;
+  cfg.comm.range_m = 1000;
+  const std::string changed = to_yaml(cfg);
+  EXPECT_NE(changed.find("loss_prob: 1e-09\n"), std::string::npos) << changed;
+  EXPECT_NE(changed.find("range_m: 1000\n"), std::string::npos) << changed;
+  EXPECT_EQ(load_mission_yaml(changed).comm.loss_prob, 1e-9);
+}
+
+// Every shipped scenario: the text of config.yaml and of the mission announcement reads
+// back to a config with the same text (the agents rebuild the world's config from it).
+TEST(ConfigToYaml, RoundTripOfEveryScenario) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(SWARM_SCENARIO_DIR)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++n;
+    const MissionConfig cfg = load_mission_file(entry.path().string());
+    const std::string text = to_yaml(cfg);
+    EXPECT_EQ(to_yaml(load_mission_yaml(text)), text) << entry.path();
+    EXPECT_EQ(text.find("0000000"), std::string::npos) << entry.path() << ":\n" << text;
+  }
+  EXPECT_GE(n, 5);
 }
 
 TEST(ConfigNames, EnumStrings) {

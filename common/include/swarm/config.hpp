@@ -156,8 +156,13 @@ void apply_override(MissionConfig& cfg, const std::string& assignment);
 /// (team.size=5 with a five-entry team.uavs). All or nothing.
 void apply_overrides(MissionConfig& cfg, const std::vector<std::string>& assignments);
 
-/// The fully resolved configuration as YAML (written to a run's config.yaml).
+/// The fully resolved configuration as YAML (written to a run's config.yaml and sent to
+/// the agents in the mission announcement). Numbers are the shortest text that reads back
+/// exactly (0.1, not 0.10000000000000001): load_mission_yaml(to_yaml(c)) equals c.
 std::string to_yaml(const MissionConfig& cfg);
+
+/// The shortest text that reads back as exactly v (std::to_chars): 0.1, 1e-09, 1000.
+std::string format_shortest(double v);
 
 const char* to_string(FusionMode m);
 const char* to_string(Case2Scope s);
