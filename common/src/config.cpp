@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -154,6 +155,40 @@ std::string scalar_text(const YAML::Node& n) {
   return "nothing";
 }
 
+// Optimal string alignment distance: insertions, deletions, substitutions and swaps of
+// two neighbours ("horizont" -> "horizon": 1, "p_detcet" -> "p_detect": 1).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// The known key closest to an unknown one, or "" when none is close: within a third of
+// the key's length (at least 1, at most 3 edits), or one key a prefix of the other
+// ("radius" -> "radius_m"). Ties go to the key listed first.
+std::string closest_key(const std::string& key, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& k : known) {
+    std::size_t dist = edit_distance(key, k);
+    const bool prefix = key.size() >= 3 && k.size() >= 3 && (k.rfind(key, 0) == 0 || key.rfind(k, 0) == 0);
+    const std::size_t limit = std::clamp<std::size_t>(key.size() / 3, 1, 3);
+    if (dist > limit && !prefix) continue;
+    if (dist < best_d) {
+      best_d = dist;
+      best = k;
+    }
+  }
+  return best;
+}
+
 // Reads the keys present in a YAML mapping into an existing struct; absent keys keep
 // their value, unknown keys throw.
 class Reader {
@@ -163,6 +198,7 @@ class Reader {
 
   template <class T> void operator()(const char* key, T& field) {
     seen_.insert(key);
+    known_.push_back(key);
     const YAML::Node child = node_[key];
     if (!child) return;
     read(child, join(path_, key), field);
@@ -171,8 +207,17 @@ class Reader {
   void finish() const {
     for (const auto& kv : node_) {
       const std::string key = kv.first.as<std::string>();
-      if (!seen_.count(key)) fail(join(path_, key), "unknown key (see docs/CONFIG.md for the keys of '" +
-                                                        (path_.empty() ? std::string("top level") : path_) + "')");
+      if (seen_.count(key)) continue;
+      // Where a file says it ("scenario.yaml:7:3: ..."); an override has no line.
+      const YAML::Mark mark = kv.first.Mark();
+      const std::string where = mark.line >= 0 && origin_ != "override"
+                                    ? origin_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1)
+                                    : origin_;
+      const std::string hint = closest_key(key, known_);
+      throw ConfigError(where + ": " + join(path_, key) + ": unknown key" +
+                        (hint.empty() ? "" : "; did you mean '" + join(path_, hint) + "'?") +
+                        " (see docs/CONFIG.md for the keys of '" + (path_.empty() ? std::string("top level") : path_) +
+                        "')");
     }
   }
 
@@ -254,6 +299,7 @@ class Reader {
   std::string path_;
   std::string origin_;
   std::set<std::string> seen_;
+  std::vector<std::string> known_;  ///< in the order of the reference
 };
 
 class Writer {

@@ -18,10 +18,10 @@ expect() {  # expected-substring, args...
 
 expect "sensor.p_false = 0.6: must satisfy 0 < p_false < 0.5 < p_detect < 1 (Theorem 1)" \
   "$scenario" --set sensor.p_false=0.6
-expect "override: planner.horizont: unknown key" "$scenario" --set planner.horizont=3
+expect "override: planner.horizont: unknown key; did you mean 'planner.horizon'?" "$scenario" --set planner.horizont=3
 expect "expected a finite number, got 'abc'" "$scenario" --set sensor.p_detect=abc
 printf 'name: x\nsensor: {radius: 60}\n' > "$work/bad.yaml"
-expect "bad.yaml: sensor.radius: unknown key" "$work/bad.yaml"
+expect "bad.yaml:2:10: sensor.radius: unknown key; did you mean 'sensor.radius_m'?" "$work/bad.yaml"
 printf 'team: {size: 2, placement: table, uavs: [{m: 1, n: 1, heading_deg: 225}, {m: 5, n: 5, heading_deg: 0}]}\n' > "$work/corner.yaml"
 expect "team.uavs[0].heading_deg = 225: from cell (1, 1) every path leaves the region" "$work/corner.yaml"
 printf 'grid: [1, 2\n' > "$work/broken.yaml"

@@ -93,10 +93,37 @@ TEST(ConfigLoad, KeysOverrideOnlyWhatTheyName) {
 
 TEST(ConfigErrors, UnknownKey) {
   EXPECT_EQ(load_error("sensor: {radius: 60}"),
-            "config: sensor.radius: unknown key (see docs/CONFIG.md for the keys of 'sensor')");
-  EXPECT_EQ(load_error("colour: red"), "config: colour: unknown key (see docs/CONFIG.md for the keys of 'top level')");
+            "config:1:10: sensor.radius: unknown key; did you mean 'sensor.radius_m'? (see docs/CONFIG.md for the "
+            "keys of 'sensor')");
+  EXPECT_EQ(load_error("colour: red"),
+            "config:1:1: colour: unknown key (see docs/CONFIG.md for the keys of 'top level')");
   EXPECT_EQ(load_error("team: {uavs: [{m: 1, n: 1, heading: 0}]}"),
-            "config: team.uavs[0].heading: unknown key (see docs/CONFIG.md for the keys of 'team.uavs[0]')");
+            "config:1:28: team.uavs[0].heading: unknown key; did you mean 'team.uavs[0].heading_deg'? (see "
+            "docs/CONFIG.md for the keys of 'team.uavs[0]')");
+}
+
+// The closest known key by edit distance, and the file's line and column of the key.
+TEST(ConfigErrors, UnknownKeySuggestionAndLine) {
+  const std::string yaml = "name: x\nplanner:\n  horizon: 3\n  lamda_b: 0.2\n";
+  EXPECT_EQ(error_of([&] { load_mission_yaml(yaml, "mission.yaml"); }),
+            "mission.yaml:4:3: planner.lamda_b: unknown key; did you mean 'planner.lambda_b'? (see docs/CONFIG.md "
+            "for the keys of 'planner')");
+  EXPECT_EQ(load_error("seeed: 3"),
+            "config:1:1: seeed: unknown key; did you mean 'seed'? (see docs/CONFIG.md for the keys of 'top level')");
+  EXPECT_EQ(load_error("sensor:\n  p_detcet: 0.8"),
+            "config:2:3: sensor.p_detcet: unknown key; did you mean 'sensor.p_detect'? (see docs/CONFIG.md for the "
+            "keys of 'sensor')");
+  // Nothing close: no suggestion.
+  EXPECT_EQ(load_error("grid:\n  xyzzy: 1"),
+            "config:2:3: grid.xyzzy: unknown key (see docs/CONFIG.md for the keys of 'grid')");
+}
+
+TEST(ConfigErrors, UnknownOverrideKeySuggestsWithoutLine) {
+  EXPECT_EQ(override_error("planner.horizont=3"),
+            "override: planner.horizont: unknown key; did you mean 'planner.horizon'? (see docs/CONFIG.md for the "
+            "keys of 'planner')");
+  EXPECT_EQ(override_error("sensr.p_detect=0.8"),
+            "override: sensr: unknown key; did you mean 'sensor'? (see docs/CONFIG.md for the keys of 'top level')");
 }
 
 TEST(ConfigErrors, WrongType) {
@@ -245,7 +272,8 @@ TEST(ConfigOverride, Errors) {
   EXPECT_EQ(override_error("sensor.p_detect"), "override 'sensor.p_detect': expected KEY=VALUE, e.g. sensor.p_detect=0.7");
   EXPECT_EQ(override_error("=0.7"), "override '=0.7': expected KEY=VALUE, e.g. sensor.p_detect=0.7");
   EXPECT_EQ(override_error("sensor.radius=60"),
-            "override: sensor.radius: unknown key (see docs/CONFIG.md for the keys of 'sensor')");
+            "override: sensor.radius: unknown key; did you mean 'sensor.radius_m'? (see docs/CONFIG.md for the keys "
+            "of 'sensor')");
   EXPECT_EQ(override_error("sensor.p_false=0.6"), "override 'sensor.p_false=0.6': sensor.p_false = 0.6: " + kSensorRule);
   EXPECT_EQ(override_error("planner.horizon=1.5"), "override: planner.horizon: expected an integer, got '1.5'");
   EXPECT_EQ(override_error("connectivity.mode=star"),
