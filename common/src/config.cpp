@@ -170,16 +170,22 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return d[a.size()][b.size()];
 }
 
-// The known key closest to an unknown one, or "" when none is close: within a third of
+// The known key closest to an unknown one, or "" when none is close: within two fifths of
 // the key's length (at least 1, at most 3 edits), or one key a prefix of the other
-// ("radius" -> "radius_m"). Ties go to the key listed first.
+// ("radius" -> "radius_m"). Underscores do not count ("cellsize" -> "cell_size_m", not
+// "cells_x"). Ties go to the key listed first.
+std::string no_underscores(std::string s) {
+  std::erase(s, '_');
+  return s;
+}
+
 std::string closest_key(const std::string& key, const std::vector<std::string>& known) {
   std::string best;
   std::size_t best_d = std::string::npos;
   for (const auto& k : known) {
-    std::size_t dist = edit_distance(key, k);
+    const std::size_t dist = edit_distance(no_underscores(key), no_underscores(k));
     const bool prefix = key.size() >= 3 && k.size() >= 3 && (k.rfind(key, 0) == 0 || key.rfind(k, 0) == 0);
-    const std::size_t limit = std::clamp<std::size_t>(key.size() / 3, 1, 3);
+    const std::size_t limit = std::clamp<std::size_t>(key.size() * 2 / 5, 1, 3);
     if (dist > limit && !prefix) continue;
     if (dist < best_d) {
       best_d = dist;

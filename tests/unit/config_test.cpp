@@ -108,6 +108,9 @@ TEST(ConfigErrors, UnknownKeySuggestionAndLine) {
   EXPECT_EQ(error_of([&] { load_mission_yaml(yaml, "mission.yaml"); }),
             "mission.yaml:4:3: planner.lamda_b: unknown key; did you mean 'planner.lambda_b'? (see docs/CONFIG.md "
             "for the keys of 'planner')");
+  EXPECT_EQ(load_error("grid: {cellsize: 3}"),
+            "config:1:8: grid.cellsize: unknown key; did you mean 'grid.cell_size_m'? (see docs/CONFIG.md for "
+            "the keys of 'grid')");
   EXPECT_EQ(load_error("seeed: 3"),
             "config:1:1: seeed: unknown key; did you mean 'seed'? (see docs/CONFIG.md for the keys of 'top level')");
   EXPECT_EQ(load_error("sensor:\n  p_detcet: 0.8"),
