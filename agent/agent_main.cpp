@@ -20,6 +20,7 @@
 #include "dds/participant.hpp"
 #include "dds/signals.hpp"
 #include "process.hpp"
+#include "version.hpp"
 #include "step_driver.hpp"
 #include "swarm/exit_codes.hpp"
 #include "swarm_idl/swarmPubSubTypes.h"
@@ -197,6 +198,9 @@ int main(int argc, char** argv) {
   int id = 0, domain_cli = -1;
   std::string log_dir, world_filter;
   double wait_s = 120;
+  bool quiet = false;
+  app.set_version_flag("--version", swarm::version_line("swarm-agent"),
+                       "print the version, git revision, build type and Fast DDS version, and exit");
   app.add_option("--id", id, "agent id, 1..team.size")->required()->check(CLI::PositiveNumber);
   app.add_option("--domain", domain_cli, "DDS domain id 0..232 (default $SWARM_DOMAIN_ID or 42)");
   app.add_option("--log-dir", log_dir, "append the log to DIR/agent-<id>.log and write DIR/agent-<id>.stats.json");
@@ -204,6 +208,7 @@ int main(int argc, char** argv) {
                  "accept only the mission of the swarm-world started with this --world-id (default: the first)");
   app.add_option("--wait-timeout", wait_s, "seconds to wait for the mission / the world before giving up")
       ->check(CLI::PositiveNumber);
+  app.add_flag("--quiet,-q", quiet, "log to the --log-dir file only: nothing on stderr unless an error");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -218,7 +223,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--world-id '" + world_filter + "': expected 1..64 characters of [A-Za-z0-9._-]");
     // Appended: a restarted agent must not erase the log of the process it replaces.
     log = swarm::make_logger(name, log_dir.empty() ? std::filesystem::path{} : std::filesystem::path(log_dir) /
-                                                                                   (name + ".log"), true);
+                                                                                   (name + ".log"), true, quiet);
   } catch (const std::exception& e) {
     std::cerr << "swarm-agent: " << e.what() << "\n";
     return log ? swarm::kExitFailure : swarm::kExitBadInput;

@@ -68,7 +68,8 @@ bool RunSummary::all_confirmed() const {
 
 std::string format_number(double v) { return fmt::format("{:.9g}", v); }
 
-RunRecorder::RunRecorder(const std::filesystem::path& dir, const MissionConfig& cfg, const ResolvedMission& resolved)
+RunRecorder::RunRecorder(const std::filesystem::path& dir, const MissionConfig& cfg, const ResolvedMission& resolved,
+                         const Provenance& provenance)
     : dir_(dir), dt_(cfg.time.dt_s), cells_x_(cfg.grid.cells_x) {
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
@@ -87,6 +88,7 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const MissionConfig& 
   events_ << "step,t_s,event,agent,other,m,n,cell_id,detail\n";
   summary_.name = cfg.name;
   summary_.seed = cfg.seed;
+  summary_.provenance = provenance;
   summary_.min_distance_m = std::numeric_limits<double>::infinity();
   summary_.min_lambda2 = std::numeric_limits<double>::infinity();
   for (std::size_t t = 0; t < resolved.targets.size(); ++t)
@@ -170,6 +172,10 @@ std::string summary_json(const RunSummary& s) {
   std::vector<std::string> texts = {s.name, s.status, s.reason};
   for (const auto& [k, v] : s.rejections) texts.push_back(k);
   for (const auto& [k, v] : s.extra) texts.push_back(k);
+  const auto& p = s.provenance;
+  for (const auto* t : {&p.swarmsearch_version, &p.git_revision, &p.build_type, &p.fastdds_version, &p.config_hash,
+                        &p.host})
+    texts.push_back(*t);
   Numbers json_number(texts);
   json j;
   j["name"] = s.name;
@@ -204,6 +210,10 @@ std::string summary_json(const RunSummary& s) {
   for (const auto& [k, v] : s.rejections) j["rejections"][k] = v;
   j["process"] = json::object();
   for (const auto& [k, v] : s.extra) j["process"][k] = json_number(v);
+  j["provenance"] = {{"swarmsearch_version", p.swarmsearch_version}, {"git_revision", p.git_revision},
+                     {"git_dirty", p.git_dirty},   {"build_type", p.build_type},
+                     {"fastdds_version", p.fastdds_version}, {"config_hash", p.config_hash},
+                     {"host", p.host}};
   // Invalid UTF-8 (a scenario name is free text) becomes U+FFFD: the file stays valid JSON.
   return json_number.substitute(j.dump(2, ' ', false, json::error_handler_t::replace)) + "\n";
 }

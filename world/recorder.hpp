@@ -22,6 +22,17 @@ struct TargetOutcome {
   int detected_by = 0, confirmed_by = 0;
 };
 
+/// Where a run came from (summary.json "provenance"): make_provenance() (process.hpp).
+struct Provenance {
+  std::string swarmsearch_version;
+  std::string git_revision;
+  bool git_dirty = false;
+  std::string build_type;
+  std::string fastdds_version;
+  std::string config_hash;  ///< text_hash(to_yaml(config)): the mission hash of the distributed run
+  std::string host;
+};
+
 struct RunSummary {
   std::string name;
   std::uint64_t seed = 0;
@@ -42,6 +53,7 @@ struct RunSummary {
   std::vector<TargetOutcome> targets;
   std::map<std::string, std::uint64_t> rejections;
   std::map<std::string, double> extra;  ///< process-level figures (wall time, ...)
+  Provenance provenance;
   bool all_confirmed() const;
 };
 
@@ -53,7 +65,8 @@ class RunRecorder {
  public:
   /// Creates the folder (and parents) and writes config.yaml; throws std::runtime_error
   /// naming the path when it cannot.
-  RunRecorder(const std::filesystem::path& dir, const MissionConfig& cfg, const ResolvedMission& resolved);
+  RunRecorder(const std::filesystem::path& dir, const MissionConfig& cfg, const ResolvedMission& resolved,
+              const Provenance& provenance = {});
   ~RunRecorder();
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;

@@ -4,7 +4,6 @@
 
 #include <string>
 #include <vector>
-#include <vector>
 
 #include "swarm/config.hpp"
 #include "swarm/exit_codes.hpp"
@@ -25,11 +24,22 @@ struct RunOptions {
   bool realtime = false;
   double pace_s = 0;
   bool quiet = false;
+  bool force = false;  ///< --force: write into a non-empty --out folder
+  bool check = false;  ///< --check: validate, print nothing, exit 0 or 2
+  /// The files agents started alongside the world write into the run folder
+  /// (agent-<id>.log, .stderr, .stats.json) do not make it "non-empty" (swarm-world:
+  /// launch/run_mission.sh starts the agents with --log-dir DIR while the world starts).
+  bool agent_files_allowed = false;
 };
-void add_run_options(CLI::App& app, RunOptions& opt);
+/// The shared options, and --version printing version_line(exe).
+void add_run_options(CLI::App& app, RunOptions& opt, const std::string& exe);
 /// Loads the scenario with --seed, --set and --realtime applied and fills in out_dir;
-/// throws ConfigError.
+/// unless --check, refuses a non-empty --out folder without --force. Throws ConfigError.
 MissionConfig resolve_run_options(RunOptions& opt);
+
+/// Throws ConfigError when `dir` is a folder with files in it (or not a folder) and
+/// `force` is false; `agent_files_allowed`: see RunOptions.
+void check_out_dir(const std::string& dir, bool force, bool agent_files_allowed = false);
 
 int exit_code_for(MissionStatus s);
 

@@ -21,7 +21,7 @@ void on_signal(int) { g_stop.store(true); }
 int main(int argc, char** argv) {
   swarm::RunOptions opt;
   CLI::App app{"swarm-sim: run a cooperative search mission in one process (embedded engine)"};
-  swarm::add_run_options(app, opt);
+  swarm::add_run_options(app, opt, "swarm-sim");
   CLI11_PARSE_OR_BAD_INPUT(app, argc, argv);
 
   swarm::MissionConfig cfg;
@@ -31,12 +31,14 @@ int main(int argc, char** argv) {
     std::cerr << "swarm-sim: " << e.what() << "\n";
     return swarm::kExitBadInput;
   }
+  if (opt.check) return swarm::kExitComplete;
   swarm::tune_allocator();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
     swarm::EmbeddedEngine engine(cfg);
-    swarm::RunRecorder recorder(opt.out_dir, engine.world().config(), engine.world().resolved());
+    swarm::RunRecorder recorder(opt.out_dir, engine.world().config(), engine.world().resolved(),
+                                swarm::make_provenance(engine.world().config()));
     swarm::ProgressLine progress(opt.quiet, engine.world().resolved().targets.size());
     const double pace = cfg.runtime.realtime ? std::max(cfg.time.dt_s, opt.pace_s) : opt.pace_s;
     const auto t0 = std::chrono::steady_clock::now();

@@ -206,7 +206,8 @@ class WorldShell {
 int main(int argc, char** argv) {
   swarm::RunOptions opt;
   CLI::App app{"swarm-world: the world process of a distributed swarmsearch mission over DDS"};
-  swarm::add_run_options(app, opt);
+  swarm::add_run_options(app, opt, "swarm-world");
+  opt.agent_files_allowed = true;
   int domain_cli = -1;
   double wait_s = 60;
   std::string world_id;
@@ -231,6 +232,7 @@ int main(int argc, char** argv) {
     std::cerr << "swarm-world: " << e.what() << "\n";
     return swarm::kExitBadInput;
   }
+  if (opt.check) return swarm::kExitComplete;
   if (print_plan) {
     std::cout << "team_size " << cfg.team.size << "\nrun_dir " << opt.out_dir << "\n";
     return 0;
@@ -240,8 +242,8 @@ int main(int argc, char** argv) {
   std::shared_ptr<spdlog::logger> log;
   try {
     swarm::World world(cfg);
-    swarm::RunRecorder recorder(opt.out_dir, world.config(), world.resolved());
-    log = swarm::make_logger("world", recorder.dir() / "world.log");
+    swarm::RunRecorder recorder(opt.out_dir, world.config(), world.resolved(), swarm::make_provenance(world.config()));
+    log = swarm::make_logger("world", recorder.dir() / "world.log", false, opt.quiet);
     log->info("scenario {} seed {}: {} agents, domain {}, {} mode, QoS {}", cfg.name, cfg.seed, cfg.team.size, domain,
               cfg.runtime.realtime ? "realtime" : "lockstep", wire::load_qos_profiles());
     const double pace = cfg.runtime.realtime ? std::max(cfg.time.dt_s, opt.pace_s) : opt.pace_s;

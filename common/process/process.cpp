@@ -14,6 +14,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include "recorder.hpp"
+#include "version.hpp"
 #include "world.hpp"
 
 namespace swarm {
@@ -24,8 +25,10 @@ void tune_allocator() {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
 }
 
-std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::filesystem::path& file, bool append) {
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::filesystem::path& file, bool append,
+                                            bool quiet) {
   std::vector<spdlog::sink_ptr> sinks{std::make_shared<spdlog::sinks::stderr_color_sink_mt>()};
+  if (quiet) sinks.front()->set_level(spdlog::level::err);
   if (!file.empty()) {
     if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
     sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(file.string(), !append));
@@ -72,6 +75,13 @@ void log_notices(spdlog::logger& log, const std::vector<Notice>& notices) {
             : n.level == Notice::Level::Warn ? spdlog::level::warn
                                               : spdlog::level::err,
             n.text);
+}
+
+Provenance make_provenance(const MissionConfig& cfg) {
+  const auto& b = build_info();
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  return {b.version, b.git_revision, b.git_dirty, b.build_type, b.fastdds_version, text_hash(to_yaml(cfg)), host};
 }
 
 std::string make_world_id() {

@@ -18,6 +18,12 @@ namespace swarm {
 
 struct MetricsRow;
 struct RunSummary;
+struct Provenance;
+struct MissionConfig;
+
+/// summary.json's provenance of a run of `cfg` by this build on this host: version, git
+/// revision and dirtiness, build type, Fast DDS version (version.hpp), config hash, host.
+Provenance make_provenance(const MissionConfig& cfg);
 
 /// Keeps freed map-sized buffers in the heap instead of trimming and faulting them in
 /// again every step (docs/PERFORMANCE.md, "Allocator churn"): each step allocates and
@@ -26,8 +32,9 @@ void tune_allocator();
 
 /// A logger to stderr and, when `file` is not empty, to that file. `append`: keep what the
 /// file holds (a restarted agent must not erase the log of the process it replaces).
+/// `quiet` (-q): only errors reach stderr; the file still gets everything.
 std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::filesystem::path& file = {},
-                                            bool append = false);
+                                            bool append = false, bool quiet = false);
 
 /// The one-line progress display of swarm-sim and swarm-world: every step on a terminal
 /// (carriage return), every 200th step otherwise. `quiet` prints nothing.

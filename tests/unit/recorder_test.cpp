@@ -44,7 +44,7 @@ TEST(SummaryJson, KeysInTheirFixedOrder) {
       "name", "seed", "status", "reason", "steps", "mission_time_s", "final_uncertainty", "final_coverage",
       "final_deviation", "min_distance_m", "min_lambda2", "steps_disconnected", "collisions", "false_confirmations",
       "lost_events", "rejoin_events", "messages_sent", "messages_dropped", "all_targets_confirmed", "targets",
-      "rejections", "process"};
+      "rejections", "process", "provenance"};
   EXPECT_EQ(keys, want);
   EXPECT_TRUE(j["targets"][0]["first_detection_s"].is_null());
   EXPECT_EQ(j["rejections"]["share.stale"], 4);
