@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -132,7 +133,7 @@ void RunRecorder::record(const StepRecord& rec) {
       case EventType::Collision: ++summary_.collisions; break;
       case EventType::Lost: ++summary_.lost_events; break;
       case EventType::Rejoin: ++summary_.rejoin_events; break;
-      case EventType::MissionEnd: break;
+      case EventType::MissionEnd: ended_ = true; break;
     }
   }
   summary_.steps = m.step + 1;
@@ -155,6 +156,14 @@ void RunRecorder::finish(const std::string& status, const std::string& reason,
   summary_.status = status;
   summary_.reason = reason;
   summary_.rejections = rejections;
+  if (status != "running" && !ended_) {
+    const std::uint32_t step = summary_.steps > 0 ? summary_.steps - 1 : 0;
+    std::string detail = reason.empty() ? status : status + ": " + reason;
+    std::replace(detail.begin(), detail.end(), ',', ';');  // one CSV field
+    events_ << step << ',' << format_number(step * dt_) << ',' << to_string(EventType::MissionEnd) << ",0,0,0,0,0,"
+            << detail << '\n';
+    ended_ = true;
+  }
   metrics_.flush();
   trajectories_.flush();
   events_.flush();

@@ -72,7 +72,10 @@ class RunRecorder {
   RunRecorder& operator=(const RunRecorder&) = delete;
 
   void record(const StepRecord& rec);
-  /// Writes summary.json (idempotent: the last call wins) and flushes the CSVs.
+  /// Writes summary.json (idempotent: the last call wins) and flushes the CSVs. Once the
+  /// status is final ("running" is not), events.csv ends with a mission_end row: the
+  /// world's own, or, for a mission that stopped without one (Ctrl-C, a handshake
+  /// timeout), one written here at the last recorded step, detail "<status>: <reason>".
   void finish(const std::string& status, const std::string& reason,
               const std::map<std::string, std::uint64_t>& rejections);
   RunSummary& summary() { return summary_; }
@@ -86,6 +89,7 @@ class RunRecorder {
   std::ofstream metrics_, trajectories_, events_;
   RunSummary summary_;
   bool have_row_ = false;
+  bool ended_ = false;  ///< events.csv has its mission_end row
 };
 
 std::string summary_json(const RunSummary& s);

@@ -4,6 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
 #include <random>
 
 #include "recorder.hpp"
@@ -72,6 +76,61 @@ TEST(SummaryJson, NumbersAsFormatNumber) {
   const auto j = nlohmann::json::parse(summary_json(s));
   EXPECT_TRUE(j["mission_time_s"].is_number_integer());
   EXPECT_TRUE(j["final_uncertainty"].is_null());
+}
+
+}  // namespace
+}  // namespace swarm
+
+#include <fstream>
+
+#include "engine.hpp"
+
+namespace swarm {
+namespace {
+
+std::string last_line(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::string line, last;
+  while (std::getline(in, line)) last = line;
+  return last;
+}
+
+int count_of(const std::filesystem::path& p, const std::string& what) {
+  std::ifstream in(p);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += line.find(what) != std::string::npos;
+  return n;
+}
+
+// An interrupted run's events.csv ends with its mission_end row (README), written once
+// even though swarm-sim finishes the recorder twice.
+TEST(RunRecorder, InterruptedRunEndsWithMissionEnd) {
+  const auto dir = std::filesystem::temp_directory_path() / ("swarm-recorder-test-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  MissionConfig cfg;
+  cfg.time.max_steps = 100;
+  EmbeddedEngine engine(cfg);
+  RunRecorder recorder(dir, engine.world().config(), engine.world().resolved());
+  std::atomic<bool> stop{false};
+  int steps = 0;
+  engine.run(&recorder, [&](const StepRecord&) { stop = ++steps == 3; }, &stop);
+  recorder.finish("aborted", engine.world().abort_reason(), {});
+  EXPECT_EQ(last_line(dir / "events.csv"), "2,0.2,mission_end,0,0,0,0,0,aborted: interrupted");
+  EXPECT_EQ(count_of(dir / "events.csv", "mission_end"), 1);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RunRecorder, CompletedRunKeepsTheWorldsMissionEnd) {
+  const auto dir = std::filesystem::temp_directory_path() / ("swarm-recorder-test2-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  MissionConfig cfg;
+  cfg.time.max_steps = 5;
+  EmbeddedEngine engine(cfg);
+  RunRecorder recorder(dir, engine.world().config(), engine.world().resolved());
+  engine.run(&recorder);
+  EXPECT_EQ(last_line(dir / "events.csv"), "4,0.4,mission_end,0,0,0,0,0,step_limit");
+  EXPECT_EQ(count_of(dir / "events.csv", "mission_end"), 1);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
