@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # SIGINT to launch/run_mission.sh stops every child, still writes the run folder
-# (summary.json status "aborted", reason "interrupted") and exits 130; no process of
+# (summary.json status "aborted", reason "interrupted"; events.csv ending with its
+# mission_end row) and exits 130; no process of
 # the mission is left behind.
 #
 #   interrupt_test.sh RUN_MISSION SCENARIO DOMAIN WORKDIR
@@ -37,6 +38,8 @@ left=$(pgrep -f -- "swarm-(agent|world) .*--domain $domain( |\$)" || true)
 ((rc == 130)) || fail "expected exit code 130, got $rc"
 grep -q '"status": "aborted"' "$work/run/summary.json" || fail "summary.json does not say aborted"
 grep -q '"reason": "interrupted"' "$work/run/summary.json" || fail "summary.json does not say interrupted"
+last=$(tail -n 1 "$work/run/events.csv")
+[[ $last == *,mission_end,*"aborted: interrupted" ]] || fail "events.csv does not end with its mission_end row: $last"
 steps=$(($(wc -l <"$work/run/metrics.csv") - 1))
 ((steps > 10)) || fail "only $steps steps recorded"
 for i in 1 2 3 4; do

@@ -13,3 +13,8 @@ add_test(NAME sim.scenario2_mst_connected_30_seeds
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenario2_connectivity_test.sh $<TARGET_FILE:swarm-sim>
           ${PROJECT_SOURCE_DIR}/launch/scenarios/scenario2.yaml 30)
 set_tests_properties(sim.scenario2_mst_connected_30_seeds PROPERTIES TIMEOUT 600)
+
+add_test(NAME sim.command_line
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:swarm-sim> $<TARGET_FILE:swarm-world>
+          $<TARGET_FILE:swarm-agent> ${PROJECT_SOURCE_DIR}/launch/scenarios/scenario1.yaml)
+set_tests_properties(sim.command_line PROPERTIES TIMEOUT 120)
