@@ -38,7 +38,8 @@ void add_run_options(CLI::App& app, RunOptions& opt, const std::string& exe);
 MissionConfig resolve_run_options(RunOptions& opt);
 
 /// Throws ConfigError when `dir` is a folder with files in it (or not a folder) and
-/// `force` is false; `agent_files_allowed`: see RunOptions.
+/// `force` is false. run.log does not count: launchers (experiment.py) create it to
+/// collect the process's output before starting it. `agent_files_allowed`: see RunOptions.
 void check_out_dir(const std::string& dir, bool force, bool agent_files_allowed = false);
 
 int exit_code_for(MissionStatus s);
