@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <string>
 
@@ -92,10 +93,40 @@ TEST(ConfigLoad, KeysOverrideOnlyWhatTheyName) {
 
 TEST(ConfigErrors, UnknownKey) {
   EXPECT_EQ(load_error("sensor: {radius: 60}"),
-            "config: sensor.radius: unknown key (see docs/CONFIG.md for the keys of 'sensor')");
-  EXPECT_EQ(load_error("colour: red"), "config: colour: unknown key (see docs/CONFIG.md for the keys of 'top level')");
+            "config:1:10: sensor.radius: unknown key; did you mean 'sensor.radius_m'? (see docs/CONFIG.md for the "
+            "keys of 'sensor')");
+  EXPECT_EQ(load_error("colour: red"),
+            "config:1:1: colour: unknown key (see docs/CONFIG.md for the keys of 'top level')");
   EXPECT_EQ(load_error("team: {uavs: [{m: 1, n: 1, heading: 0}]}"),
-            "config: team.uavs[0].heading: unknown key (see docs/CONFIG.md for the keys of 'team.uavs[0]')");
+            "config:1:28: team.uavs[0].heading: unknown key; did you mean 'team.uavs[0].heading_deg'? (see "
+            "docs/CONFIG.md for the keys of 'team.uavs[0]')");
+}
+
+// The closest known key by edit distance, and the file's line and column of the key.
+TEST(ConfigErrors, UnknownKeySuggestionAndLine) {
+  const std::string yaml = "name: x\nplanner:\n  horizon: 3\n  lamda_b: 0.2\n";
+  EXPECT_EQ(error_of([&] { load_mission_yaml(yaml, "mission.yaml"); }),
+            "mission.yaml:4:3: planner.lamda_b: unknown key; did you mean 'planner.lambda_b'? (see docs/CONFIG.md "
+            "for the keys of 'planner')");
+  EXPECT_EQ(load_error("grid: {cellsize: 3}"),
+            "config:1:8: grid.cellsize: unknown key; did you mean 'grid.cell_size_m'? (see docs/CONFIG.md for "
+            "the keys of 'grid')");
+  EXPECT_EQ(load_error("seeed: 3"),
+            "config:1:1: seeed: unknown key; did you mean 'seed'? (see docs/CONFIG.md for the keys of 'top level')");
+  EXPECT_EQ(load_error("sensor:\n  p_detcet: 0.8"),
+            "config:2:3: sensor.p_detcet: unknown key; did you mean 'sensor.p_detect'? (see docs/CONFIG.md for the "
+            "keys of 'sensor')");
+  // Nothing close: no suggestion.
+  EXPECT_EQ(load_error("grid:\n  xyzzy: 1"),
+            "config:2:3: grid.xyzzy: unknown key (see docs/CONFIG.md for the keys of 'grid')");
+}
+
+TEST(ConfigErrors, UnknownOverrideKeySuggestsWithoutLine) {
+  EXPECT_EQ(override_error("planner.horizont=3"),
+            "override: planner.horizont: unknown key; did you mean 'planner.horizon'? (see docs/CONFIG.md for the "
+            "keys of 'planner')");
+  EXPECT_EQ(override_error("sensr.p_detect=0.8"),
+            "override: sensr: unknown key; did you mean 'sensor'? (see docs/CONFIG.md for the keys of 'top level')");
 }
 
 TEST(ConfigErrors, WrongType) {
@@ -244,7 +275,8 @@ TEST(ConfigOverride, Errors) {
   EXPECT_EQ(override_error("sensor.p_detect"), "override 'sensor.p_detect': expected KEY=VALUE, e.g. sensor.p_detect=0.7");
   EXPECT_EQ(override_error("=0.7"), "override '=0.7': expected KEY=VALUE, e.g. sensor.p_detect=0.7");
   EXPECT_EQ(override_error("sensor.radius=60"),
-            "override: sensor.radius: unknown key (see docs/CONFIG.md for the keys of 'sensor')");
+            "override: sensor.radius: unknown key; did you mean 'sensor.radius_m'? (see docs/CONFIG.md for the keys "
+            "of 'sensor')");
   EXPECT_EQ(override_error("sensor.p_false=0.6"), "override 'sensor.p_false=0.6': sensor.p_false = 0.6: " + kSensorRule);
   EXPECT_EQ(override_error("planner.horizon=1.5"), "override: planner.horizon: expected an integer, got '1.5'");
   EXPECT_EQ(override_error("connectivity.mode=star"),
@@ -302,6 +334,41 @@ TEST(ConfigToYaml, RoundTripOfAChangedConfig) {
   EXPECT_EQ(back.team.uavs[1].heading_deg, 90);
   ASSERT_EQ(back.targets.cells.size(), 2u);
   EXPECT_EQ(back.targets.cells[1].m, 9);
+}
+
+TEST(ConfigToYaml, ShortestExactNumbers) {
+  EXPECT_EQ(format_shortest(0.1), "0.1");
+  EXPECT_EQ(format_shortest(1e-9), "1e-09");
+  EXPECT_EQ(format_shortest(1000), "1000");
+  EXPECT_EQ(format_shortest(0.3), "0.3");
+  EXPECT_EQ(format_shortest(1.0 / 3.0), "0.3333333333333333");
+  EXPECT_EQ(std::stod(format_shortest(1.0 / 3.0)), 1.0 / 3.0);
+  const std::string text = to_yaml(MissionConfig{});
+  EXPECT_NE(text.find("dt_s: 0.1\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("cell_size_m: 40\n"), std::string::npos) << text;
+  EXPECT_EQ(text.find("0000000"), std::string::npos) << text;
+  MissionConfig cfg;
+  cfg.comm.loss_prob = 1e-9;
+  cfg.comm.range_m = 1000;
+  const std::string changed = to_yaml(cfg);
+  EXPECT_NE(changed.find("loss_prob: 1e-09\n"), std::string::npos) << changed;
+  EXPECT_NE(changed.find("range_m: 1000\n"), std::string::npos) << changed;
+  EXPECT_EQ(load_mission_yaml(changed).comm.loss_prob, 1e-9);
+}
+
+// Every shipped scenario: the text of config.yaml and of the mission announcement reads
+// back to a config with the same text (the agents rebuild the world's config from it).
+TEST(ConfigToYaml, RoundTripOfEveryScenario) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(SWARM_SCENARIO_DIR)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++n;
+    const MissionConfig cfg = load_mission_file(entry.path().string());
+    const std::string text = to_yaml(cfg);
+    EXPECT_EQ(to_yaml(load_mission_yaml(text)), text) << entry.path();
+    EXPECT_EQ(text.find("0000000"), std::string::npos) << entry.path() << ":\n" << text;
+  }
+  EXPECT_GE(n, 5);
 }
 
 TEST(ConfigNames, EnumStrings) {
