@@ -14,7 +14,7 @@ FROM ${BASE_IMAGE} AS build
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       ca-certificates cmake ninja-build g++ \
-      libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev \
+      libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev \
       libfastrtps-dev libfastcdr-dev fastddsgen \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src

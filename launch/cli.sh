@@ -48,11 +48,11 @@ resolve_scenario() {
 
 # parse_run_options ARGS...: sets
 #   opt_scenario (resolved file), opt_agents, opt_domain, opt_out, opt_seed, opt_pace,
-#   opt_realtime (0/1), opt_quiet (0/1), opt_help (0/1), opt_sets (array of KEY=VALUE)
+#   opt_realtime (0/1), opt_quiet (0/1), opt_force (0/1), opt_help (0/1), opt_sets (array of KEY=VALUE)
 # Bad input: "PROG: error: ..." and exit 2.
 parse_run_options() {
   opt_scenario="" opt_agents="" opt_domain="" opt_out="" opt_seed="" opt_pace=""
-  opt_realtime=0 opt_quiet=0 opt_help=0
+  opt_realtime=0 opt_quiet=0 opt_force=0 opt_help=0
   opt_sets=()
   local scenario_arg=""
   while (($#)); do
@@ -73,6 +73,7 @@ parse_run_options() {
       --pace=*) opt_pace=${1#*=}; shift ;;
       --realtime) opt_realtime=1; shift ;;
       --quiet | -q) opt_quiet=1; shift ;;
+      --force) opt_force=1; shift ;;
       -*) cli_die "unknown option '$1' (see $cli_prog --help)" ;;
       *)
         [[ -z $scenario_arg ]] || cli_die "more than one scenario given: '$scenario_arg', '$1'"
@@ -148,5 +149,6 @@ engine_options() {
   ((opt_realtime)) && cli_engine_opts+=(--realtime)
   [[ -n $opt_pace ]] && cli_engine_opts+=(--pace "$opt_pace")
   ((opt_quiet)) && cli_engine_opts+=(--quiet)
+  ((opt_force)) && cli_engine_opts+=(--force)
   return 0
 }

@@ -17,6 +17,7 @@
 #   --pace S        start a step every S seconds of wall clock (0: as fast as possible)
 #   --quiet, -q     no progress line, no summary table, no messages but errors, from
 #                   this script and every process it starts
+#   --force         write into a non-empty --out folder (refused otherwise)
 #   --help, -h      this help
 #
 # Binaries: $SWARM_BIN_DIR (default: build/ of this checkout), at DIR/swarm-world or
@@ -76,16 +77,20 @@ team=$(awk '$1 == "team_size" {print $2}' <<<"$plan")
 out=$(awk '$1 == "run_dir" {sub(/^run_dir /, ""); print}' <<<"$plan")
 [[ $team =~ ^[0-9]+$ && -n $out ]] || { echo "$prog: error: unexpected answer from swarm-world --print-plan: $plan" >&2; exit 1; }
 mkdir -p "$out" || exit 1
+# --print-plan refused a non-empty folder (unless --force); from here on this script and
+# the agents write into it before the world starts, so the world itself gets --force.
 
 # The agents accept only this world's mission, and the world only their step messages,
 # so another mission on the same domain (a parallel test run) cannot interfere.
-world_id="run-$(hostname)-$$-$(date +%s%N)"
+# A world id is 1..64 of [A-Za-z0-9._-] (it names the mission's DDS partition).
+world_id="run-$(hostname | tr -c 'A-Za-z0-9._\n-' _ | cut -c1-24)-$$-$(date +%s%N)"
 
 set -m  # every background job in its own process group
 # -q: the world's log lines (also in DIR/world.log) go to DIR/world.stderr, shown on failure
 world_err=/dev/stderr
 ((quiet)) && world_err=$out/world.stderr
-"$world_bin" "$scenario" "${world_opts[@]}" --out "$out" "${domain_opts[@]}" --world-id "$world_id" 2>"$world_err" &
+"$world_bin" "$scenario" "${world_opts[@]}" --force --out "$out" "${domain_opts[@]}" --world-id "$world_id" \
+  2>"$world_err" &
 world_pid=$!
 
 # All agents in one process group, watched by a subshell that reports every agent

@@ -66,7 +66,6 @@ void check_out_dir(const std::string& dir, bool force, bool agent_files_allowed)
   static const std::regex agent_file(R"(agent-[0-9]+\.(log|stderr|stats\.json))");
   for (const auto& entry : fs::directory_iterator(p, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name == "run.log") continue;  // where the launcher collects this process's output (experiment.py)
     if (agent_files_allowed && std::regex_match(name, agent_file)) continue;
     throw ConfigError("--out " + dir + ": the folder is not empty (it holds " + entry.path().filename().string() +
                       "); pass --force to write into it anyway, or choose another folder");

@@ -355,9 +355,10 @@ class Runner:
             domain = self.args.domain_base + (self.domain_counter % (233 - self.args.domain_base))
             self.domain_counter += 1
             cmd = ["bash", os.path.join(ROOT, "launch", "run_mission.sh"), group["scenario_path"],
-                   "--seed", str(seed), "--out", run_dir, "--domain", str(domain), "--quiet"]
+                   "--seed", str(seed), "--out", run_dir, "--force", "--domain", str(domain), "--quiet"]
         else:
-            cmd = [self.sim, group["scenario_path"], "--seed", str(seed), "--out", run_dir, "-q"]
+            # --force: run_dir was emptied above and holds only run.log, which collects this output.
+            cmd = [self.sim, group["scenario_path"], "--seed", str(seed), "--out", run_dir, "--force", "-q"]
         for s in group["set"]:
             cmd += ["--set", s]
         return (["nice", "-n", str(self.args.nice)] if self.args.nice else []) + cmd

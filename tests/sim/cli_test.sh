@@ -64,7 +64,7 @@ run 3 "" "$sim" "$scenario" --out "$work/full" -q --set time.max_steps=5 --force
 run 3 "" "$sim" "$scenario" --out "$work/empty" -q --set time.max_steps=5
 # swarm-world ignores the agents' own files (launch/run_mission.sh starts them alongside).
 mkdir -p "$work/agents"
-touch "$work/agents/agent-1.stderr" "$work/agents/agent-2.log" "$work/agents/run.log"
+touch "$work/agents/agent-1.stderr" "$work/agents/agent-2.log" "$work/agents/agent-3.stats.json"
 run 0 "run_dir $work/agents" "$world" "$scenario" --out "$work/agents" --print-plan
 
 # Provenance and the shortest numbers, from the run above.
