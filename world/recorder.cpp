@@ -83,10 +83,12 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const MissionConfig& 
   metrics_ = open_or_throw(dir_ / "metrics.csv");
   trajectories_ = open_or_throw(dir_ / "trajectories.csv");
   events_ = open_or_throw(dir_ / "events.csv");
+  links_ = open_or_throw(dir_ / "links.csv");
   metrics_ << "step,t_s,avg_uncertainty,deviation,coverage,revisited_rate,lambda2,min_distance_m,links,"
               "maintained_links,active_agents,targets_confirmed,messages_sent,messages_dropped\n";
   trajectories_ << "step,t_s,agent,m,n,cell_id,x_m,y_m,heading_deg,turn,plan_status\n";
   events_ << "step,t_s,event,agent,other,m,n,cell_id,detail\n";
+  links_ << "step,a,b,maintained\n";
   summary_.name = cfg.name;
   summary_.seed = cfg.seed;
   summary_.provenance = provenance;
@@ -101,6 +103,7 @@ RunRecorder::~RunRecorder() {
   metrics_.flush();
   trajectories_.flush();
   events_.flush();
+  links_.flush();
 }
 
 void RunRecorder::record(const StepRecord& rec) {
@@ -110,6 +113,13 @@ void RunRecorder::record(const StepRecord& rec) {
            << ',' << format_number(m.lambda2) << ',' << format_number(m.min_distance) << ',' << m.links << ','
            << m.maintained_links << ',' << m.active_agents << ',' << m.targets_confirmed << ',' << m.messages_sent
            << ',' << m.messages_dropped << '\n';
+  // The communication graph of the step (4) and which of its links both ends kept, as the
+  // world computed them for the metrics: plots draw these instead of recomputing them.
+  for (const auto& [a, b] : rec.edges) {
+    const bool kept = std::find(rec.maintained_edges.begin(), rec.maintained_edges.end(), Edge{a, b}) !=
+                      rec.maintained_edges.end();
+    links_ << m.step << ',' << a << ',' << b << ',' << (kept ? 1 : 0) << '\n';
+  }
   for (const auto& r : rec.trajectory) {
     trajectories_ << r.step << ',' << format_number(r.step * dt_) << ',' << r.agent << ',' << r.pose.cell.m << ','
                   << r.pose.cell.n << ',' << (r.pose.cell.m + (r.pose.cell.n - 1) * cells_x_) << ','
@@ -167,6 +177,7 @@ void RunRecorder::finish(const std::string& status, const std::string& reason,
   metrics_.flush();
   trajectories_.flush();
   events_.flush();
+  links_.flush();
   // Write to a temporary and rename, so a crash never leaves half a summary.
   const auto tmp = dir_ / "summary.json.tmp";
   {

@@ -86,7 +86,7 @@ class RunRecorder {
   std::filesystem::path dir_;
   double dt_;
   int cells_x_;
-  std::ofstream metrics_, trajectories_, events_;
+  std::ofstream metrics_, trajectories_, events_, links_;
   RunSummary summary_;
   bool have_row_ = false;
   bool ended_ = false;  ///< events.csv has its mission_end row

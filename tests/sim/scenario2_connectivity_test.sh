@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Scenario 2 (R_c = 1000 m, connectivity: mst) over 30 seeds: lambda_2 > 0 at every step
-# of every run (no step with a disconnected communication graph), and no collision.
+# of every run (no step with a disconnected communication graph), and no collision; and
+# links.csv holds exactly the links and maintained links metrics.csv counts at each step,
+# the maintained ones a spanning subset (N - 1 or more with MST on a connected team).
 set -euo pipefail
 sim=$1 scenario=$2 seeds=${3:-30}
 work=$(mktemp -d)
@@ -23,6 +25,18 @@ for s in range(1, seeds + 1):
             bad.append(f"seed {s} step {r['step']}: lambda2 = {l2}")
     if summary["collisions"]:
         bad.append(f"seed {s}: {summary['collisions']} collisions")
+    links, kept = {}, {}
+    for r in csv.DictReader(open(f"{work}/s{s}/links.csv")):
+        k = int(r["step"])
+        links[k] = links.get(k, 0) + 1
+        kept[k] = kept.get(k, 0) + int(r["maintained"])
+        if not int(r["a"]) < int(r["b"]):
+            bad.append(f"seed {s} step {k}: link {r['a']}-{r['b']} not ordered")
+    for r in rows:
+        k = int(r["step"])
+        if links.get(k, 0) != int(r["links"]) or kept.get(k, 0) != int(r["maintained_links"]):
+            bad.append(f"seed {s} step {k}: links.csv {links.get(k, 0)}/{kept.get(k, 0)}, metrics.csv "
+                       f"{r['links']}/{r['maintained_links']}")
 if bad:
     print("FAIL:", *bad[:20], sep="\n  ")
     sys.exit(1)
