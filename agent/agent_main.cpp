@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dds/convert.hpp"
+#include "dds/options.hpp"
 #include "dds/participant.hpp"
 #include "dds/signals.hpp"
 #include "process.hpp"
@@ -195,19 +196,18 @@ void write_stats(const std::filesystem::path& file, const swarm::StepDriver& d, 
 
 int main(int argc, char** argv) {
   CLI::App app{"swarm-agent: one UAV of a swarmsearch mission, as its own DDS process"};
-  int id = 0, domain_cli = -1;
-  std::string log_dir, world_filter;
-  double wait_s = 120;
+  int id = 0;
+  std::string log_dir;
+  wire::DdsOptions dds_opt;
+  dds_opt.wait_s = 120;
   bool quiet = false;
   app.set_version_flag("--version", swarm::version_line("swarm-agent"),
                        "print the version, git revision, build type and Fast DDS version, and exit");
   app.add_option("--id", id, "agent id, 1..team.size")->required()->check(CLI::PositiveNumber);
-  app.add_option("--domain", domain_cli, "DDS domain id 0..232 (default $SWARM_DOMAIN_ID or 42)");
   app.add_option("--log-dir", log_dir, "append the log to DIR/agent-<id>.log and write DIR/agent-<id>.stats.json");
-  app.add_option("--world-id", world_filter,
-                 "accept only the mission of the swarm-world started with this --world-id (default: the first)");
-  app.add_option("--wait-timeout", wait_s, "seconds to wait for the mission / the world before giving up")
-      ->check(CLI::PositiveNumber);
+  wire::add_dds_options(app, dds_opt,
+                        "accept only the mission of the swarm-world started with this --world-id (default: the first)",
+                        "seconds to wait for the mission / the world before giving up");
   app.add_flag("--quiet,-q", quiet, "log to the --log-dir file only: nothing on stderr unless an error");
   try {
     app.parse(argc, argv);
@@ -218,9 +218,7 @@ int main(int argc, char** argv) {
   std::shared_ptr<spdlog::logger> log;
   const std::string name = "agent-" + std::to_string(id);
   try {
-    domain = wire::resolve_domain(domain_cli);
-    if (!world_filter.empty() && !swarm::valid_world_id(world_filter))
-      throw std::invalid_argument("--world-id '" + world_filter + "': expected 1..64 characters of [A-Za-z0-9._-]");
+    domain = wire::resolve_dds_options(dds_opt);
     // Appended: a restarted agent must not erase the log of the process it replaces.
     log = swarm::make_logger(name, log_dir.empty() ? std::filesystem::path{} : std::filesystem::path(log_dir) /
                                                                                    (name + ".log"), true, quiet);
@@ -232,7 +230,7 @@ int main(int argc, char** argv) {
   wire::SignalWatcher signals(nullptr);  // before any DDS thread exists: they inherit the blocked signals
   try {
     log->info("swarm-agent {} (pid {}) starting on domain {} ({})", id, getpid(), domain, wire::load_qos_profiles());
-    AgentShell shell(id, domain, world_filter, wait_s, log);
+    AgentShell shell(id, domain, dds_opt.world_id, dds_opt.wait_s, log);
     signals.set_handler([&shell, log](int sig) {
       log->info("signal {}: stopping", sig);
       shell.stop();

@@ -13,8 +13,7 @@ LockstepCoordinator::LockstepCoordinator(World& world, std::string world_id, Opt
       shape_(shape_of(world.config())),
       options_(options),
       matched_(std::move(matched)) {
-  if (!valid_world_id(world_id))
-    throw std::invalid_argument("world id '" + world_id + "': expected 1..64 characters of [A-Za-z0-9._-]");
+  require_world_id("world id", world_id);
   announcement_.config_yaml = to_yaml(world.config());
   // The agents rebuild the mission from this text: it must describe exactly this world's config.
   if (to_yaml(load_mission_yaml(announcement_.config_yaml, "mission text")) != announcement_.config_yaml)

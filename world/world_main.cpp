@@ -12,6 +12,7 @@
 #include <mutex>
 
 #include "dds/convert.hpp"
+#include "dds/options.hpp"
 #include "dds/participant.hpp"
 #include "dds/signals.hpp"
 #include "lockstep.hpp"
@@ -208,15 +209,11 @@ int main(int argc, char** argv) {
   CLI::App app{"swarm-world: the world process of a distributed swarmsearch mission over DDS"};
   swarm::add_run_options(app, opt, "swarm-world");
   opt.agent_files_allowed = true;
-  int domain_cli = -1;
-  double wait_s = 60;
-  std::string world_id;
+  wire::DdsOptions dds_opt;  // --wait-timeout default 60 s
+  wire::add_dds_options(app, dds_opt, "this world's id, 1..64 of [A-Za-z0-9._-] (default host-pid-time); it names "
+                        "the mission's DDS partition, and agents started with the same --world-id accept only this world",
+                        "seconds to wait for every agent's READY (and for a rejoin when every agent is lost) before failing");
   bool print_plan = false;
-  app.add_option("--domain", domain_cli, "DDS domain id 0..232 (default $SWARM_DOMAIN_ID or 42)");
-  app.add_option("--wait-timeout", wait_s, "seconds to wait for every agent's READY (and for a rejoin when every "
-                 "agent is lost) before failing")->check(CLI::PositiveNumber);
-  app.add_option("--world-id", world_id, "this world's id, 1..64 of [A-Za-z0-9._-] (default host-pid-time); it names "
-                 "the mission's DDS partition, and agents started with the same --world-id accept only this world");
   app.add_flag("--print-plan", print_plan, "print 'team_size N' and 'run_dir DIR' and exit (launch/run_mission.sh)");
   CLI11_PARSE_OR_BAD_INPUT(app, argc, argv);
 
@@ -224,10 +221,8 @@ int main(int argc, char** argv) {
   int domain = 0;
   try {
     cfg = swarm::resolve_run_options(opt);
-    domain = wire::resolve_domain(domain_cli);
-    if (world_id.empty()) world_id = swarm::make_world_id();
-    if (!swarm::valid_world_id(world_id))
-      throw std::invalid_argument("--world-id '" + world_id + "': expected 1..64 characters of [A-Za-z0-9._-]");
+    domain = wire::resolve_dds_options(dds_opt);
+    if (dds_opt.world_id.empty()) dds_opt.world_id = swarm::make_world_id();
   } catch (const std::exception& e) {
     std::cerr << "swarm-world: " << e.what() << "\n";
     return swarm::kExitBadInput;
@@ -247,7 +242,7 @@ int main(int argc, char** argv) {
     log->info("scenario {} seed {}: {} agents, domain {}, {} mode, QoS {}", cfg.name, cfg.seed, cfg.team.size, domain,
               cfg.runtime.realtime ? "realtime" : "lockstep", wire::load_qos_profiles());
     const double pace = cfg.runtime.realtime ? std::max(cfg.time.dt_s, opt.pace_s) : opt.pace_s;
-    WorldShell shell(world, domain, world_id, {wait_s, pace}, log);
+    WorldShell shell(world, domain, dds_opt.world_id, {dds_opt.wait_s, pace}, log);
     signals.set_handler([&shell, log](int sig) {
       log->warn("signal {}: stopping (the run folder is still written)", sig);
       shell.stop();

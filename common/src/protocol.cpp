@@ -1,6 +1,7 @@
 #include "swarm/protocol.hpp"
 
 #include <cstdio>
+#include <stdexcept>
 
 namespace swarm {
 
@@ -137,6 +138,11 @@ bool valid_world_id(const std::string& id) {
           c == '-'))
       return false;
   return true;
+}
+
+void require_world_id(const std::string& what, const std::string& id) {
+  if (!valid_world_id(id))
+    throw std::invalid_argument(what + " '" + id + "': expected 1..64 characters of [A-Za-z0-9._-]");
 }
 
 }  // namespace swarm

@@ -105,5 +105,7 @@ std::string text_hash(const std::string& text);
 
 /// A world id names the mission's DDS partition: 1..64 of [A-Za-z0-9._-].
 bool valid_world_id(const std::string& id);
+/// Throws std::invalid_argument "<what> '<id>': expected ..." unless valid_world_id(id).
+void require_world_id(const std::string& what, const std::string& id);
 
 }  // namespace swarm

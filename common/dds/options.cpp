@@ -1,0 +1,22 @@
+#include "options.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include "participant.hpp"
+#include "swarm/protocol.hpp"
+
+namespace swarm::dds {
+
+void add_dds_options(CLI::App& app, DdsOptions& opt, const std::string& world_id_help, const std::string& wait_help) {
+  app.add_option("--domain", opt.domain_cli, "DDS domain id 0..232 (default $SWARM_DOMAIN_ID or 42)");
+  app.add_option("--world-id", opt.world_id, world_id_help);
+  app.add_option("--wait-timeout", opt.wait_s, wait_help)->check(CLI::PositiveNumber);
+}
+
+int resolve_dds_options(const DdsOptions& opt) {
+  const int domain = resolve_domain(opt.domain_cli);
+  if (!opt.world_id.empty()) require_world_id("--world-id", opt.world_id);
+  return domain;
+}
+
+}  // namespace swarm::dds

@@ -1,0 +1,26 @@
+// The command-line options every DDS process shares (swarm-world, swarm-agent): the
+// domain, the world id and how long to wait for the other side. One meaning, one check.
+#pragma once
+
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace swarm::dds {
+
+struct DdsOptions {
+  int domain_cli = -1;   ///< --domain; -1: $SWARM_DOMAIN_ID, else 42
+  std::string world_id;  ///< --world-id; "" allowed (the caller decides what that means)
+  double wait_s = 60;    ///< --wait-timeout
+};
+
+/// Adds --domain, --world-id and --wait-timeout (default: opt.wait_s) with the given help.
+void add_dds_options(CLI::App& app, DdsOptions& opt, const std::string& world_id_help, const std::string& wait_help);
+
+/// The domain id; throws std::invalid_argument naming the option and the rule for a bad
+/// domain or a non-empty world id that is not 1..64 of [A-Za-z0-9._-].
+int resolve_dds_options(const DdsOptions& opt);
+
+}  // namespace swarm::dds
