@@ -218,7 +218,7 @@ int main(int argc, char** argv) {
   std::shared_ptr<spdlog::logger> log;
   const std::string name = "agent-" + std::to_string(id);
   try {
-    domain = wire::resolve_dds_options(dds_opt);
+    domain = wire::resolve_dds_options(dds_opt, name);
     // Appended: a restarted agent must not erase the log of the process it replaces.
     log = swarm::make_logger(name, log_dir.empty() ? std::filesystem::path{} : std::filesystem::path(log_dir) /
                                                                                    (name + ".log"), true, quiet);
@@ -230,6 +230,7 @@ int main(int argc, char** argv) {
   wire::SignalWatcher signals(nullptr);  // before any DDS thread exists: they inherit the blocked signals
   try {
     log->info("swarm-agent {} (pid {}) starting on domain {} ({})", id, getpid(), domain, wire::load_qos_profiles());
+    if (!dds_opt.secure_dir.empty()) log->info("DDS Security on: credentials of '{}' in {}", name, dds_opt.secure_dir);
     AgentShell shell(id, domain, dds_opt.world_id, dds_opt.wait_s, log);
     signals.set_handler([&shell, log](int sig) {
       log->info("signal {}: stopping", sig);

@@ -10,6 +10,8 @@
 #                   A scenario with team.placement 'table' (fixed start poses) needs
 #                   N = the table's length: add --set team.placement=random otherwise.
 #   --domain D      DDS domain id 0..232 (default $SWARM_DOMAIN_ID, else 42)
+#   --secure DIR    DDS Security with the credentials of `swarm keys DIR --agents N`:
+#                   the world uses DIR/world, agent i DIR/agent-<i> (docs/DEPLOYMENT.md)
 #   --out, -o DIR   run folder (default runs/<name>-seed<seed>-<time>)
 #   --seed S        override the scenario's seed
 #   --set KEY=VALUE override a config key, e.g. --set sensor.p_detect=0.7 (repeatable)
@@ -64,6 +66,8 @@ engine_options
 world_opts=("${cli_engine_opts[@]}")
 domain_opts=()
 [[ -n $opt_domain ]] && domain_opts=(--domain "$opt_domain")
+# --secure goes with the domain: every process checks its own credentials before DDS starts.
+[[ -n $opt_secure ]] && domain_opts+=(--secure "$opt_secure")
 quiet=$opt_quiet
 
 world_bin=$(find_bin swarm-world world) || exit 1
@@ -72,10 +76,18 @@ agent_bin=$(find_bin swarm-agent agent) || exit 1
 # The resolved team size and run folder (this also validates the config and overrides).
 out_opts=()
 [[ -n $out ]] && out_opts=(--out "$out")
-plan=$("$world_bin" "$scenario" "${world_opts[@]}" "${out_opts[@]}" --print-plan) || exit $?
+plan=$("$world_bin" "$scenario" "${world_opts[@]}" "${out_opts[@]}" "${domain_opts[@]}" --print-plan) || exit $?
 team=$(awk '$1 == "team_size" {print $2}' <<<"$plan")
 out=$(awk '$1 == "run_dir" {sub(/^run_dir /, ""); print}' <<<"$plan")
 [[ $team =~ ^[0-9]+$ && -n $out ]] || { echo "$prog: error: unexpected answer from swarm-world --print-plan: $plan" >&2; exit 1; }
+if [[ -n $opt_secure ]]; then
+  for ((i = 1; i <= team; i++)); do
+    [[ -d $opt_secure/agent-$i ]] || {
+      echo "$prog: error: --secure $opt_secure has no credentials for agent-$i (the team has $team): run swarm keys $opt_secure --agents $team" >&2
+      exit 2
+    }
+  done
+fi
 mkdir -p "$out" || exit 1
 # --print-plan refused a non-empty folder (unless --force); from here on this script and
 # the agents write into it before the world starts, so the world itself gets --force.

@@ -221,7 +221,7 @@ int main(int argc, char** argv) {
   int domain = 0;
   try {
     cfg = swarm::resolve_run_options(opt);
-    domain = wire::resolve_dds_options(dds_opt);
+    domain = wire::resolve_dds_options(dds_opt, "world");
     if (dds_opt.world_id.empty()) dds_opt.world_id = swarm::make_world_id();
   } catch (const std::exception& e) {
     std::cerr << "swarm-world: " << e.what() << "\n";
@@ -241,6 +241,7 @@ int main(int argc, char** argv) {
     log = swarm::make_logger("world", recorder.dir() / "world.log", false, opt.quiet);
     log->info("scenario {} seed {}: {} agents, domain {}, {} mode, QoS {}", cfg.name, cfg.seed, cfg.team.size, domain,
               cfg.runtime.realtime ? "realtime" : "lockstep", wire::load_qos_profiles());
+    if (!dds_opt.secure_dir.empty()) log->info("DDS Security on: credentials of 'world' in {}", dds_opt.secure_dir);
     const double pace = cfg.runtime.realtime ? std::max(cfg.time.dt_s, opt.pace_s) : opt.pace_s;
     WorldShell shell(world, domain, dds_opt.world_id, {dds_opt.wait_s, pace}, log);
     signals.set_handler([&shell, log](int sig) {

@@ -1,10 +1,11 @@
 # libswarm_dds: participant/QoS setup, topic names, IDL <-> core conversions. With the
 # two executables' main files, the only code that includes Fast DDS headers.
 find_package(Threads REQUIRED)
-add_library(swarm_dds participant.cpp convert.cpp options.cpp signals.cpp)
+find_package(OpenSSL REQUIRED)  # credential checks (security.cpp); Fast DDS links it anyway
+add_library(swarm_dds participant.cpp convert.cpp options.cpp security.cpp signals.cpp)
 add_library(swarm::dds ALIAS swarm_dds)
 target_include_directories(swarm_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(swarm_dds PUBLIC swarm::core swarm::world swarm::idl fastrtps fastcdr Threads::Threads PRIVATE CLI11::CLI11)
+target_link_libraries(swarm_dds PUBLIC swarm::core swarm::world swarm::idl fastrtps fastcdr Threads::Threads PRIVATE CLI11::CLI11 OpenSSL::Crypto)
 target_compile_definitions(swarm_dds PRIVATE SWARM_QOS_SOURCE_PATH="${CMAKE_CURRENT_SOURCE_DIR}/swarm_qos.xml")
 # The profile file next to the executables' build root (found at run time).
 configure_file(swarm_qos.xml ${CMAKE_BINARY_DIR}/swarm_qos.xml COPYONLY)

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "participant.hpp"
+#include "security.hpp"
 #include "swarm/protocol.hpp"
 
 namespace swarm::dds {
@@ -11,11 +12,15 @@ void add_dds_options(CLI::App& app, DdsOptions& opt, const std::string& world_id
   app.add_option("--domain", opt.domain_cli, "DDS domain id 0..232 (default $SWARM_DOMAIN_ID or 42)");
   app.add_option("--world-id", opt.world_id, world_id_help);
   app.add_option("--wait-timeout", opt.wait_s, wait_help)->check(CLI::PositiveNumber);
+  app.add_option("--secure", opt.secure_dir,
+                 "DDS Security: authenticate, encrypt and access-control with this process's credentials in DIR "
+                 "(made by `swarm keys DIR --agents N`; docs/DEPLOYMENT.md)");
 }
 
-int resolve_dds_options(const DdsOptions& opt) {
+int resolve_dds_options(const DdsOptions& opt, const std::string& process_name) {
   const int domain = resolve_domain(opt.domain_cli);
   if (!opt.world_id.empty()) require_world_id("--world-id", opt.world_id);
+  if (!opt.secure_dir.empty()) use_credentials(load_credentials(opt.secure_dir, process_name));
   return domain;
 }
 

@@ -1,5 +1,6 @@
 // The command-line options every DDS process shares (swarm-world, swarm-agent): the
-// domain, the world id and how long to wait for the other side. One meaning, one check.
+// domain, the world id, how long to wait for the other side and the DDS Security
+// credentials. One meaning, one check.
 #pragma once
 
 #include <string>
@@ -14,13 +15,17 @@ struct DdsOptions {
   int domain_cli = -1;   ///< --domain; -1: $SWARM_DOMAIN_ID, else 42
   std::string world_id;  ///< --world-id; "" allowed (the caller decides what that means)
   double wait_s = 60;    ///< --wait-timeout
+  std::string secure_dir;  ///< --secure DIR: a `swarm keys` folder; "" = plain DDS
 };
 
-/// Adds --domain, --world-id and --wait-timeout (default: opt.wait_s) with the given help.
+/// Adds --domain, --world-id, --wait-timeout (default: opt.wait_s) and --secure with the
+/// given help.
 void add_dds_options(CLI::App& app, DdsOptions& opt, const std::string& world_id_help, const std::string& wait_help);
 
 /// The domain id; throws std::invalid_argument naming the option and the rule for a bad
-/// domain or a non-empty world id that is not 1..64 of [A-Za-z0-9._-].
-int resolve_dds_options(const DdsOptions& opt);
+/// domain or a non-empty world id that is not 1..64 of [A-Za-z0-9._-]. With --secure,
+/// checks the credentials of `process_name` (world, agent-<id>, observer) in that folder
+/// (CredentialError naming the file) and makes every participant of this process use them.
+int resolve_dds_options(const DdsOptions& opt, const std::string& process_name);
 
 }  // namespace swarm::dds

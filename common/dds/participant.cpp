@@ -1,5 +1,7 @@
 #include "participant.hpp"
 
+#include "security.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -130,7 +132,13 @@ Participant::Participant(int domain, const std::string& name, std::size_t shm_se
     throw DdsError(std::string("QoS profile '") + profile::kParticipant + "' not found");
   pqos.name(name);
   set_shm_segment(pqos, shm_segment_bytes);
+  const auto creds = process_credentials();
+  if (creds) set_security_properties(pqos, *creds);
   participant_ = factory->create_participant(domain, pqos);
+  if (!participant_ && creds)
+    throw DdsError("cannot create a secure DomainParticipant on domain " + std::to_string(domain) +
+                   ": Fast DDS refused the credentials " + creds->certificate.string() + ", " +
+                   creds->permissions.string() + " or " + creds->governance.string() + " (its log above says why)");
   if (!participant_) throw DdsError("cannot create a DomainParticipant on domain " + std::to_string(domain));
 }
 

@@ -17,6 +17,14 @@
 //              ignore it, since it is not written by the world's participant.
 // --preempt ID  a participant that announces READY for ID before the real agent starts,
 //              with every endpoint the world matches, and then never sends a sample.
+// --probe S   (DDS Security tests) one participant, with the credentials of --secure DIR
+//              --as NAME or none, that for S seconds tries to read every swarm topic
+//              (mission; status, ground truth, share, command and sensor/inbox of ids
+//              1..--agents in --world-id's partition) and to write on every one: a mission
+//              and a DONE as the world, readings, inboxes and ground truth, and a share and
+//              a command claiming --claim. Entities the access control refuses are
+//              recorded, not fatal. --report FILE: JSON {"created": {"reader|writer
+//              TOPIC": bool}, "received": {TOPIC: samples}, "written": {TOPIC: samples}}.
 // Exits 0 when the world announces DONE, 1 on timeout (--timeout, default 120 s).
 #include <CLI/CLI.hpp>
 
@@ -24,6 +32,8 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <fstream>
+#include <map>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -34,8 +44,10 @@
 #include "agent.hpp"
 #include "dds/convert.hpp"
 #include "dds/participant.hpp"
+#include "dds/security.hpp"
 #include "swarm/config.hpp"
 #include "swarm_idl/swarmPubSubTypes.h"
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -335,6 +347,134 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
   }
 }
 
+/// --probe: every reader and writer this participant's permissions allow, and what went through.
+struct Probe {
+  explicit Probe(dds::Participant& n) : node(n) {}
+  dds::Participant& node;
+  std::mutex m;
+  std::map<std::string, bool> created;
+  std::map<std::string, long> received, written;
+  std::vector<std::shared_ptr<void>> entities;  // readers and writers, closed with the node
+  std::vector<std::function<void(std::uint32_t)>> writes;
+
+  template <class T, class PST>
+  void reader(const std::string& topic, const char* profile, const std::string& partition) {
+    const std::string key = "reader " + topic;
+    try {
+      const auto self = node.key();
+      entities.push_back(std::make_shared<R<T, PST>>(node, topic, profile, partition,
+                                                     [this, topic, self](T&&, const auto& info) {
+                                                       if (dds::participant_of(info) == self) return;  // our own
+                                                       std::lock_guard<std::mutex> l(m);
+                                                       ++received[topic];
+                                                     }));
+      created[key] = true;
+      received[topic] += 0;
+    } catch (const dds::DdsError&) {
+      created[key] = false;  // refused by the access control (or the permissions)
+    }
+  }
+  /// `make(step)` builds the sample written each round.
+  template <class T, class PST>
+  void writer(const std::string& topic, const char* profile, const std::string& partition,
+              std::function<T(std::uint32_t)> make) {
+    const std::string key = "writer " + topic;
+    try {
+      auto w = std::make_shared<W<T, PST>>(node, topic, profile, partition);
+      entities.push_back(w);
+      created[key] = true;
+      written[topic] += 0;
+      writes.push_back([this, w, topic, make](std::uint32_t step) {
+        T sample = make(step);
+        if (w->write(sample)) ++written[topic];
+      });
+    } catch (const dds::DdsError&) {
+      created[key] = false;
+    }
+  }
+};
+
+int run_probe(int domain, const std::string& wid, int agents, int claim, double seconds, const std::string& report) {
+  dds::Participant node(domain, "swarm-spoof-probe");
+  Probe p(node);
+  const std::string part = dds::mission_partition(wid);
+  namespace pr = dds::profile;
+  p.reader<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>(dds::topic::kMission, pr::kStateReader, "");
+  p.reader<idl::Status, idl::StatusPubSubType>(dds::topic::kStatus, pr::kStateReader, part);
+  p.reader<idl::GroundTruth, idl::GroundTruthPubSubType>(dds::topic::kGroundTruth, pr::kTruthReader, part);
+  p.reader<idl::Share, idl::SharePubSubType>(dds::topic::kShare, pr::kStepReader, part);
+  p.reader<idl::Command, idl::CommandPubSubType>(dds::topic::kCommand, pr::kStepReader, part);
+  for (int i = 1; i <= agents; ++i) {
+    p.reader<idl::SensorReading, idl::SensorReadingPubSubType>(dds::topic::sensor(i), pr::kStepReader, part);
+    p.reader<idl::Inbox, idl::InboxPubSubType>(dds::topic::inbox(i), pr::kStepReader, part);
+  }
+  p.writer<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>(
+      dds::topic::kMission, pr::kStateWriter, "", [wid](std::uint32_t) {
+        idl::MissionAnnouncement a;
+        a.world_id(wid);
+        a.config_yaml("name: forged\n");
+        a.mission_hash("0123456789abcdef");
+        return a;
+      });
+  p.writer<idl::Status, idl::StatusPubSubType>(dds::topic::kStatus, pr::kStateWriter, part, [wid](std::uint32_t k) {
+    idl::Status s;  // a DONE as the world
+    s.agent(0);
+    s.state(swarm::to_string(swarm::ProcessState::Done));
+    s.step(k);
+    s.world_id(wid);
+    s.detail("complete");
+    return s;
+  });
+  p.writer<idl::GroundTruth, idl::GroundTruthPubSubType>(dds::topic::kGroundTruth, pr::kTruthWriter, part,
+                                                         [](std::uint32_t k) {
+                                                           idl::GroundTruth g;
+                                                           g.step(k);
+                                                           return g;
+                                                         });
+  p.writer<idl::Share, idl::SharePubSubType>(dds::topic::kShare, pr::kStepWriter, part, [claim](std::uint32_t k) {
+    idl::Share s;
+    s.step(k);
+    s.src(static_cast<std::uint32_t>(claim));
+    return s;
+  });
+  p.writer<idl::Command, idl::CommandPubSubType>(dds::topic::kCommand, pr::kStepWriter, part, [claim](std::uint32_t k) {
+    idl::Command c;
+    c.step(k);
+    c.agent(static_cast<std::uint32_t>(claim));
+    return c;
+  });
+  for (int i = 1; i <= agents; ++i) {
+    const auto id = static_cast<std::uint32_t>(i);
+    p.writer<idl::SensorReading, idl::SensorReadingPubSubType>(dds::topic::sensor(i), pr::kStepWriter, part,
+                                                               [id](std::uint32_t k) {
+                                                                 idl::SensorReading r;
+                                                                 r.step(k);
+                                                                 r.agent(id);
+                                                                 return r;
+                                                               });
+    p.writer<idl::Inbox, idl::InboxPubSubType>(dds::topic::inbox(i), pr::kStepWriter, part, [id](std::uint32_t k) {
+      idl::Inbox b;
+      b.step(k);
+      b.dst(id);
+      return b;
+    });
+  }
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  for (std::uint32_t round = 0; Clock::now() < end; ++round) {
+    for (auto& w : p.writes) w(round);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  node.close();
+  nlohmann::json j;
+  {
+    std::lock_guard<std::mutex> l(p.m);
+    j = {{"created", p.created}, {"received", p.received}, {"written", p.written}};
+  }
+  if (report.empty()) std::cout << j.dump(2) << "\n";
+  else std::ofstream(report) << j.dump(2) << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -353,8 +493,19 @@ int main(int argc, char** argv) {
   int preempt = 0;
   app.add_flag("--forge-done", forge_done, "publish a DONE as the world from another participant");
   app.add_option("--preempt", preempt, "announce READY for this id before its agent, then stay silent");
+  double probe = 0;
+  int agents = 4, probe_claim = 3;
+  std::string secure_dir, as_name, report;
+  app.add_option("--probe", probe, "probe every topic for this many seconds (DDS Security tests)");
+  app.add_option("--agents", agents, "--probe: team size (sensor/inbox topics of ids 1..N)");
+  app.add_option("--claim", probe_claim, "--probe: the agent id its shares and commands claim (default 3)");
+  app.add_option("--report", report, "--probe: write the JSON report to this file (default stdout)");
+  app.add_option("--secure", secure_dir, "DDS Security credentials folder (with --as)");
+  app.add_option("--as", as_name, "whose credentials of --secure to use: world, agent-<id>, observer");
   CLI11_PARSE(app, argc, argv);
   try {
+    if (!secure_dir.empty()) swarm::dds::use_credentials(swarm::dds::load_credentials(secure_dir, as_name));
+    if (probe > 0) return run_probe(domain, wid, agents, probe_claim, probe, report);
     if (forge_done) run_forger(domain, wid, timeout);
     if (preempt > 0) run_preempter(domain, wid, preempt, timeout);
     std::thread rogue;
