@@ -18,6 +18,7 @@
 
 #include "dds/convert.hpp"
 #include "dds/options.hpp"
+#include "dds/security.hpp"
 #include "dds/participant.hpp"
 #include "dds/signals.hpp"
 #include "process.hpp"
@@ -230,7 +231,7 @@ int main(int argc, char** argv) {
   wire::SignalWatcher signals(nullptr);  // before any DDS thread exists: they inherit the blocked signals
   try {
     log->info("swarm-agent {} (pid {}) starting on domain {} ({})", id, getpid(), domain, wire::load_qos_profiles());
-    if (!dds_opt.secure_dir.empty()) log->info("DDS Security on: credentials of '{}' in {}", name, dds_opt.secure_dir);
+    if (const auto c = wire::process_credentials()) log->info("DDS Security on: credentials {}", c->certificate.string());
     AgentShell shell(id, domain, dds_opt.world_id, dds_opt.wait_s, log);
     signals.set_handler([&shell, log](int sig) {
       log->info("signal {}: stopping", sig);

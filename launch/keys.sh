@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# keys.sh: DDS Security credentials of one swarm (`swarm keys` calls this).
+# usage: swarm keys DIR --agents N [OPTIONS]      (launch/keys.sh)
 #
-#   keys.sh DIR --agents N [options]
+# DDS Security credentials of one swarm, made with openssl: an identity CA, a
+# permissions CA, the governance, and per process a certificate, a key and permissions.
 #
 #   --agents N          team size: issues world, agent-1 .. agent-N and observer
 #   --only NAME         (re)issue only this process's certificate, key and permissions

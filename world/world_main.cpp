@@ -13,6 +13,7 @@
 
 #include "dds/convert.hpp"
 #include "dds/options.hpp"
+#include "dds/security.hpp"
 #include "dds/participant.hpp"
 #include "dds/signals.hpp"
 #include "lockstep.hpp"
@@ -82,7 +83,9 @@ class WorldShell {
     cv_.wait_until(lock, swarm::at_s(t0 + coord_.options().wait_timeout_s), [&] { return stop_ || coord_.ready_to_start(); });
     if (stop_) coord_.abort("interrupted");
     else if (!coord_.ready_to_start()) coord_.fail_handshake(swarm::now_s() - t0);
-    else log_->info("all {} agents READY after {:.2f} s", coord_.announcement().team_size, swarm::now_s() - t0);
+    const double handshake_s = swarm::now_s() - t0;  // discovery (and authentication) of every agent
+    if (!stop_ && coord_.ready_to_start())
+      log_->info("all {} agents READY after {:.2f} s", coord_.announcement().team_size, handshake_s);
     if (!coord_.done()) {
       const auto running = coord_.start(swarm::now_s());
       lock.unlock();  // our own status reader gets the sample in this thread, and takes m_
@@ -136,6 +139,7 @@ class WorldShell {
     auto& extra = recorder.summary().extra;
     const double steps = std::max<std::uint64_t>(steps_, 1);
     extra["steps_per_s"] = wall > 0 ? steps_ / wall : 0;
+    extra["handshake_s"] = handshake_s;
     extra["payload_bytes_to_agents_per_step"] = bytes_out_ / steps;
     extra["payload_bytes_from_agents_per_step"] = coord_.bytes_in() / steps;
     phases_.write(extra, "phase_ms_per_step", steps);
@@ -241,7 +245,7 @@ int main(int argc, char** argv) {
     log = swarm::make_logger("world", recorder.dir() / "world.log", false, opt.quiet);
     log->info("scenario {} seed {}: {} agents, domain {}, {} mode, QoS {}", cfg.name, cfg.seed, cfg.team.size, domain,
               cfg.runtime.realtime ? "realtime" : "lockstep", wire::load_qos_profiles());
-    if (!dds_opt.secure_dir.empty()) log->info("DDS Security on: credentials of 'world' in {}", dds_opt.secure_dir);
+    if (const auto c = wire::process_credentials()) log->info("DDS Security on: credentials {}", c->certificate.string());
     const double pace = cfg.runtime.realtime ? std::max(cfg.time.dt_s, opt.pace_s) : opt.pace_s;
     WorldShell shell(world, domain, dds_opt.world_id, {dds_opt.wait_s, pace}, log);
     signals.set_handler([&shell, log](int sig) {

@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
+
 #include "participant.hpp"
 #include "security.hpp"
 #include "swarm/protocol.hpp"
@@ -14,13 +16,15 @@ void add_dds_options(CLI::App& app, DdsOptions& opt, const std::string& world_id
   app.add_option("--wait-timeout", opt.wait_s, wait_help)->check(CLI::PositiveNumber);
   app.add_option("--secure", opt.secure_dir,
                  "DDS Security: authenticate, encrypt and access-control with this process's credentials in DIR "
-                 "(made by `swarm keys DIR --agents N`; docs/DEPLOYMENT.md)");
+                 "(made by `swarm keys DIR --agents N`; default $SWARM_SECURE_DIR, else plain DDS; docs/DEPLOYMENT.md)");
 }
 
 int resolve_dds_options(const DdsOptions& opt, const std::string& process_name) {
   const int domain = resolve_domain(opt.domain_cli);
   if (!opt.world_id.empty()) require_world_id("--world-id", opt.world_id);
-  if (!opt.secure_dir.empty()) use_credentials(load_credentials(opt.secure_dir, process_name));
+  std::string dir = opt.secure_dir;
+  if (const char* env = std::getenv("SWARM_SECURE_DIR"); dir.empty() && env) dir = env;  // containers
+  if (!dir.empty()) use_credentials(load_credentials(dir, process_name));
   return domain;
 }
 

@@ -75,3 +75,15 @@ foreach(_case forged_done preempt restart_in_lease)
             ${_scenarios}/scenario1.yaml ${_domain} ${CMAKE_CURRENT_BINARY_DIR}/admission_${_case})
   set_tests_properties(integration.admission.${_case} PROPERTIES TIMEOUT 150 LABELS integration ENVIRONMENT "${_env}")
 endforeach()
+# DDS Security (docs/DEPLOYMENT.md "DDS Security"): a secure mission == swarm-sim; a
+# participant without credentials gets and injects nothing; agent 2's credentials cannot
+# read agent 3's topics or write the world's; bad credentials are refused naming the file.
+set(_secure_domain 120)
+foreach(_case equivalence intruder agent2 credentials)
+  add_test(NAME integration.secure.${_case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_test.sh ${_case} ${CMAKE_BINARY_DIR} $<TARGET_FILE:swarm-sim>
+            ${_scenarios}/scenario1.yaml ${_secure_domain} ${CMAKE_CURRENT_BINARY_DIR}/secure_${_case})
+  set_tests_properties(integration.secure.${_case} PROPERTIES TIMEOUT 120 LABELS "integration;security"
+                       ENVIRONMENT "${_env}")
+  math(EXPR _secure_domain "${_secure_domain} + 1")
+endforeach()

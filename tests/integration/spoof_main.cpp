@@ -502,9 +502,19 @@ int main(int argc, char** argv) {
   app.add_option("--report", report, "--probe: write the JSON report to this file (default stdout)");
   app.add_option("--secure", secure_dir, "DDS Security credentials folder (with --as)");
   app.add_option("--as", as_name, "whose credentials of --secure to use: world, agent-<id>, observer");
+  bool unchecked = false;
+  app.add_flag("--unchecked", unchecked,
+               "hand the --secure files to Fast DDS without swarm's checks (does Fast DDS refuse them itself?)");
   CLI11_PARSE(app, argc, argv);
   try {
-    if (!secure_dir.empty()) swarm::dds::use_credentials(swarm::dds::load_credentials(secure_dir, as_name));
+    if (!secure_dir.empty() && unchecked) {
+      const std::filesystem::path d(secure_dir);
+      swarm::dds::use_credentials(swarm::dds::Credentials{d / "identity_ca.pem", d / "permissions_ca.pem",
+                                                          d / "governance.p7s", d / as_name / "cert.pem",
+                                                          d / as_name / "key.pem", d / as_name / "permissions.p7s"});
+    } else if (!secure_dir.empty()) {
+      swarm::dds::use_credentials(swarm::dds::load_credentials(secure_dir, as_name));
+    }
     if (probe > 0) return run_probe(domain, wid, agents, probe_claim, probe, report);
     if (forge_done) run_forger(domain, wid, timeout);
     if (preempt > 0) run_preempter(domain, wid, preempt, timeout);

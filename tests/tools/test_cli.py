@@ -111,7 +111,7 @@ class CliTest(unittest.TestCase):
 
     def test_help_pages_document_every_option(self):
         run_opts = ["--out", "-o", "--seed", "--set", "--agents", "--realtime", "--pace", "--quiet", "-q",
-                    "--domain", "--help", "SCENARIO"]
+                    "--domain", "--secure", "--help", "SCENARIO"]
         pages = {
             "sim": run_opts, "run": run_opts,
             "experiment": ["--runs", "--seed-start", "--jobs", "--out", "--distributed", "--domain-base", "--sim",
@@ -120,6 +120,7 @@ class CliTest(unittest.TestCase):
             "bench": ["OUT.md", "--help", "SWARM_BENCH_STEPS"],
             "test": ["CTEST ARGS", "--help", "-L"],
             "setup": ["--help"], "demo": ["--help"],
+            "keys": ["DIR", "--agents", "--only", "--not-before", "--not-after", "--days", "--help"],
         }
         for cmd, opts in pages.items():
             p = swarm(cmd, "--help")

@@ -1,0 +1,194 @@
+#!/usr/bin/env bash
+# DDS Security (docs/DEPLOYMENT.md "DDS Security"): credentials from launch/keys.sh, a
+# Scenario 1 mission with --secure, and what an outsider or a wrong credential gets.
+#
+#   secure_test.sh CASE BIN_DIR SWARM_SIM SCENARIO DOMAIN WORKDIR
+#
+# CASE
+#   equivalence  run_mission.sh --secure == swarm-sim byte for byte, no rejection
+#   intruder     a participant without credentials reads every swarm topic and writes on
+#                every one during a secure mission: it receives no sample, the world and
+#                the agents count no rejection (nothing it wrote arrived), files == swarm-sim.
+#                Control: an observer-credential probe in the same mission receives
+#                samples of every topic.
+#   agent2       a participant holding agent 2's credentials: its reader of agent 3's
+#                inbox and sensor, and its writers of the mission, readings, inboxes and
+#                ground truth are refused by the access control; its own topics (agent 2's
+#                inbox and sensor, the mission, status) are allowed and receive samples; the
+#                DONE it writes as the world is refused by every agent
+#                (status.foreign_participant), its shares / commands claiming agent 3 by the
+#                world (foreign_participant); files == swarm-sim
+#   credentials  expired, not-yet-valid and wrongly signed certificates, wrongly signed
+#                permissions, a missing key and a subject that does not match the grant:
+#                each refused with exit 2 and a message naming the file; an expired
+#                certificate handed to Fast DDS without our check is refused by Fast DDS
+set -u
+(($# == 6)) || { echo "usage: $0 CASE BIN_DIR SWARM_SIM SCENARIO DOMAIN WORKDIR" >&2; exit 2; }
+case_=$1 bin=$2 sim=$3 scenario=$4 domain=$5 work=$6
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$here/../..
+rm -rf "$work"
+mkdir -p "$work"
+# shellcheck source=lib.sh
+source "$here/lib.sh"
+spoof=$bin/tests/integration/swarm-spoof
+keys=$work/keys
+"$root/launch/keys.sh" "$keys" --agents 4 2>/dev/null || fail "keys.sh failed"
+
+# secure_mission WID: world + agents 1..4 with --secure (paced, so the probes started
+# before act during the mission); waits for every process, then compares with swarm-sim.
+secure_mission() {
+  local wid=$1
+  "$bin/world/swarm-world" "$scenario" --domain "$domain" --world-id "$wid" --secure "$keys" --pace 0.004 \
+    --out "$work/dds" --quiet >"$work/world.out" 2>&1 &
+  local world=$!
+  pids+=("$world")
+  local i
+  for i in 1 2 3 4; do
+    "$bin/agent/swarm-agent" --id "$i" --domain "$domain" --world-id "$wid" --secure "$keys" --log-dir "$work/logs" \
+      --quiet >/dev/null 2>&1 &
+    pids+=($!)
+  done
+  wait "$world"
+  world_rc=$?
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
+  ((world_rc == 0)) || { cat "$work/world.out"; fail "swarm-world exited with $world_rc (see $work/dds/world.log)"; }
+  "$sim" "$scenario" --out "$work/sim" --quiet || fail "swarm-sim failed"
+  "$here/../compare_runs.sh" "$work/dds" "$work/sim" || fail "the secure run differs from swarm-sim"
+}
+
+# probe NAME CREDENTIAL_ARGS...: a swarm-spoof --probe for the whole mission (~6 s of steps)
+probe() {
+  local name=$1
+  shift
+  "$spoof" --domain "$domain" --world-id "$wid" --agents 4 --probe 9 --report "$work/probe-$name.json" "$@" \
+    >"$work/probe-$name.out" 2>&1 &
+  pids+=($!)
+}
+
+# check_rejections STATS_DIR WORLD_KEYS AGENT_KEYS: the rejection reasons (each counted > 0)
+# in summary.json and in every agent's stats file
+check_rejections() {
+  python3 - "$work/dds/summary.json" "$1" "$2" "$3" <<'EOF' || fail "rejections not as expected"
+import json, sys, glob
+world = json.load(open(sys.argv[1]))["rejections"]
+want_world, want_agent = set(json.loads(sys.argv[3])), set(json.loads(sys.argv[4]))
+print("world rejections:", json.dumps(world, sort_keys=True))
+ok = set(world) == want_world and all(v > 0 for v in world.values())
+files = sorted(glob.glob(sys.argv[2] + "/agent-*.stats.json"))
+ok &= len(files) == 4
+for f in files:
+    s = json.load(open(f))
+    print(f"agent {s['agent']} exit {s['exit_code']} rejections:", json.dumps(s["rejections"], sort_keys=True))
+    ok &= s["exit_code"] == 0 and set(s["rejections"]) == want_agent and all(v > 0 for v in s["rejections"].values())
+sys.exit(0 if ok else 1)
+EOF
+}
+
+case $case_ in
+  equivalence)
+    SWARM_BIN_DIR=$bin "$root/launch/run_mission.sh" "$scenario" --domain "$domain" --secure "$keys" --out "$work/dds" \
+      --quiet
+    rc=$?
+    ((rc == 0)) || fail "run_mission.sh --secure exited with $rc (see $work/dds/world.log)"
+    grep -q "DDS Security on" "$work/dds/world.log" || fail "world.log does not say DDS Security is on"
+    "$sim" "$scenario" --out "$work/sim" --quiet || fail "swarm-sim failed"
+    "$here/../compare_runs.sh" "$work/dds" "$work/sim" || fail "the secure run differs from swarm-sim"
+    check_rejections "$work/dds" '[]' '[]'
+    ;;
+  intruder)
+    wid="secure-intruder-$$"
+    probe none
+    probe observer --secure "$keys" --as observer
+    secure_mission "$wid"
+    python3 - "$work/probe-none.json" "$work/probe-observer.json" <<'EOF' || fail "the probes saw what they should not (or the control saw nothing)"
+import json, sys
+none, obs = (json.load(open(f)) for f in sys.argv[1:3])
+print("without credentials, received:", json.dumps(none["received"], sort_keys=True))
+print("without credentials, written:  ", json.dumps(none["written"], sort_keys=True))
+print("observer (control), received:  ", json.dumps(obs["received"], sort_keys=True))
+ok = len(none["received"]) == 13 and all(v == 0 for v in none["received"].values())
+ok &= len(none["written"]) == 13 and all(v > 0 for v in none["written"].values())  # it did try
+ok &= len(obs["received"]) == 13 and all(v > 0 for v in obs["received"].values())
+ok &= not any(v for k, v in obs["created"].items() if k.startswith("writer"))  # an observer only reads
+sys.exit(0 if ok else 1)
+EOF
+    check_rejections "$work/logs" '[]' '[]'
+    ;;
+  agent2)
+    wid="secure-agent2-$$"
+    probe agent2 --secure "$keys" --as agent-2 --claim 3
+    secure_mission "$wid"
+    python3 - "$work/probe-agent2.json" <<'EOF' || fail "agent 2's credentials allowed more (or less) than its permissions"
+import json, sys
+p = json.load(open(sys.argv[1]))
+c, got = p["created"], p["received"]
+print("created:", json.dumps(c, sort_keys=True))
+print("received:", json.dumps(got, sort_keys=True))
+allowed = {"reader swarm/mission", "reader swarm/status", "reader swarm/uav/2/sensor", "reader swarm/uav/2/inbox",
+           "writer swarm/status", "writer swarm/share", "writer swarm/command"}
+ok = len(c) == 26 and {k for k, v in c.items() if v} == allowed
+for t in ("swarm/mission", "swarm/status", "swarm/uav/2/sensor", "swarm/uav/2/inbox"):
+    ok &= got.get(t, 0) > 0
+ok &= "swarm/uav/3/inbox" not in got
+sys.exit(0 if ok else 1)
+EOF
+    check_rejections "$work/logs" '["share.foreign_participant", "command.foreign_participant"]' '["status.foreign_participant"]'
+    ;;
+  credentials)
+    agent=$bin/agent/swarm-agent
+    # expect_refused LABEL FILE_NAMED WORDS KEYS_DIR: swarm-agent --id 2 exits 2 naming the file
+    expect_refused() {
+      local out rc
+      out=$("$agent" --id 2 --domain "$domain" --secure "$4" --wait-timeout 2 2>&1)
+      rc=$?
+      echo "$1: exit $rc: $out"
+      ((rc == 2)) || fail "$1: exit $rc, expected 2"
+      [[ $out == *"$2"* ]] || fail "$1: the message does not name $2"
+      [[ $out == *"$3"* ]] || fail "$1: the message does not say '$3'"
+    }
+    other=$work/other
+    "$root/launch/keys.sh" "$other" --agents 4 2>/dev/null || fail "keys.sh (other CAs) failed"
+    mk() { rm -rf "$work/$1" && cp -r "$keys" "$work/$1"; }
+    mk expired
+    "$root/launch/keys.sh" "$work/expired" --agents 4 --only agent-2 --not-before 20200101000000Z \
+      --not-after 20210101000000Z 2>/dev/null || fail "keys.sh --only failed"
+    expect_refused expired "$work/expired/agent-2/cert.pem" "expired on" "$work/expired"
+    mk future
+    "$root/launch/keys.sh" "$work/future" --agents 4 --only agent-2 --not-before 20400101000000Z \
+      --not-after 20410101000000Z 2>/dev/null || fail "keys.sh --only failed"
+    expect_refused not-yet-valid "$work/future/agent-2/cert.pem" "not valid before" "$work/future"
+    mk foreign_cert
+    cp "$other/agent-2/cert.pem" "$other/agent-2/key.pem" "$work/foreign_cert/agent-2/"
+    expect_refused wrongly-signed-certificate "$work/foreign_cert/agent-2/cert.pem" "not signed by the identity CA" \
+      "$work/foreign_cert"
+    mk foreign_perm
+    cp "$other/agent-2/permissions.p7s" "$work/foreign_perm/agent-2/"
+    expect_refused wrongly-signed-permissions "$work/foreign_perm/agent-2/permissions.p7s" "does not verify" \
+      "$work/foreign_perm"
+    mk foreign_gov
+    cp "$other/governance.p7s" "$work/foreign_gov/"
+    expect_refused wrongly-signed-governance "$work/foreign_gov/governance.p7s" "does not verify" "$work/foreign_gov"
+    mk swapped
+    cp "$keys/agent-3/permissions.p7s" "$work/swapped/agent-2/"
+    expect_refused subject-mismatch "$work/swapped/agent-2/permissions.p7s" "CN=agent-2,O=swarmsearch" "$work/swapped"
+    mk nokey
+    rm "$work/nokey/agent-2/key.pem"
+    expect_refused missing-key "$work/nokey/agent-2/key.pem" "missing" "$work/nokey"
+    mk tampered
+    sed -i 's/swarm\/uav\/2\/inbox/swarm\/uav\/3\/inbox/' "$work/tampered/agent-2/permissions.p7s"
+    expect_refused tampered-permissions "$work/tampered/agent-2/permissions.p7s" "does not verify" "$work/tampered"
+    # Fast DDS itself refuses an expired certificate (a process that skips our check).
+    out=$("$spoof" --domain "$domain" --world-id x --probe 1 --secure "$work/expired" --as agent-2 --unchecked 2>&1)
+    rc=$?
+    echo "unchecked expired certificate: exit $rc: $(tail -n 1 <<<"$out")"
+    ((rc == 1)) && [[ $out == *"Fast DDS refused the credentials $work/expired/agent-2/cert.pem"* ]] ||
+      fail "Fast DDS accepted an expired certificate (exit $rc)"
+    # and the valid set passes the same check (the test can tell good from bad)
+    "$bin/world/swarm-world" "$scenario" --domain "$domain" --secure "$keys" --check || fail "valid credentials refused"
+    ;;
+  *) fail "unknown case $case_" ;;
+esac
+left=$(pgrep -f -- "swarm-(agent|world|spoof) .*--domain $domain( |\$)" || true)
+[[ -z $left ]] || fail "processes left behind on domain $domain: $(ps -o pid=,args= -p $left | tr '\n' ';')"
+echo PASS
