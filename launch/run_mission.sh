@@ -113,6 +113,9 @@ world_pid=$!
   trap 'shutting=1' TERM INT
   declare -A ids=()
   for ((i = 1; i <= team; i++)); do
+    # Under DDS Security, simultaneous starts sometimes leave one pair of participants
+    # unauthenticated for good (Fast DDS 2.9; docs/DEPLOYMENT.md "DDS Security"): stagger.
+    [[ -n $opt_secure ]] && sleep 0.15
     "$agent_bin" --id "$i" "${domain_opts[@]}" --world-id "$world_id" --log-dir "$out" >/dev/null 2>"$out/agent-$i.stderr" &
     ids[$!]=$i
   done

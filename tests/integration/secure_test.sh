@@ -35,20 +35,36 @@ spoof=$bin/tests/integration/swarm-spoof
 keys=$work/keys
 "$root/launch/keys.sh" "$keys" --agents 4 2>/dev/null || fail "keys.sh failed"
 
-# secure_mission WID: world + agents 1..4 with --secure (paced, so the probes started
-# before act during the mission); waits for every process, then compares with swarm-sim.
+# secure_mission WID [PROBE ARGS]...: world + agents 1..4 with --secure (paced, so the
+# probes act during the mission), started 0.15 s apart as run_mission.sh --secure does
+# (docs/DEPLOYMENT.md, pitfalls), then one probe per PROBE ARGS word list separated by
+# "--"; waits for every process, then compares with swarm-sim.
 secure_mission() {
   local wid=$1
+  shift
   "$bin/world/swarm-world" "$scenario" --domain "$domain" --world-id "$wid" --secure "$keys" --pace 0.004 \
     --out "$work/dds" --quiet >"$work/world.out" 2>&1 &
   local world=$!
   pids+=("$world")
   local i
   for i in 1 2 3 4; do
+    sleep 0.15
     "$bin/agent/swarm-agent" --id "$i" --domain "$domain" --world-id "$wid" --secure "$keys" --log-dir "$work/logs" \
       --quiet >/dev/null 2>&1 &
     pids+=($!)
   done
+  local args=()
+  while (($#)); do
+    if [[ $1 == -- ]]; then
+      sleep 0.15
+      probe "${args[@]}"
+      args=()
+    else
+      args+=("$1")
+    fi
+    shift
+  done
+  ((${#args[@]})) && { sleep 0.15; probe "${args[@]}"; }
   wait "$world"
   world_rc=$?
   for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
@@ -57,7 +73,7 @@ secure_mission() {
   "$here/../compare_runs.sh" "$work/dds" "$work/sim" || fail "the secure run differs from swarm-sim"
 }
 
-# probe NAME CREDENTIAL_ARGS...: a swarm-spoof --probe for the whole mission (~6 s of steps)
+# probe NAME CREDENTIAL_ARGS...: a swarm-spoof --probe for the whole mission (~5 s of steps)
 probe() {
   local name=$1
   shift
@@ -98,9 +114,7 @@ case $case_ in
     ;;
   intruder)
     wid="secure-intruder-$$"
-    probe none
-    probe observer --secure "$keys" --as observer
-    secure_mission "$wid"
+    secure_mission "$wid" none -- observer --secure "$keys" --as observer
     python3 - "$work/probe-none.json" "$work/probe-observer.json" <<'EOF' || fail "the probes saw what they should not (or the control saw nothing)"
 import json, sys
 none, obs = (json.load(open(f)) for f in sys.argv[1:3])
@@ -117,8 +131,7 @@ EOF
     ;;
   agent2)
     wid="secure-agent2-$$"
-    probe agent2 --secure "$keys" --as agent-2 --claim 3
-    secure_mission "$wid"
+    secure_mission "$wid" agent2 --secure "$keys" --as agent-2 --claim 3
     python3 - "$work/probe-agent2.json" <<'EOF' || fail "agent 2's credentials allowed more (or less) than its permissions"
 import json, sys
 p = json.load(open(sys.argv[1]))
