@@ -111,13 +111,22 @@ world_pid=$!
   set +m
   shutting=0
   trap 'shutting=1' TERM INT
-  declare -A ids=()
+  declare -A ids=() restarts=()
+  # Under DDS Security an agent whose authentication with the world never completes
+  # (Fast DDS 2.9, docs/DEPLOYMENT.md "DDS Security") sees no mission: it gives up after
+  # a shorter --wait-timeout and is started again (a new participant authenticates
+  # afresh), at most 3 times, while the world still waits.
+  agent_wait=()
+  [[ -n $opt_secure ]] && agent_wait=(--wait-timeout 20)
+  start_agent() {  # id
+    "$agent_bin" --id "$1" "${domain_opts[@]}" --world-id "$world_id" --log-dir "$out" "${agent_wait[@]}" \
+      >/dev/null 2>>"$out/agent-$1.stderr" &
+    ids[$!]=$1
+  }
   for ((i = 1; i <= team; i++)); do
-    # Under DDS Security, simultaneous starts sometimes leave one pair of participants
-    # unauthenticated for good (Fast DDS 2.9; docs/DEPLOYMENT.md "DDS Security"): stagger.
+    # Simultaneous secure starts make that failure likelier: stagger them.
     [[ -n $opt_secure ]] && sleep 0.15
-    "$agent_bin" --id "$i" "${domain_opts[@]}" --world-id "$world_id" --log-dir "$out" >/dev/null 2>"$out/agent-$i.stderr" &
-    ids[$!]=$i
+    start_agent "$i"
   done
   while ((${#ids[@]})); do
     wait -n -p done_pid
@@ -125,6 +134,14 @@ world_pid=$!
     [[ -n ${done_pid:-} && -n ${ids[$done_pid]:-} ]] || continue  # interrupted by a trapped signal
     i=${ids[$done_pid]}
     unset "ids[$done_pid]"
+    if [[ -n $opt_secure ]] && ((rc == 1 && !shutting && ${restarts[$i]:-0} < 3)) && kill -0 "$world_pid" 2>/dev/null &&
+      [[ $(python3 -c 'import json,sys; print(json.load(open(sys.argv[1])).get("steps", -1))' \
+        "$out/agent-$i.stats.json" 2>/dev/null) == 0 ]]; then
+      restarts[$i]=$((${restarts[$i]:-0} + 1))
+      ((quiet)) || echo "$prog: agent $i saw no mission (DDS Security authentication not completed): restart ${restarts[$i]} of 3" >&2
+      start_agent "$i"
+      continue
+    fi
     if ((rc != 0)) && ! ((shutting && (rc == 130 || rc == 143))); then
       echo "$prog: error: agent $i (pid $done_pid) exited with code $rc; last log lines ($out/agent-$i.log):" >&2
       tail -n 5 "$out/agent-$i.log" "$out/agent-$i.stderr" 2>/dev/null | sed 's/^/    /' >&2

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Benchmark of DDS Security (docs/PERFORMANCE.md "DDS Security"): steps/s and handshake
 # time (mission published -> every agent READY: discovery, and with security the
-# authentication and key exchange) of plain and --secure missions, alternating in one
+# authentication and key exchange; above 20 s it includes a restarted agent, see
+# run_mission.sh) of plain and --secure missions, alternating in one
 # run, for N = 4 and 16 on 50 x 50 cells (Scenario 1, random placement, STEPS steps).
 # Every figure is read from summary.json ("process" steps_per_s, handshake_s).
 #
@@ -30,7 +31,9 @@ load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 for n in 4 16; do
   for round in $(seq 1 "$rounds"); do
     for mode in plain secure; do
-      mission "$mode" "$n" "$work/$mode-$n-$round" || echo "N=$n round $round $mode: mission failed" >&2
+      mission "$mode" "$n" "$work/$mode-$n-$round"
+      rc=$?
+      ((rc == 0 || rc == 3)) || echo "N=$n round $round $mode: mission failed (exit $rc)" >&2
     done
   done
 done
