@@ -13,6 +13,10 @@ x-secure: &secure
     SWARM_SECURE_DIR: /keys
   volumes:
     - ${SWARM_KEYS:?set SWARM_KEYS to the absolute path of a swarm keys folder}:/keys:ro
+  # An agent whose authentication with the world never completes (Fast DDS 2.9) sees no
+  # mission: it gives up after 30 s and the container is started again (a new participant
+  # authenticates afresh), at most 3 times. run_mission.sh --secure does the same.
+  restart: on-failure:3
 
 services:
   world:
@@ -20,7 +24,15 @@ services:
       SWARM_SECURE_DIR: /keys
     volumes:
       - ${SWARM_KEYS:?set SWARM_KEYS to the absolute path of a swarm keys folder}:/keys:ro
-  agent1: *secure
-  agent2: *secure
-  agent3: *secure
-  agent4: *secure
+  agent1:
+    <<: *secure
+    command: [swarm-agent, --id=1, --wait-timeout=30]
+  agent2:
+    <<: *secure
+    command: [swarm-agent, --id=2, --wait-timeout=30]
+  agent3:
+    <<: *secure
+    command: [swarm-agent, --id=3, --wait-timeout=30]
+  agent4:
+    <<: *secure
+    command: [swarm-agent, --id=4, --wait-timeout=30]
