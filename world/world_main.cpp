@@ -81,11 +81,10 @@ class WorldShell {
     std::unique_lock<std::mutex> lock(m_);
     const double t0 = swarm::now_s();
     cv_.wait_until(lock, swarm::at_s(t0 + coord_.options().wait_timeout_s), [&] { return stop_ || coord_.ready_to_start(); });
-    if (stop_) coord_.abort("interrupted");
-    else if (!coord_.ready_to_start()) coord_.fail_handshake(swarm::now_s() - t0);
     const double handshake_s = swarm::now_s() - t0;  // discovery (and authentication) of every agent
-    if (!stop_ && coord_.ready_to_start())
-      log_->info("all {} agents READY after {:.2f} s", coord_.announcement().team_size, handshake_s);
+    if (stop_) coord_.abort("interrupted");
+    else if (!coord_.ready_to_start()) coord_.fail_handshake(handshake_s);
+    else log_->info("all {} agents READY after {:.2f} s", coord_.announcement().team_size, handshake_s);
     if (!coord_.done()) {
       const auto running = coord_.start(swarm::now_s());
       lock.unlock();  // our own status reader gets the sample in this thread, and takes m_

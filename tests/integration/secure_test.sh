@@ -162,7 +162,7 @@ EOF
     }
     other=$work/other
     "$root/launch/keys.sh" "$other" --agents 4 2>/dev/null || fail "keys.sh (other CAs) failed"
-    mk() { rm -rf "$work/$1" && cp -r "$keys" "$work/$1"; }
+    mk() { rm -rf "${work:?}/$1" && cp -r "$keys" "$work/$1"; }
     mk expired
     "$root/launch/keys.sh" "$work/expired" --agents 4 --only agent-2 --not-before 20200101000000Z \
       --not-after 20210101000000Z 2>/dev/null || fail "keys.sh --only failed"
