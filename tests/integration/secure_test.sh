@@ -49,8 +49,7 @@ secure_mission() {
   local i
   for i in 1 2 3 4; do
     sleep 0.15
-    "$bin/agent/swarm-agent" --id "$i" --domain "$domain" --world-id "$wid" --secure "$keys" --log-dir "$work/logs" \
-      --quiet >/dev/null 2>&1 &
+    secure_agent "$i" "$wid" &
     pids+=($!)
   done
   local args=()
@@ -71,6 +70,22 @@ secure_mission() {
   ((world_rc == 0)) || { cat "$work/world.out"; fail "swarm-world exited with $world_rc (see $work/dds/world.log)"; }
   "$sim" "$scenario" --out "$work/sim" --quiet || fail "swarm-sim failed"
   "$here/../compare_runs.sh" "$work/dds" "$work/sim" || fail "the secure run differs from swarm-sim"
+}
+
+# secure_agent ID WID: swarm-agent --secure, started again (at most 3 times) when it exits 1
+# without a mission while the world waits, as run_mission.sh --secure does (a Fast DDS
+# 2.9 authentication that never completes; docs/DEPLOYMENT.md "DDS Security").
+secure_agent() {
+  local try rc
+  for try in 0 1 2 3; do
+    "$bin/agent/swarm-agent" --id "$1" --domain "$domain" --world-id "$2" --secure "$keys" --log-dir "$work/logs" \
+      --wait-timeout 20 --quiet >/dev/null 2>&1
+    rc=$?
+    ((rc == 1)) && [[ $(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["steps"])' \
+      "$work/logs/agent-$1.stats.json" 2>/dev/null) == 0 ]] || return "$rc"
+    echo "agent $1 saw no mission (authentication not completed): restart $((try + 1)) of 3" >&2
+  done
+  return "$rc"
 }
 
 # probe NAME CREDENTIAL_ARGS...: a swarm-spoof --probe for the whole mission (~5 s of steps)
