@@ -18,6 +18,7 @@
 
 #include "dds/convert.hpp"
 #include "dds/options.hpp"
+#include "dds/security.hpp"
 #include "dds/participant.hpp"
 #include "dds/signals.hpp"
 #include "process.hpp"
@@ -218,7 +219,7 @@ int main(int argc, char** argv) {
   std::shared_ptr<spdlog::logger> log;
   const std::string name = "agent-" + std::to_string(id);
   try {
-    domain = wire::resolve_dds_options(dds_opt);
+    domain = wire::resolve_dds_options(dds_opt, name);
     // Appended: a restarted agent must not erase the log of the process it replaces.
     log = swarm::make_logger(name, log_dir.empty() ? std::filesystem::path{} : std::filesystem::path(log_dir) /
                                                                                    (name + ".log"), true, quiet);
@@ -230,6 +231,7 @@ int main(int argc, char** argv) {
   wire::SignalWatcher signals(nullptr);  // before any DDS thread exists: they inherit the blocked signals
   try {
     log->info("swarm-agent {} (pid {}) starting on domain {} ({})", id, getpid(), domain, wire::load_qos_profiles());
+    if (const auto c = wire::process_credentials()) log->info("DDS Security on: credentials {}", c->certificate.string());
     AgentShell shell(id, domain, dds_opt.world_id, dds_opt.wait_s, log);
     signals.set_handler([&shell, log](int sig) {
       log->info("signal {}: stopping", sig);

@@ -10,6 +10,8 @@
 #                   A scenario with team.placement 'table' (fixed start poses) needs
 #                   N = the table's length: add --set team.placement=random otherwise.
 #   --domain D      DDS domain id 0..232 (default $SWARM_DOMAIN_ID, else 42)
+#   --secure DIR    DDS Security with the credentials of `swarm keys DIR --agents N`:
+#                   the world uses DIR/world, agent i DIR/agent-<i> (docs/DEPLOYMENT.md)
 #   --out, -o DIR   run folder (default runs/<name>-seed<seed>-<time>)
 #   --seed S        override the scenario's seed
 #   --set KEY=VALUE override a config key, e.g. --set sensor.p_detect=0.7 (repeatable)
@@ -64,6 +66,8 @@ engine_options
 world_opts=("${cli_engine_opts[@]}")
 domain_opts=()
 [[ -n $opt_domain ]] && domain_opts=(--domain "$opt_domain")
+# --secure goes with the domain: every process checks its own credentials before DDS starts.
+[[ -n $opt_secure ]] && domain_opts+=(--secure "$opt_secure")
 quiet=$opt_quiet
 
 world_bin=$(find_bin swarm-world world) || exit 1
@@ -72,10 +76,18 @@ agent_bin=$(find_bin swarm-agent agent) || exit 1
 # The resolved team size and run folder (this also validates the config and overrides).
 out_opts=()
 [[ -n $out ]] && out_opts=(--out "$out")
-plan=$("$world_bin" "$scenario" "${world_opts[@]}" "${out_opts[@]}" --print-plan) || exit $?
+plan=$("$world_bin" "$scenario" "${world_opts[@]}" "${out_opts[@]}" "${domain_opts[@]}" --print-plan) || exit $?
 team=$(awk '$1 == "team_size" {print $2}' <<<"$plan")
 out=$(awk '$1 == "run_dir" {sub(/^run_dir /, ""); print}' <<<"$plan")
 [[ $team =~ ^[0-9]+$ && -n $out ]] || { echo "$prog: error: unexpected answer from swarm-world --print-plan: $plan" >&2; exit 1; }
+if [[ -n $opt_secure ]]; then
+  for ((i = 1; i <= team; i++)); do
+    [[ -d $opt_secure/agent-$i ]] || {
+      echo "$prog: error: --secure $opt_secure has no credentials for agent-$i (the team has $team): run swarm keys $opt_secure --agents $team" >&2
+      exit 2
+    }
+  done
+fi
 mkdir -p "$out" || exit 1
 # --print-plan refused a non-empty folder (unless --force); from here on this script and
 # the agents write into it before the world starts, so the world itself gets --force.
@@ -99,10 +111,22 @@ world_pid=$!
   set +m
   shutting=0
   trap 'shutting=1' TERM INT
-  declare -A ids=()
+  declare -A ids=() restarts=()
+  # Under DDS Security an agent whose authentication with the world never completes
+  # (Fast DDS 2.9, docs/DEPLOYMENT.md "DDS Security") sees no mission: it gives up after
+  # a shorter --wait-timeout and is started again (a new participant authenticates
+  # afresh), at most 3 times, while the world still waits.
+  agent_wait=()
+  [[ -n $opt_secure ]] && agent_wait=(--wait-timeout 20)
+  start_agent() {  # id
+    "$agent_bin" --id "$1" "${domain_opts[@]}" --world-id "$world_id" --log-dir "$out" "${agent_wait[@]}" \
+      >/dev/null 2>>"$out/agent-$1.stderr" &
+    ids[$!]=$1
+  }
   for ((i = 1; i <= team; i++)); do
-    "$agent_bin" --id "$i" "${domain_opts[@]}" --world-id "$world_id" --log-dir "$out" >/dev/null 2>"$out/agent-$i.stderr" &
-    ids[$!]=$i
+    # Simultaneous secure starts make that failure likelier: stagger them.
+    [[ -n $opt_secure ]] && sleep 0.15
+    start_agent "$i"
   done
   while ((${#ids[@]})); do
     wait -n -p done_pid
@@ -110,6 +134,14 @@ world_pid=$!
     [[ -n ${done_pid:-} && -n ${ids[$done_pid]:-} ]] || continue  # interrupted by a trapped signal
     i=${ids[$done_pid]}
     unset "ids[$done_pid]"
+    if [[ -n $opt_secure ]] && ((rc == 1 && !shutting && ${restarts[$i]:-0} < 3)) && kill -0 "$world_pid" 2>/dev/null &&
+      [[ $(python3 -c 'import json,sys; print(json.load(open(sys.argv[1])).get("steps", -1))' \
+        "$out/agent-$i.stats.json" 2>/dev/null) == 0 ]]; then
+      restarts[$i]=$((${restarts[$i]:-0} + 1))
+      ((quiet)) || echo "$prog: agent $i saw no mission (DDS Security authentication not completed): restart ${restarts[$i]} of 3" >&2
+      start_agent "$i"
+      continue
+    fi
     if ((rc != 0)) && ! ((shutting && (rc == 130 || rc == 143))); then
       echo "$prog: error: agent $i (pid $done_pid) exited with code $rc; last log lines ($out/agent-$i.log):" >&2
       tail -n 5 "$out/agent-$i.log" "$out/agent-$i.stderr" 2>/dev/null | sed 's/^/    /' >&2

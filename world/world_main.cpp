@@ -13,6 +13,7 @@
 
 #include "dds/convert.hpp"
 #include "dds/options.hpp"
+#include "dds/security.hpp"
 #include "dds/participant.hpp"
 #include "dds/signals.hpp"
 #include "lockstep.hpp"
@@ -80,9 +81,10 @@ class WorldShell {
     std::unique_lock<std::mutex> lock(m_);
     const double t0 = swarm::now_s();
     cv_.wait_until(lock, swarm::at_s(t0 + coord_.options().wait_timeout_s), [&] { return stop_ || coord_.ready_to_start(); });
+    const double handshake_s = swarm::now_s() - t0;  // discovery (and authentication) of every agent
     if (stop_) coord_.abort("interrupted");
-    else if (!coord_.ready_to_start()) coord_.fail_handshake(swarm::now_s() - t0);
-    else log_->info("all {} agents READY after {:.2f} s", coord_.announcement().team_size, swarm::now_s() - t0);
+    else if (!coord_.ready_to_start()) coord_.fail_handshake(handshake_s);
+    else log_->info("all {} agents READY after {:.2f} s", coord_.announcement().team_size, handshake_s);
     if (!coord_.done()) {
       const auto running = coord_.start(swarm::now_s());
       lock.unlock();  // our own status reader gets the sample in this thread, and takes m_
@@ -136,6 +138,7 @@ class WorldShell {
     auto& extra = recorder.summary().extra;
     const double steps = std::max<std::uint64_t>(steps_, 1);
     extra["steps_per_s"] = wall > 0 ? steps_ / wall : 0;
+    extra["handshake_s"] = handshake_s;
     extra["payload_bytes_to_agents_per_step"] = bytes_out_ / steps;
     extra["payload_bytes_from_agents_per_step"] = coord_.bytes_in() / steps;
     phases_.write(extra, "phase_ms_per_step", steps);
@@ -221,7 +224,7 @@ int main(int argc, char** argv) {
   int domain = 0;
   try {
     cfg = swarm::resolve_run_options(opt);
-    domain = wire::resolve_dds_options(dds_opt);
+    domain = wire::resolve_dds_options(dds_opt, "world");
     if (dds_opt.world_id.empty()) dds_opt.world_id = swarm::make_world_id();
   } catch (const std::exception& e) {
     std::cerr << "swarm-world: " << e.what() << "\n";
@@ -241,6 +244,7 @@ int main(int argc, char** argv) {
     log = swarm::make_logger("world", recorder.dir() / "world.log", false, opt.quiet);
     log->info("scenario {} seed {}: {} agents, domain {}, {} mode, QoS {}", cfg.name, cfg.seed, cfg.team.size, domain,
               cfg.runtime.realtime ? "realtime" : "lockstep", wire::load_qos_profiles());
+    if (const auto c = wire::process_credentials()) log->info("DDS Security on: credentials {}", c->certificate.string());
     const double pace = cfg.runtime.realtime ? std::max(cfg.time.dt_s, opt.pace_s) : opt.pace_s;
     WorldShell shell(world, domain, dds_opt.world_id, {dds_opt.wait_s, pace}, log);
     signals.set_handler([&shell, log](int sig) {
