@@ -43,7 +43,7 @@ class AgentShell {
         [this](idl::MissionAnnouncement&& m, const auto& info) {
           std::lock_guard<std::mutex> lock(m_);
           if (driver_.on_mission(wire::participant_of(info), wire::from_idl(m), swarm::now_s())) cv_.notify_all();
-        }, wake());
+        }, wake(), undecodable(swarm::MessageKind::Mission));
   }
   ~AgentShell() { participant_.close(); }  // no callback may run while the members go away
 
@@ -59,7 +59,9 @@ class AgentShell {
     while (driver_.state() == swarm::StepDriver::State::WaitingForMission) {
       if (auto rc = idle(lock, true)) return *rc;
     }
-    // 2. The mission's entities, in its partition; READY once they matched the world's.
+    // 2. The mission's entities, in its partition, their samples bounded by the mission;
+    // READY once they matched the world's.
+    participant_.set_bounds(swarm::bounds_of(driver_.config()));
     lock.unlock();
     create_step_entities(wire::mission_partition(driver_.world_id()));
     lock.lock();
@@ -94,6 +96,13 @@ class AgentShell {
   std::function<void()> wake() {
     return [this] { { std::lock_guard<std::mutex> lock(m_); } cv_.notify_all(); };
   }
+  /// Samples the transport refused before decoding them: counted by the driver.
+  SensorReader::RefusalHandler undecodable(swarm::MessageKind kind) {
+    return [this, kind](swarm::RejectReason why, std::uint32_t n) {
+      std::lock_guard<std::mutex> lock(m_);
+      driver_.on_undecodable(kind, why, n);
+    };
+  }
   void create_step_entities(const std::string& partition) {
     const int id = driver_.id();
     status_w_ = std::make_unique<StatusWriter>(participant_, wire::topic::kStatus, wire::profile::kStateWriter, partition);
@@ -107,19 +116,19 @@ class AgentShell {
           std::lock_guard<std::mutex> lock(m_);
           driver_.on_status(wire::participant_of(info), msg);
           cv_.notify_all();
-        }, wake());
+        }, wake(), undecodable(swarm::MessageKind::Status));
     sensor_r_ = std::make_unique<SensorReader>(participant_, wire::topic::sensor(id), wire::profile::kStepReader, partition,
         [this](idl::SensorReading&& r, const auto& info) {
           auto core = wire::from_idl(std::move(r));
           std::lock_guard<std::mutex> lock(m_);
           if (driver_.on_reading(wire::participant_of(info), std::move(core), swarm::now_s()) == swarm::RejectReason::Ok) work();
-        }, wake());
+        }, wake(), undecodable(swarm::MessageKind::Reading));
     inbox_r_ = std::make_unique<InboxReader>(participant_, wire::topic::inbox(id), wire::profile::kStepReader, partition,
         [this](idl::Inbox&& b, const auto& info) {
           auto core = wire::from_idl(std::move(b));
           std::lock_guard<std::mutex> lock(m_);
           if (driver_.on_inbox(wire::participant_of(info), std::move(core), swarm::now_s()) == swarm::RejectReason::Ok) work();
-        }, wake());
+        }, wake(), undecodable(swarm::MessageKind::Inbox));
   }
   /// Senses and acts on what arrived, publishing the share and the command (m_ held).
   void work() {

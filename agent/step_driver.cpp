@@ -15,11 +15,18 @@ constexpr std::size_t kMaxQueuedInboxes = 8;  // a process not (yet) admitted mu
 StepDriver::StepDriver(Options options, double now) : options_(std::move(options)), started_(now) {}
 
 RejectReason StepDriver::refuse(MessageKind kind, RejectReason why, const std::string& detail) {
-  const std::string key = rejection_key(kind, why);
-  ++rejections_[key];
-  notice_once(key, Notice::Level::Warn, "ignoring a " + std::string(to_string(kind)) + ": " + to_string(why) +
-                                            (detail.empty() ? "" : " (" + detail + ")") + " (logged once)");
+  if (rejection_log_.count(kind, why))
+    notices_.push_back({Notice::Level::Warn, "ignoring a " + std::string(to_string(kind)) + ": " + to_string(why) +
+                                                 (detail.empty() ? "" : " (" + detail + ")") + " (the first " +
+                                                 rejection_key(kind, why) + "; more are counted and summarised once per second)"});
   return why;
+}
+
+void StepDriver::on_undecodable(MessageKind kind, RejectReason why, std::uint64_t count) {
+  if (rejection_log_.count(kind, why, count))
+    notices_.push_back({Notice::Level::Warn, "refused a " + std::string(to_string(kind)) + " before decoding it: " +
+                                                 to_string(why) + " (the first " + rejection_key(kind, why) +
+                                                 "; more are counted and summarised once per second)"});
 }
 
 void StepDriver::notice_once(const std::string& key, Notice::Level level, const std::string& text) {
@@ -149,6 +156,7 @@ StepDriver::Work StepDriver::work() {
 
 StepDriver::Tick StepDriver::tick(double now, bool world_present) {
   Tick t;
+  if (auto line = rejection_log_.summary(now)) notices_.push_back({Notice::Level::Warn, std::move(*line)});
   if (exit_) {
     t.exit_code = exit_;
     return t;

@@ -66,9 +66,11 @@ class StepDriver {
   /// The STOPPING announcement (a signal, or an exit).
   StatusMessage stopping(const std::string& why) const;
 
+  /// `count` samples the transport refused before decoding them (TooLarge, BadEncoding).
+  void on_undecodable(MessageKind kind, RejectReason why, std::uint64_t count);
   std::vector<Notice> take_notices() { return std::exchange(notices_, {}); }
   /// Refused samples by rejection_key (the agent's stats file).
-  const std::map<std::string, std::uint64_t>& rejections() const { return rejections_; }
+  std::map<std::string, std::uint64_t> rejections() const { return rejection_log_.counts(); }
   std::uint64_t steps() const { return steps_; }
   std::uint64_t superseded_readings() const { return superseded_; }
 
@@ -93,7 +95,7 @@ class StepDriver {
   double reannounce_s_ = 1, idle_s_ = 120;
   std::uint64_t steps_ = 0, superseded_ = 0;
 
-  std::map<std::string, std::uint64_t> rejections_;
+  RejectionLog rejection_log_;  // the first of each kind.reason in full, then one summary a second (tick)
   std::set<std::string> said_;
   std::vector<Notice> notices_;
 };

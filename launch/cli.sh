@@ -47,11 +47,11 @@ resolve_scenario() {
 }
 
 # parse_run_options ARGS...: sets
-#   opt_scenario (resolved file), opt_agents, opt_domain, opt_out, opt_seed, opt_pace,
+#   opt_scenario (resolved file), opt_agents, opt_domain, opt_wait_observers, opt_out, opt_seed, opt_pace,
 #   opt_realtime (0/1), opt_quiet (0/1), opt_force (0/1), opt_help (0/1), opt_sets (array of KEY=VALUE)
 # Bad input: "PROG: error: ..." and exit 2.
 parse_run_options() {
-  opt_scenario="" opt_agents="" opt_domain="" opt_out="" opt_seed="" opt_pace=""
+  opt_scenario="" opt_agents="" opt_domain="" opt_wait_observers="" opt_out="" opt_seed="" opt_pace=""
   opt_realtime=0 opt_quiet=0 opt_force=0 opt_help=0
   opt_sets=()
   local scenario_arg=""
@@ -62,6 +62,8 @@ parse_run_options() {
       --agents=*) opt_agents=${1#*=}; shift ;;
       --domain) (($# >= 2)) || cli_die "--domain needs a value"; opt_domain=$2; shift 2 ;;
       --domain=*) opt_domain=${1#*=}; shift ;;
+      --wait-observers) (($# >= 2)) || cli_die "--wait-observers needs a value"; opt_wait_observers=$2; shift 2 ;;
+      --wait-observers=*) opt_wait_observers=${1#*=}; shift ;;
       --out | -o) (($# >= 2)) || cli_die "$1 needs a value"; opt_out=$2; shift 2 ;;
       --out=*) opt_out=${1#*=}; shift ;;
       -o?*) opt_out=${1#-o}; shift ;;
@@ -97,6 +99,9 @@ parse_run_options() {
   fi
   if [[ -n $opt_domain ]]; then
     [[ $opt_domain =~ ^[0-9]+$ ]] && ((10#$opt_domain <= 232)) || cli_die "--domain '$opt_domain': DDS domain ids are 0..232"
+  fi
+  if [[ -n $opt_wait_observers ]]; then
+    [[ $opt_wait_observers =~ ^[0-9]+$ ]] || cli_die "--wait-observers '$opt_wait_observers': expected a number of observers >= 0"
   fi
   if [[ -n $opt_agents ]]; then
     [[ $opt_agents =~ ^[1-9][0-9]*$ ]] || cli_die "--agents '$opt_agents': expected a positive integer"

@@ -10,6 +10,8 @@
 #                   A scenario with team.placement 'table' (fixed start poses) needs
 #                   N = the table's length: add --set team.placement=random otherwise.
 #   --domain D      DDS domain id 0..232 (default $SWARM_DOMAIN_ID, else 42)
+#   --wait-observers N  the world waits (up to 60 s) for N swarm/ground_truth readers
+#                   before step 0 (observers started alongside miss no step)
 #   --out, -o DIR   run folder (default runs/<name>-seed<seed>-<time>)
 #   --seed S        override the scenario's seed
 #   --set KEY=VALUE override a config key, e.g. --set sensor.p_detect=0.7 (repeatable)
@@ -64,6 +66,8 @@ engine_options
 world_opts=("${cli_engine_opts[@]}")
 domain_opts=()
 [[ -n $opt_domain ]] && domain_opts=(--domain "$opt_domain")
+observer_opts=()
+[[ -n $opt_wait_observers ]] && observer_opts=(--wait-observers "$opt_wait_observers")
 quiet=$opt_quiet
 
 world_bin=$(find_bin swarm-world world) || exit 1
@@ -89,7 +93,7 @@ set -m  # every background job in its own process group
 # -q: the world's log lines (also in DIR/world.log) go to DIR/world.stderr, shown on failure
 world_err=/dev/stderr
 ((quiet)) && world_err=$out/world.stderr
-"$world_bin" "$scenario" "${world_opts[@]}" --force --out "$out" "${domain_opts[@]}" --world-id "$world_id" \
+"$world_bin" "$scenario" "${world_opts[@]}" --force --out "$out" "${domain_opts[@]}" "${observer_opts[@]}" --world-id "$world_id" \
   2>"$world_err" &
 world_pid=$!
 

@@ -15,6 +15,10 @@ LockstepCoordinator::LockstepCoordinator(World& world, std::string world_id, Opt
       matched_(std::move(matched)) {
   require_world_id("world id", world_id);
   announcement_.config_yaml = to_yaml(world.config());
+  if (announcement_.config_yaml.size() > kMaxMissionTextBytes)
+    throw ConfigError(fmt::format("the resolved mission = {} bytes of YAML: must be at most {} bytes (the bound of a "
+                                  "swarm/mission sample); list fewer start poses or targets",
+                                  announcement_.config_yaml.size(), kMaxMissionTextBytes));
   // The agents rebuild the mission from this text: it must describe exactly this world's config.
   if (to_yaml(load_mission_yaml(announcement_.config_yaml, "mission text")) != announcement_.config_yaml)
     throw std::logic_error("the mission text does not round-trip through load_mission_yaml");
@@ -41,12 +45,25 @@ std::string LockstepCoordinator::ids(const std::vector<int>& v) const {
 
 void LockstepCoordinator::refuse(MessageKind kind, RejectReason reason, std::int64_t id, const PeerKey& from,
                                  const std::string& detail) {
-  const std::string key = rejection_key(kind, reason);
-  ++rejections_[key];
-  if (logged_.insert(key + "." + std::to_string(id) + "." + to_hex(from)).second)
-    notice(Notice::Level::Warn, fmt::format("rejected {} claiming agent {} from participant {}: {}{}{} (logged once)",
-                                            to_string(kind), id, to_hex(from), to_string(reason),
-                                            detail.empty() ? "" : ": ", detail));
+  // In full only the first of each kind.reason: a flood of fake ids or participants
+  // must not write a line (or keep a key) per id.
+  if (rejection_log_.count(kind, reason))
+    notice(Notice::Level::Warn,
+           fmt::format("rejected {} claiming agent {} from participant {}: {}{}{} (the first {}; more are counted "
+                       "and summarised once per second)",
+                       to_string(kind), id, to_hex(from), to_string(reason), detail.empty() ? "" : ": ", detail,
+                       rejection_key(kind, reason)));
+}
+
+void LockstepCoordinator::on_undecodable(MessageKind kind, RejectReason why, std::uint64_t count) {
+  if (rejection_log_.count(kind, why, count))
+    notice(Notice::Level::Warn, fmt::format("refused a {} before decoding it: {} (the first {}; more are counted and "
+                                            "summarised once per second)",
+                                            to_string(kind), to_string(why), rejection_key(kind, why)));
+}
+
+void LockstepCoordinator::summarize_rejections(double now) {
+  if (auto line = rejection_log_.summary(now)) notice(Notice::Level::Warn, std::move(*line));
 }
 
 // ---- admission of processes ----
@@ -336,7 +353,7 @@ bool LockstepCoordinator::done_acknowledged() {
 
 std::map<std::string, std::uint64_t> LockstepCoordinator::rejections() const {
   auto all = world_.rejection_counts();
-  for (const auto& [k, v] : rejections_) all[k] += v;
+  for (const auto& [k, v] : rejection_log_.counts()) all[k] += v;
   return all;
 }
 

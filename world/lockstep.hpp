@@ -63,10 +63,15 @@ class LockstepCoordinator {
   bool on_status(const PeerKey& from, const StatusMessage& s, double now);
   Admission on_share(const PeerKey& from, Share&& s, std::size_t bytes);
   Admission on_command(const PeerKey& from, AgentOutput&& a, std::size_t bytes);
-  /// A sample the transport could not even turn into a message (counted, logged once).
+  /// A sample the transport could not even turn into a message (counted, logged as any refusal).
   void on_malformed(MessageKind kind, std::int64_t id, const PeerKey& from, RejectReason why) {
     refuse(kind, why, id, from);
   }
+  /// `count` samples refused before they were decoded (TooLarge, BadEncoding: sender unknown).
+  void on_undecodable(MessageKind kind, RejectReason why, std::uint64_t count);
+  /// Queues the summary notice of the samples refused since the last one, at most one
+  /// per second (RejectionLog); the shell calls it whenever it takes the notices.
+  void summarize_rejections(double now);
 
   // ---- handshake ----
   /// The WAITING announcement that goes with the mission.
@@ -159,8 +164,8 @@ class LockstepCoordinator {
   std::vector<AgentOutput> outputs_;
 
   std::vector<std::uint8_t> detected_, confirmed_;  // per target
-  std::map<std::string, std::uint64_t> rejections_;
-  std::set<std::string> logged_;
+  RejectionLog rejection_log_;
+  std::set<std::string> logged_;  // notices said once: bounded by ids and processes admitted
   std::vector<Notice> notices_;
   std::uint64_t bytes_in_ = 0;
 };

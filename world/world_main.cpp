@@ -30,14 +30,16 @@ using Clock = std::chrono::steady_clock;
 class WorldShell {
  public:
   WorldShell(swarm::World& world, int domain, const std::string& world_id, swarm::LockstepCoordinator::Options opt,
-             std::shared_ptr<spdlog::logger> log)
+             int wait_observers, std::shared_ptr<spdlog::logger> log)
       : log_(std::move(log)),
+        wait_observers_(wait_observers),
         coord_(world, world_id, opt, [this](int id, const swarm::PeerKey& k) { return matched(id, k); }),
         partition_(wire::mission_partition(world_id)),
         // Room for two steps of inboxes (N of N - 1 float maps) in shared memory.
         participant_(domain, "swarm-world",
                      2 * static_cast<std::size_t>(world.config().team.size) * world.config().team.size *
-                             world.grid().cell_count() * sizeof(float) + (1u << 20)),
+                             world.grid().cell_count() * sizeof(float) + (1u << 20),
+                     swarm::bounds_of(world.config())),
         mission_w_(participant_, wire::topic::kMission, wire::profile::kStateWriter, "", wake()),
         status_w_(participant_, wire::topic::kStatus, wire::profile::kStateWriter, partition_, wake()),
         truth_w_(participant_, wire::topic::kGroundTruth, wire::profile::kTruthWriter, partition_, wake()) {
@@ -47,19 +49,25 @@ class WorldShell {
       inbox_w_.push_back(std::make_unique<InboxWriter>(participant_, wire::topic::inbox(id), wire::profile::kStepWriter,
                                                        partition_, wake()));
     }
-    // Readers last: their callbacks use everything above.
+    // Readers last: their callbacks use everything above. Decoding and conversion run
+    // outside m_; the coordinator only under it (the loop thread uses it too).
     share_r_ = std::make_unique<ShareReader>(participant_, wire::topic::kShare, wire::profile::kStepReader, partition_,
         [this](idl::Share&& s, const auto& info) {
           const auto bytes = idl::Share::getCdrSerializedSize(s);
-          admitted(coord_.on_share(wire::participant_of(info), wire::from_idl(std::move(s)), bytes));
-        }, wake());
+          auto msg = wire::from_idl(std::move(s));
+          std::lock_guard<std::mutex> lock(m_);
+          admitted(coord_.on_share(wire::participant_of(info), std::move(msg), bytes));
+        }, wake(), undecodable(swarm::MessageKind::Share));
     command_r_ = std::make_unique<CommandReader>(participant_, wire::topic::kCommand, wire::profile::kStepReader,
         partition_, [this](idl::Command&& c, const auto& info) {
           const auto bytes = idl::Command::getCdrSerializedSize(c);
-          admitted(coord_.on_command(wire::participant_of(info), wire::from_idl(std::move(c)), bytes));
-        }, wake());
+          auto msg = wire::from_idl(std::move(c));
+          std::lock_guard<std::mutex> lock(m_);
+          admitted(coord_.on_command(wire::participant_of(info), std::move(msg), bytes));
+        }, wake(), undecodable(swarm::MessageKind::Command));
     status_r_ = std::make_unique<StatusReader>(participant_, wire::topic::kStatus, wire::profile::kStateReader, partition_,
-        [this](idl::Status&& s, const auto& info) { on_status(s, wire::participant_of(info)); }, wake());
+        [this](idl::Status&& s, const auto& info) { on_status(s, wire::participant_of(info)); }, wake(),
+        undecodable(swarm::MessageKind::Status));
   }
   ~WorldShell() { participant_.close(); }  // no callback may run while the members go away
 
@@ -83,6 +91,7 @@ class WorldShell {
     if (stop_) coord_.abort("interrupted");
     else if (!coord_.ready_to_start()) coord_.fail_handshake(swarm::now_s() - t0);
     else log_->info("all {} agents READY after {:.2f} s", coord_.announcement().team_size, swarm::now_s() - t0);
+    if (!coord_.done() && wait_observers_ > 0) await_observers(lock, t0);
     if (!coord_.done()) {
       const auto running = coord_.start(swarm::now_s());
       lock.unlock();  // our own status reader gets the sample in this thread, and takes m_
@@ -113,6 +122,7 @@ class WorldShell {
       phases_.lap(4, swarm::now_s());
       const swarm::StepRecord rec = coord_.finish(swarm::now_s());
       auto truth = wire::to_idl(rec, coord_.target_states());
+      coord_.summarize_rejections(swarm::now_s());
       auto notices = coord_.take_notices();
       lock.unlock();
       swarm::log_notices(*log_, notices);
@@ -125,6 +135,7 @@ class WorldShell {
     }
     const double wall = swarm::now_s() - t_start;
     auto done = coord_.done_status();
+    coord_.summarize_rejections(swarm::now_s() + 1e9);  // whatever is left, now
     auto notices = coord_.take_notices();
     lock.unlock();
     progress.finish();
@@ -155,6 +166,24 @@ class WorldShell {
     return sensor_w_[id - 1]->matched_with(k) && inbox_w_[id - 1]->matched_with(k) && share_r_->matched_with(k) &&
            command_r_->matched_with(k);
   }
+  /// Samples the transport refused before decoding them: counted by the coordinator.
+  wire::Reader<idl::Share, idl::SharePubSubType>::RefusalHandler undecodable(swarm::MessageKind kind) {
+    return [this, kind](swarm::RejectReason why, std::uint32_t n) {
+      std::lock_guard<std::mutex> lock(m_);
+      coord_.on_undecodable(kind, why, n);
+    };
+  }
+  /// --wait-observers: up to the rest of --wait-timeout for that many ground-truth readers
+  /// (swarm/ground_truth is VOLATILE: a reader matched after step k never gets step k).
+  void await_observers(std::unique_lock<std::mutex>& lock, double t0) {
+    log_->info("waiting for {} ground-truth observer(s)", wait_observers_);
+    const bool seen = cv_.wait_until(lock, swarm::at_s(t0 + coord_.options().wait_timeout_s),
+                                     [&] { return stop_ || truth_w_.matched() >= wait_observers_; });
+    if (stop_) return coord_.abort("interrupted");
+    if (seen) log_->info("{} observer(s) matched after {:.2f} s", truth_w_.matched(), swarm::now_s() - t0);
+    else log_->warn("only {} of {} observer(s) matched within --wait-timeout {} s: starting without the others",
+                    truth_w_.matched(), wait_observers_, coord_.options().wait_timeout_s);
+  }
   void admitted(const swarm::Admission& a) {
     if (a.phase_complete) cv_.notify_all();  // one wake-up per phase, not per sample
   }
@@ -182,6 +211,7 @@ class WorldShell {
   }
 
   std::shared_ptr<spdlog::logger> log_;
+  int wait_observers_ = 0;
   std::mutex m_;
   std::condition_variable cv_;
   bool stop_ = false;
@@ -213,6 +243,11 @@ int main(int argc, char** argv) {
   wire::add_dds_options(app, dds_opt, "this world's id, 1..64 of [A-Za-z0-9._-] (default host-pid-time); it names "
                         "the mission's DDS partition, and agents started with the same --world-id accept only this world",
                         "seconds to wait for every agent's READY (and for a rejoin when every agent is lost) before failing");
+  int wait_observers = 0;
+  app.add_option("--wait-observers", wait_observers,
+                 "before step 0, wait (within --wait-timeout) until this many readers of swarm/ground_truth matched, "
+                 "so that observers started with the mission miss no step (default 0)")
+      ->check(CLI::NonNegativeNumber);
   bool print_plan = false;
   app.add_flag("--print-plan", print_plan, "print 'team_size N' and 'run_dir DIR' and exit (launch/run_mission.sh)");
   CLI11_PARSE_OR_BAD_INPUT(app, argc, argv);
@@ -242,7 +277,7 @@ int main(int argc, char** argv) {
     log->info("scenario {} seed {}: {} agents, domain {}, {} mode, QoS {}", cfg.name, cfg.seed, cfg.team.size, domain,
               cfg.runtime.realtime ? "realtime" : "lockstep", wire::load_qos_profiles());
     const double pace = cfg.runtime.realtime ? std::max(cfg.time.dt_s, opt.pace_s) : opt.pace_s;
-    WorldShell shell(world, domain, dds_opt.world_id, {dds_opt.wait_s, pace}, log);
+    WorldShell shell(world, domain, dds_opt.world_id, {dds_opt.wait_s, pace}, wait_observers, log);
     signals.set_handler([&shell, log](int sig) {
       log->warn("signal {}: stopping (the run folder is still written)", sig);
       shell.stop();
@@ -252,6 +287,7 @@ int main(int argc, char** argv) {
     shell.run(recorder, progress);
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     recorder.summary().extra["wall_time_s"] = wall;
+    recorder.summary().extra["peak_rss_kb"] = static_cast<double>(swarm::peak_rss_kb());
     recorder.finish(swarm::to_string(world.status()), world.abort_reason(), shell.rejections());
     log->info("mission {} after {} steps, wall {:.2f} s", swarm::to_string(world.status()), world.step(), wall);
     if (!opt.quiet) swarm::print_summary(recorder.summary(), wall, opt.out_dir);

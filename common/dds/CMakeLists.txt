@@ -1,7 +1,7 @@
 # libswarm_dds: participant/QoS setup, topic names, IDL <-> core conversions. With the
 # two executables' main files, the only code that includes Fast DDS headers.
 find_package(Threads REQUIRED)
-add_library(swarm_dds participant.cpp convert.cpp options.cpp signals.cpp)
+add_library(swarm_dds participant.cpp convert.cpp options.cpp signals.cpp wire_check.cpp)
 add_library(swarm::dds ALIAS swarm_dds)
 target_include_directories(swarm_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(swarm_dds PUBLIC swarm::core swarm::world swarm::idl fastrtps fastcdr Threads::Threads PRIVATE CLI11::CLI11)

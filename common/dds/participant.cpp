@@ -43,6 +43,11 @@ int resolve_domain(int cli) {
 
 std::string mission_partition(const std::string& world_id) { return "swarm.mission." + world_id; }
 
+WireRefusals& wire_refusals() {
+  thread_local WireRefusals refusals;
+  return refusals;
+}
+
 namespace topic {
 std::string sensor(int agent_id) { return "swarm/uav/" + std::to_string(agent_id) + "/sensor"; }
 std::string inbox(int agent_id) { return "swarm/uav/" + std::to_string(agent_id) + "/inbox"; }
@@ -122,7 +127,8 @@ void set_shm_segment(fdds::DomainParticipantQos& pqos, std::size_t segment_bytes
   t.use_builtin_transports = false;
 }
 
-Participant::Participant(int domain, const std::string& name, std::size_t shm_segment_bytes) : domain_(domain) {
+Participant::Participant(int domain, const std::string& name, std::size_t shm_segment_bytes, MessageBounds bounds)
+    : domain_(domain), bounds_(bounds) {
   load_qos_profiles();
   auto* factory = DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pqos;

@@ -28,6 +28,8 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "swarm/messages.hpp"
+#include "swarm/protocol.hpp"
+#include "wire_check.hpp"
 
 namespace swarm::dds {
 
@@ -124,13 +126,62 @@ class MatchCount {
   std::atomic<int> total_{0};
 };
 
+/// What the bounded types refused to decode in this thread since the last clear(): the
+/// Reader clears it before each take and reads it after, so it knows which samples the
+/// middleware took but could not decode (Fast DDS 2.9 drops none of them itself: it
+/// hands a sample whose deserialize failed to the caller as valid data).
+struct WireRefusals {
+  std::array<std::uint32_t, kRejectReasons> count{};
+  bool last_failed = false;  ///< the last decode in this thread failed
+  void clear() {
+    count = {};
+    last_failed = false;
+  }
+};
+WireRefusals& wire_refusals();
+
+/// A generated type support PST of T whose reader side decodes only what check_cdr
+/// accepts under the participant's MessageBounds, and whose payload size (m_typeSize,
+/// the readers' preallocated history payloads, swarm_qos.xml) is max_cdr_size: a
+/// larger sample is dropped by the middleware before it is reassembled.
+template <class T, class PST>
+class BoundedType : public PST {
+ public:
+  explicit BoundedType(const MessageBounds& bounds) : bounds_(bounds) {
+    this->m_typeSize = static_cast<std::uint32_t>(max_cdr_size<T>(bounds));
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    RejectReason why = check_cdr<T>(payload->data, payload->length, bounds_);
+    if (why == RejectReason::Ok) {
+      try {
+        if (PST::deserialize(payload, data)) {
+          wire_refusals().last_failed = false;
+          return true;
+        }
+      } catch (const std::exception&) {  // nothing may leave a DDS thread; check_cdr should make this unreachable
+      }
+      why = RejectReason::BadEncoding;
+    }
+    *static_cast<T*>(data) = T();  // Fast CDR leaves a vector at the claimed size when it throws
+    auto& refused = wire_refusals();
+    ++refused.count[static_cast<int>(why)];
+    refused.last_failed = true;
+    return false;
+  }
+
+ private:
+  MessageBounds bounds_;
+};
+
 /// A DomainParticipant with one publisher and one subscriber per partition ("" is the
 /// default partition); owns every entity it creates and deletes them in order
-/// (delete_contained_entities, then delete_participant).
+/// (delete_contained_entities, then delete_participant). Its types are BoundedTypes
+/// under its MessageBounds (by default the validated config limits; set_bounds before
+/// creating a mission's entities).
 class Participant {
  public:
   /// `shm_segment_bytes`: see set_shm_segment (0: Fast DDS's builtin transports).
-  Participant(int domain, const std::string& name, std::size_t shm_segment_bytes = 0);
+  Participant(int domain, const std::string& name, std::size_t shm_segment_bytes = 0, MessageBounds bounds = {});
   ~Participant();
   /// Deletes every entity (idempotent). Owners call it first in their destructor, so no
   /// listener callback runs while the listeners and what they touch are destroyed.
@@ -142,8 +193,18 @@ class Participant {
   /// This process's key, as the samples it writes carry it.
   ParticipantKey key() const;
 
+  /// The bounds of the types registered from now on (a type is registered once per
+  /// participant: call this before the first entity of a type that depends on them).
+  void set_bounds(const MessageBounds& bounds) { bounds_ = bounds; }
+  const MessageBounds& bounds() const { return bounds_; }
+
   /// Registers the type (once) and creates the topic (once per name).
   eprosima::fastdds::dds::Topic* topic(const std::string& name, std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type);
+  /// The same with BoundedType<T, PST> under bounds().
+  template <class T, class PST>
+  eprosima::fastdds::dds::Topic* topic(const std::string& name) {
+    return topic(name, std::make_unique<BoundedType<T, PST>>(bounds_));
+  }
 
   eprosima::fastdds::dds::DataWriter* create_writer(eprosima::fastdds::dds::Topic* t, const char* profile_name,
                                                     const std::string& partition,
@@ -157,6 +218,7 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber(const std::string& partition);
 
   int domain_;
+  MessageBounds bounds_;
   std::mutex m_;  // entities may be created while listener threads run
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Publisher*> publishers_;
@@ -172,7 +234,7 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
   Writer(Participant& p, const std::string& topic_name, const char* profile_name, const std::string& partition,
          std::function<void()> on_change = {})
       : on_change_(std::move(on_change)) {
-    writer_ = p.create_writer(p.topic(topic_name, std::make_unique<PST>()), profile_name, partition, this);
+    writer_ = p.create_writer(p.template topic<T, PST>(topic_name), profile_name, partition, this);
   }
   /// Returns false when the middleware refused the sample (logged by the caller).
   bool write(T& sample) { return writer_->write(&sample); }
@@ -197,26 +259,40 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
   std::function<void()> on_change_;
 };
 
-/// Typed reader: every valid sample is handed to `on_sample` from a DDS thread.
+/// Typed reader: every valid sample is handed to `on_sample` from a DDS thread; every
+/// sample its BoundedType refused to decode is counted by reason and reported to
+/// `on_refused` (same thread, after the take: no middleware lock is held).
 template <class T, class PST>
 class Reader : public eprosima::fastdds::dds::DataReaderListener {
  public:
   using Handler = std::function<void(T&&, const eprosima::fastdds::dds::SampleInfo&)>;
+  using RefusalHandler = std::function<void(RejectReason why, std::uint32_t count)>;
   Reader(Participant& p, const std::string& topic_name, const char* profile_name, const std::string& partition,
-         Handler on_sample, std::function<void()> on_change = {})
-      : on_sample_(std::move(on_sample)), on_change_(std::move(on_change)) {
-    reader_ = p.create_reader(p.topic(topic_name, std::make_unique<PST>()), profile_name, partition, this);
+         Handler on_sample, std::function<void()> on_change = {}, RefusalHandler on_refused = {})
+      : on_sample_(std::move(on_sample)), on_change_(std::move(on_change)), on_refused_(std::move(on_refused)) {
+    reader_ = p.create_reader(p.template topic<T, PST>(topic_name), profile_name, partition, this);
   }
   int matched() const { return matches_.current(); }
   int matched_total() const { return matches_.total(); }
   bool matched_with(const ParticipantKey& p) const { return matches_.with(p); }
+  /// Samples refused before decoding, all reasons (tests).
+  std::uint64_t refused() const { return refused_.load(); }
   eprosima::fastdds::dds::DataReader* get() { return reader_; }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* r) override {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
-    while (r->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) on_sample_(std::move(sample), info);
+    WireRefusals& refusals = wire_refusals();
+    for (;;) {
+      refusals.clear();
+      const auto rc = r->take_next_sample(&sample, &info);
+      for (int why = 0; why < kRejectReasons; ++why)
+        if (const auto n = refusals.count[why]) {
+          refused_ += n;
+          if (on_refused_) on_refused_(static_cast<RejectReason>(why), n);
+        }
+      if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) break;
+      if (info.valid_data && !refusals.last_failed) on_sample_(std::move(sample), info);
       sample = T();
     }
   }
@@ -231,6 +307,8 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   MatchCount matches_;
   Handler on_sample_;
   std::function<void()> on_change_;
+  RefusalHandler on_refused_;
+  std::atomic<std::uint64_t> refused_{0};
 };
 
 }  // namespace swarm::dds

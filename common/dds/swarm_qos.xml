@@ -12,7 +12,17 @@
                  heartbeat so a lost fragment is repaired in ~50 ms, not 3 s.
   swarm_state_*  mission and status: RELIABLE, TRANSIENT_LOCAL, so agents started
                  late (or restarted) get the mission and the world gets their READY.
-  swarm_truth_*  ground truth for observers: RELIABLE, VOLATILE, KEEP_LAST.
+  swarm_truth_*  ground truth for observers: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 16
+                 (a reader that matches while the first steps are written still gets
+                 them; swarm-world --wait-observers N waits for N readers before step 0).
+
+  Bounds (docs/DDS.md, "Bad input"): every reader has PREALLOCATED history memory and
+  resource limits. Its payloads are the type's payload size, which swarmsearch sets from
+  the mission (common/dds/wire_check.hpp, max_cdr_size): a larger sample is dropped
+  before it is reassembled, and a reader holds at most max_samples of them, so no writer
+  can make a reader allocate more than max_samples x that size. allocated_samples 1: only
+  one payload is allocated up front. Writers write only this process's own samples and
+  keep DYNAMIC_REUSABLE memory.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -49,6 +59,12 @@
     <data_reader profile_name="swarm_step_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+          <allocated_samples>1</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -57,7 +73,7 @@
       <times>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <data_writer profile_name="swarm_state_writer">
@@ -77,12 +93,18 @@
     <data_reader profile_name="swarm_state_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+          <allocated_samples>1</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <data_writer profile_name="swarm_truth_writer">
@@ -91,7 +113,7 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
@@ -102,12 +124,18 @@
     <data_reader profile_name="swarm_truth_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+          <allocated_samples>1</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
   </profiles>
 </dds>

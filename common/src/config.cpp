@@ -368,6 +368,11 @@ void MissionConfig::validate() const {
   const auto& g = grid;
   require(g.cells_x >= 2 && g.cells_x <= 2000, "grid.cells_x", g.cells_x, "must be in [2, 2000]");
   require(g.cells_y >= 2 && g.cells_y <= 2000, "grid.cells_y", g.cells_y, "must be in [2, 2000]");
+  {
+    const long long cells = static_cast<long long>(g.cells_x) * g.cells_y;
+    require(cells <= kMaxCells, "grid.cells_x * grid.cells_y", static_cast<double>(cells),
+            "must be at most " + std::to_string(kMaxCells) + " cells (a map of 4 MiB: the bound of every map sample)");
+  }
   require(g.cell_size_m > 0, "grid.cell_size_m", g.cell_size_m, "must be > 0");
   require(time.dt_s > 0, "time.dt_s", time.dt_s, "must be > 0");
   require(time.max_steps >= 1 && time.max_steps <= 10'000'000, "time.max_steps", time.max_steps,
@@ -405,7 +410,7 @@ void MissionConfig::validate() const {
   require(pheromone.d_s >= 0, "pheromone.d_s", pheromone.d_s, "must be >= 0");
   require(pheromone.t0_s > 0, "pheromone.t0_s", pheromone.t0_s, "must be > 0");
   const auto& p = planner;
-  require(p.horizon >= 1 && p.horizon <= 10, "planner.horizon", p.horizon, "must be in [1, 10] (3^T paths)");
+  require(p.horizon >= 1 && p.horizon <= kMaxHorizon, "planner.horizon", p.horizon, "must be in [1, 10] (3^T paths)");
   require(p.lambda_a >= 0, "planner.lambda_a", p.lambda_a, "must be >= 0");
   require(p.lambda_b >= 0, "planner.lambda_b", p.lambda_b, "must be >= 0");
   require(p.lambda_c >= 0, "planner.lambda_c", p.lambda_c, "must be >= 0");
@@ -425,7 +430,7 @@ void MissionConfig::validate() const {
   require(runtime.lost_after >= 1, "runtime.lost_after", runtime.lost_after, "must be >= 1");
 
   const long long cells = static_cast<long long>(g.cells_x) * g.cells_y;
-  require(team.size >= 1 && team.size <= 64, "team.size", team.size, "must be in [1, 64]");
+  require(team.size >= 1 && team.size <= kMaxTeamSize, "team.size", team.size, "must be in [1, 64]");
   require(team.size <= cells, "team.size", team.size, "must not exceed the number of cells");
   if (team.placement == Placement::Table) {
     if (static_cast<int>(team.uavs.size()) != team.size)

@@ -1,7 +1,10 @@
 #include "swarm/protocol.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 namespace swarm {
 
@@ -48,6 +51,8 @@ const char* to_string(RejectReason r) {
     case RejectReason::BadLink: return "bad_link";
     case RejectReason::BadState: return "bad_state";
     case RejectReason::NonViableTurn: return "non_viable_turn";
+    case RejectReason::TooLarge: return "too_large";
+    case RejectReason::BadEncoding: return "bad_encoding";
   }
   return "?";
 }
@@ -55,6 +60,54 @@ const char* to_string(RejectReason r) {
 std::string rejection_key(MessageKind k, RejectReason r) { return std::string(to_string(k)) + "." + to_string(r); }
 
 MissionShape shape_of(const MissionConfig& cfg) { return {cfg.team.size, cfg.grid.cells_x, cfg.grid.cells_y}; }
+
+MessageBounds bounds_of(const MissionConfig& cfg) {
+  MessageBounds b;
+  const auto cells = static_cast<std::uint32_t>(cfg.grid.cells_x) * static_cast<std::uint32_t>(cfg.grid.cells_y);
+  b.cells = cells;
+  // The FoV (6) is the cells within R_s of the UAV's cell (Grid): at most a square of
+  // side 2 reach + 1.
+  const double reach = std::floor(cfg.sensor.radius_m / cfg.grid.cell_size_m + 1e-9);
+  const double side = 2 * reach + 1;
+  b.observations = side * side >= cells ? cells : static_cast<std::uint32_t>(side * side);
+  b.team = static_cast<std::uint32_t>(cfg.team.size);
+  b.horizon = static_cast<std::uint32_t>(cfg.planner.horizon);
+  b.targets = static_cast<std::uint32_t>(std::max(cfg.targets.count, 0));
+  return b;
+}
+
+bool RejectionLog::count(MessageKind kind, RejectReason reason, std::uint64_t n) {
+  auto& total = total_[static_cast<int>(kind)][static_cast<int>(reason)];
+  const bool first = total == 0;
+  total += n;
+  pending_[static_cast<int>(kind)][static_cast<int>(reason)] += first ? n - 1 : n;
+  return first;
+}
+
+std::optional<std::string> RejectionLog::summary(double now) {
+  if (now - last_summary_ < period_s_) return std::nullopt;
+  std::string counts;
+  for (int k = 0; k < kMessageKinds; ++k)
+    for (int r = 0; r < kRejectReasons; ++r)
+      if (const auto n = std::exchange(pending_[k][r], 0))
+        counts += (counts.empty() ? "" : ", ") +
+                  rejection_key(static_cast<MessageKind>(k), static_cast<RejectReason>(r)) + " " + std::to_string(n);
+  if (counts.empty()) return std::nullopt;
+  const double since = now - last_summary_;
+  last_summary_ = now;
+  if (since > 1e299) return "refused so far: " + counts;
+  char secs[32];
+  std::snprintf(secs, sizeof secs, "%.1f", since);
+  return std::string("refused in the last ") + secs + " s: " + counts;
+}
+
+std::map<std::string, std::uint64_t> RejectionLog::counts() const {
+  std::map<std::string, std::uint64_t> out;
+  for (int k = 0; k < kMessageKinds; ++k)
+    for (int r = 0; r < kRejectReasons; ++r)
+      if (total_[k][r]) out[rejection_key(static_cast<MessageKind>(k), static_cast<RejectReason>(r))] = total_[k][r];
+  return out;
+}
 
 namespace {
 RejectReason check_observations(const std::vector<Observation>& obs, const MissionShape& shape) {

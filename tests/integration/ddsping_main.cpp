@@ -65,7 +65,9 @@ int main(int argc, char** argv) {
   });
   int rc = 0;
   {
-    sd::Participant node(domain, ping ? "swarm-ddsping" : "swarm-ddspong");
+    swarm::MessageBounds bounds;  // MapSample: a map of `bytes`
+    bounds.cells = static_cast<std::uint32_t>(bytes / 4);
+    sd::Participant node(domain, ping ? "swarm-ddsping" : "swarm-ddspong", 0, bounds);
     Writer w(node, ping ? "swarm_bench/ping" : "swarm_bench/pong", sd::profile::kStepWriter, "", wake);
     std::unique_ptr<Reader> r;
     if (pong) {

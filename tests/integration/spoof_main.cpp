@@ -17,6 +17,21 @@
 //              ignore it, since it is not written by the world's participant.
 // --preempt ID  a participant that announces READY for ID before the real agent starts,
 //              with every endpoint the world matches, and then never sends a sample.
+// --flood KIND  (repeatable: share, command, status, sensor, inbox) a participant that,
+//              once the world is at step --flood-at (default 20), writes --count
+//              (default 100000) small samples on each KIND's topic as fast as it can,
+//              interleaved: shares and commands claiming --victim (default 1; with
+//              --distinct-ids a new unknown id per sample), READY for unknown ids, and
+//              readings and inboxes for agent --victim. Every one must be refused.
+// --oversize KIND  (repeatable, also mission) one sample per KIND with a sequence (or
+//              text) of --elements (default 10^7) elements, for agent --victim.
+// --raw KIND   (repeatable: share, command, status, sensor, inbox) raw CDR under the
+//              type's name: a length over the mission's bound, a length past the end of
+//              the payload, a boolean 7, a bad encapsulation, and 10 MB claiming 10^7
+//              floats but holding 2.5 x 10^6 (false length fields).
+// --observe    an observer: subscribes to swarm/ground_truth once the mission is
+//              announced and prints {"steps": S, "first": F, "last": L} (distinct steps
+//              received) after DONE.
 // Exits 0 when the world announces DONE, 1 on timeout (--timeout, default 120 s).
 #include <CLI/CLI.hpp>
 
@@ -29,6 +44,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "agent.hpp"
@@ -50,6 +66,7 @@ struct Shared {
   std::optional<dds::ParticipantKey> world;
   bool running = false, done = false;
   std::uint32_t truth_step = 0;
+  std::set<std::uint32_t> truth_steps;
   std::deque<swarm::SensorReading> readings;
   std::deque<swarm::Inbox> inboxes;
   std::function<void()> wake() {
@@ -63,10 +80,13 @@ struct Shared {
 template <class T, class PST> using W = dds::Writer<T, PST>;
 template <class T, class PST> using R = dds::Reader<T, PST>;
 
-/// Mission, status (RUNNING / DONE of our world) and ground truth (current step).
+/// Mission and status (RUNNING / DONE of our world); the ground truth (current step)
+/// once follow_truth() is called, after the mission's bounds are set (its type's size
+/// depends on them).
 struct Observer {
   Observer(dds::Participant& node, Shared& sh, const std::string& wid)
-      : mission(node, dds::topic::kMission, dds::profile::kStateReader, "",
+      : node_(node), sh_(sh), wid_(wid),
+        mission(node, dds::topic::kMission, dds::profile::kStateReader, "",
                 [&sh, wid](idl::MissionAnnouncement&& m, const auto& info) {
                   std::lock_guard<std::mutex> l(sh.m);
                   if (m.world_id() == wid && !sh.mission) {
@@ -85,16 +105,36 @@ struct Observer {
                  }
                  sh.cv.notify_all();
                },
-               sh.wake()),
-        truth(node, dds::topic::kGroundTruth, dds::profile::kTruthReader, dds::mission_partition(wid),
-              [&sh](idl::GroundTruth&& g, const auto&) {
-                std::lock_guard<std::mutex> l(sh.m);
-                sh.truth_step = std::max(sh.truth_step, g.step() + 1);
-              },
-              sh.wake()) {}
+               sh.wake()) {}
+  /// The mission's config, once announced (sets the node's bounds from it); nullopt on timeout.
+  std::optional<swarm::MissionConfig> await_mission(double timeout) {
+    std::unique_lock<std::mutex> l(sh_.m);
+    if (!sh_.cv.wait_until(l, Clock::now() + std::chrono::duration<double>(timeout), [&] { return sh_.mission.has_value(); }))
+      return std::nullopt;
+    auto cfg = swarm::load_mission_yaml(sh_.mission->config_yaml(), "mission");
+    node_.set_bounds(swarm::bounds_of(cfg));
+    return cfg;
+  }
+  void follow_truth() {
+    Shared& sh = sh_;
+    truth = std::make_unique<R<idl::GroundTruth, idl::GroundTruthPubSubType>>(
+        node_, dds::topic::kGroundTruth, dds::profile::kTruthReader, dds::mission_partition(wid_),
+        [&sh](idl::GroundTruth&& g, const auto&) {
+          {
+            std::lock_guard<std::mutex> l(sh.m);
+            sh.truth_step = std::max(sh.truth_step, g.step() + 1);
+            sh.truth_steps.insert(g.step());
+          }
+          sh.cv.notify_all();
+        },
+        sh.wake());
+  }
+  dds::Participant& node_;
+  Shared& sh_;
+  std::string wid_;
   R<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType> mission;
   R<idl::Status, idl::StatusPubSubType> status;
-  R<idl::GroundTruth, idl::GroundTruthPubSubType> truth;
+  std::unique_ptr<R<idl::GroundTruth, idl::GroundTruthPubSubType>> truth;
 };
 
 struct StepWriters {
@@ -125,7 +165,8 @@ struct StepWriters {
   }
 };
 
-/// Declared after a node's readers and writers: closes the node before they go away.
+/// Declared after a node's readers and writers: closes the node before they go away
+/// (close() is idempotent: declare one after each group of entities created later).
 struct Closer {
   dds::Participant& node;
   ~Closer() { node.close(); }
@@ -144,13 +185,17 @@ void run_rogue(int domain, const std::string& wid, int claim, double timeout) {
   Shared sh;
   dds::Participant node(domain, "swarm-spoof-rogue");
   Observer obs(node, sh, wid);
-  StepWriters out(node, sh, wid);
   Closer closer{node};
-  if (!wait_for(sh, timeout, [&] { return sh.mission && sh.running; })) {
+  const auto mission = obs.await_mission(timeout);
+  if (!mission) return;
+  obs.follow_truth();
+  StepWriters out(node, sh, wid);
+  Closer closer2{node};
+  if (!wait_for(sh, timeout, [&] { return sh.running; })) {
     std::cerr << "swarm-spoof: rogue: world " << wid << " not RUNNING\n";
     return;
   }
-  const auto cfg = swarm::load_mission_yaml(sh.mission->config_yaml(), "mission");
+  const auto& cfg = *mission;
   const std::string hash = sh.mission->mission_hash();
   const std::size_t cells = static_cast<std::size_t>(cfg.grid.cells_x) * cfg.grid.cells_y;
   // Let the world's readers match ours first (else the samples go nowhere).
@@ -196,9 +241,12 @@ void run_forger(int domain, const std::string& wid, double timeout) {
   Shared sh;
   dds::Participant node(domain, "swarm-spoof-forger");
   Observer obs(node, sh, wid);
-  StepWriters out(node, sh, wid);
   Closer closer{node};
-  if (!wait_for(sh, timeout, [&] { return sh.mission && sh.running && sh.truth_step > 20; })) return;
+  if (!obs.await_mission(timeout)) return;
+  obs.follow_truth();
+  StepWriters out(node, sh, wid);
+  Closer closer2{node};
+  if (!wait_for(sh, timeout, [&] { return sh.running && sh.truth_step > 20; })) return;
   idl::Status s;
   s.agent(0);
   s.state(swarm::to_string(swarm::ProcessState::Done));
@@ -217,13 +265,14 @@ void run_preempter(int domain, const std::string& wid, int id, double timeout) {
   Shared sh;
   dds::Participant node(domain, "swarm-spoof-preempt");
   Observer obs(node, sh, wid);
+  Closer closer{node};
+  if (!obs.await_mission(timeout)) return;
   R<idl::SensorReading, idl::SensorReadingPubSubType> sensor(node, dds::topic::sensor(id), dds::profile::kStepReader,
                                                             dds::mission_partition(wid), [](auto&&, const auto&) {});
   R<idl::Inbox, idl::InboxPubSubType> inbox(node, dds::topic::inbox(id), dds::profile::kStepReader,
                                             dds::mission_partition(wid), [](auto&&, const auto&) {});
   StepWriters out(node, sh, wid);
-  Closer closer{node};
-  if (!wait_for(sh, timeout, [&] { return sh.mission.has_value(); })) return;
+  Closer closer2{node};
   const auto w = *sh.world;
   wait_for(sh, timeout, [&] {
     return sensor.matched_with(w) && inbox.matched_with(w) && out.share.matched_with(w) && out.command.matched_with(w);
@@ -238,6 +287,13 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
   Shared sh;
   dds::Participant node(domain, "swarm-spoof-agent-" + std::to_string(id));
   Observer obs(node, sh, wid);
+  Closer closer{node};
+  const auto mission = obs.await_mission(timeout);
+  if (!mission) {
+    std::cerr << "swarm-spoof: no mission from world " << wid << "\n";
+    return 1;
+  }
+  const auto& cfg = *mission;
   R<idl::SensorReading, idl::SensorReadingPubSubType> sensor(
       node, dds::topic::sensor(id), dds::profile::kStepReader, dds::mission_partition(wid),
       [&sh](idl::SensorReading&& r, const auto& info) {
@@ -255,12 +311,7 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
       },
       sh.wake());
   StepWriters out(node, sh, wid);
-  Closer closer{node};
-  if (!wait_for(sh, timeout, [&] { return sh.mission.has_value(); })) {
-    std::cerr << "swarm-spoof: no mission from world " << wid << "\n";
-    return 1;
-  }
-  const auto cfg = swarm::load_mission_yaml(sh.mission->config_yaml(), "mission");
+  Closer closer2{node};
   const std::string hash = sh.mission->mission_hash();
   const auto w = *sh.world;
   if (!wait_for(sh, timeout, [&] {
@@ -335,6 +386,331 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
   }
 }
 
+// ---- resource abuse: floods, oversized samples, raw CDR ----
+
+/// The writers of a hostile participant, for the kinds asked: the world's inputs (share,
+/// command, status) and agent `victim`'s (sensor, inbox), mission in the default partition.
+struct HostileWriters {
+  HostileWriters(dds::Participant& node, Shared& sh, const std::string& wid, int victim, const std::set<std::string>& kinds) {
+    const auto part = dds::mission_partition(wid);
+    if (kinds.count("share")) share = std::make_unique<W<idl::Share, idl::SharePubSubType>>(node, dds::topic::kShare, dds::profile::kStepWriter, part, sh.wake());
+    if (kinds.count("command")) command = std::make_unique<W<idl::Command, idl::CommandPubSubType>>(node, dds::topic::kCommand, dds::profile::kStepWriter, part, sh.wake());
+    if (kinds.count("status")) status = std::make_unique<W<idl::Status, idl::StatusPubSubType>>(node, dds::topic::kStatus, dds::profile::kStateWriter, part, sh.wake());
+    if (kinds.count("sensor")) sensor = std::make_unique<W<idl::SensorReading, idl::SensorReadingPubSubType>>(node, dds::topic::sensor(victim), dds::profile::kStepWriter, part, sh.wake());
+    if (kinds.count("inbox")) inbox = std::make_unique<W<idl::Inbox, idl::InboxPubSubType>>(node, dds::topic::inbox(victim), dds::profile::kStepWriter, part, sh.wake());
+    if (kinds.count("mission")) mission = std::make_unique<W<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>>(node, dds::topic::kMission, dds::profile::kStateWriter, "", sh.wake());
+  }
+  bool matched() const {
+    return (!share || share->matched()) && (!command || command->matched()) && (!status || status->matched()) &&
+           (!sensor || sensor->matched()) && (!inbox || inbox->matched()) && (!mission || mission->matched());
+  }
+  void wait_acked(double s) {
+    if (share) share->wait_acked(s);
+    if (command) command->wait_acked(s);
+    if (status) status->wait_acked(s);
+    if (sensor) sensor->wait_acked(s);
+    if (inbox) inbox->wait_acked(s);
+    if (mission) mission->wait_acked(s);
+  }
+  std::unique_ptr<W<idl::Share, idl::SharePubSubType>> share;
+  std::unique_ptr<W<idl::Command, idl::CommandPubSubType>> command;
+  std::unique_ptr<W<idl::Status, idl::StatusPubSubType>> status;
+  std::unique_ptr<W<idl::SensorReading, idl::SensorReadingPubSubType>> sensor;
+  std::unique_ptr<W<idl::Inbox, idl::InboxPubSubType>> inbox;
+  std::unique_ptr<W<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>> mission;
+};
+
+struct AbuseOptions {
+  std::set<std::string> flood, oversize, raw;
+  int count = 100000;
+  bool distinct_ids = false;
+  std::uint32_t at_step = 20;
+  int victim = 1;
+  std::size_t elements = 10'000'000;
+};
+
+/// Waits for the mission, the world RUNNING at step `at`, and every writer matched.
+bool await_target(Shared& sh, HostileWriters& out, std::uint32_t at, double timeout) {
+  if (!wait_for(sh, timeout, [&] { return sh.done || (sh.running && sh.truth_step >= at && out.matched()); }) || sh.done) {
+    std::cerr << "swarm-spoof: the world did not reach step " << at << " with every writer matched (running "
+              << sh.running << ", step " << sh.truth_step << ", matched " << out.matched() << ")\n";
+    return false;
+  }
+  return true;
+}
+
+/// --flood: `count` small samples per kind, interleaved, as fast as the writers take them.
+void run_flood(int domain, const std::string& wid, const AbuseOptions& o, double timeout) {
+  Shared sh;
+  dds::Participant node(domain, "swarm-spoof-flood");
+  Observer obs(node, sh, wid);
+  Closer closer{node};
+  const auto mission = obs.await_mission(timeout);
+  if (!mission) return;
+  obs.follow_truth();
+  HostileWriters out(node, sh, wid, o.victim, o.flood);
+  Closer closer2{node};
+  if (!await_target(sh, out, o.at_step, timeout)) return;
+  std::uint32_t step;
+  { std::lock_guard<std::mutex> l(sh.m); step = sh.truth_step; }
+  const std::string hash = sh.mission->mission_hash();
+  const auto t0 = Clock::now();
+  idl::Share share;
+  share.step(step);
+  idl::Command command;
+  command.step(step);
+  idl::Status status;
+  status.state("READY");
+  status.world_id(wid);
+  status.mission_hash(hash);
+  idl::SensorReading reading;
+  reading.agent(static_cast<std::uint32_t>(o.victim));
+  reading.step(step + 1);
+  idl::Inbox inbox;
+  inbox.dst(static_cast<std::uint32_t>(o.victim));
+  inbox.step(step + 1);
+  std::uint64_t written = 0;
+  for (int i = 0; i < o.count; ++i) {
+    const auto claim = o.distinct_ids ? 1000u + static_cast<std::uint32_t>(i) : static_cast<std::uint32_t>(o.victim);
+    if (out.share) { share.src(claim); written += out.share->write(share); }
+    if (out.command) { command.agent(claim); written += out.command->write(command); }
+    if (out.status) { status.agent(1000u + (o.distinct_ids ? static_cast<std::uint32_t>(i) : 0u)); written += out.status->write(status); }
+    if (out.sensor) written += out.sensor->write(reading);
+    if (out.inbox) written += out.inbox->write(inbox);
+  }
+  const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::cerr << "swarm-spoof: flood: " << written << " samples written in " << secs << " s\n";
+  out.wait_acked(5.0);
+}
+
+/// --oversize: one sample per kind with `elements` elements.
+void run_oversize(int domain, const std::string& wid, const AbuseOptions& o, double timeout) {
+  Shared sh;
+  dds::Participant node(domain, "swarm-spoof-oversize");
+  Observer obs(node, sh, wid);
+  Closer closer{node};
+  const auto mission = obs.await_mission(timeout);
+  if (!mission) return;
+  obs.follow_truth();
+  HostileWriters out(node, sh, wid, o.victim, o.oversize);
+  Closer closer2{node};
+  if (!await_target(sh, out, o.at_step, timeout)) return;
+  std::uint32_t step;
+  { std::lock_guard<std::mutex> l(sh.m); step = sh.truth_step; }
+  const auto n = o.elements;
+  if (out.share) {
+    idl::Share s;
+    s.step(step);
+    s.src(static_cast<std::uint32_t>(o.victim));
+    s.h().assign(n, 0.5f);
+    out.share->write(s);
+  }
+  if (out.command) {
+    idl::Command c;
+    c.step(step);
+    c.agent(static_cast<std::uint32_t>(o.victim));
+    c.q().assign(n, 0.5f);
+    out.command->write(c);
+  }
+  if (out.status) {
+    idl::Status s;
+    s.agent(1000);
+    s.state("READY");
+    s.world_id(wid);
+    s.detail(std::string(n, 'x'));
+    out.status->write(s);
+  }
+  if (out.sensor) {
+    idl::SensorReading r;
+    r.step(step + 1);
+    r.agent(static_cast<std::uint32_t>(o.victim));
+    r.observations().resize(n);
+    out.sensor->write(r);
+  }
+  if (out.inbox) {
+    idl::Inbox b;
+    b.step(step + 1);
+    b.dst(static_cast<std::uint32_t>(o.victim));
+    b.shares().resize(1);
+    b.shares()[0].h().assign(n, 0.5f);
+    out.inbox->write(b);
+  }
+  if (out.mission) {
+    idl::MissionAnnouncement m;
+    m.world_id("oversize-mission");
+    m.config_yaml(std::string(n, '#'));
+    out.mission->write(m);
+  }
+  std::cerr << "swarm-spoof: oversize: " << o.oversize.size() << " samples of " << n << " elements written\n";
+  // The readers never accept them: give the middleware a moment, then leave.
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+}
+
+/// Raw bytes written under an IDL type's name: whatever the bytes say, the reader's
+/// type must judge them.
+struct RawSample {
+  std::vector<std::uint8_t> bytes;
+};
+class RawType : public eprosima::fastdds::dds::TopicDataType {
+ public:
+  explicit RawType(const std::string& name) {
+    setName(name.c_str());
+    m_typeSize = 64u << 20;
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    const auto& b = static_cast<RawSample*>(data)->bytes;
+    if (b.size() > payload->max_size) return false;
+    std::copy(b.begin(), b.end(), payload->data);
+    payload->length = static_cast<std::uint32_t>(b.size());
+    payload->encapsulation = CDR_LE;
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override { return false; }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    return [data] { return static_cast<std::uint32_t>(static_cast<RawSample*>(data)->bytes.size()); };
+  }
+  void* createData() override { return new RawSample(); }
+  void deleteData(void* data) override { delete static_cast<RawSample*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+/// Little-endian CDR, aligned from the end of the encapsulation.
+struct CdrBytes {
+  std::vector<std::uint8_t> b{0x00, 0x01, 0x00, 0x00};
+  void align(std::size_t a) { while ((b.size() - 4) % a) b.push_back(0); }
+  void u32(std::uint32_t v) {
+    align(4);
+    for (int i = 0; i < 4; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  void octets(std::size_t n, std::uint8_t v = 0) { b.insert(b.end(), n, v); }
+};
+
+/// The raw variants of one kind: its fields up to its first sequence (or text) are written
+/// by `head`; `seq_bound` is that sequence's bound in this mission; `bad_bool` writes a
+/// sample whose first boolean is 7 (none: the kind has no boolean before a sequence).
+std::vector<RawSample> raw_variants(const std::function<void(CdrBytes&)>& head, std::uint32_t seq_bound,
+                                    const std::function<void(CdrBytes&)>& bad_bool) {
+  std::vector<RawSample> out;
+  CdrBytes over;  // a length over the bound, nothing behind it
+  head(over);
+  over.u32(seq_bound + 1);
+  out.push_back({over.b});
+  CdrBytes past;  // a length within the bound, past the end of the payload
+  head(past);
+  past.u32(seq_bound);
+  past.octets(8);
+  out.push_back({past.b});
+  if (bad_bool) {
+    CdrBytes b;
+    bad_bool(b);
+    out.push_back({b.b});
+  }
+  out.push_back({{0x12, 0x34, 0x00, 0x00, 0x01, 0x02, 0x03, 0x04}});  // no CDR encapsulation
+  CdrBytes big;  // 10 MB claiming 10^7 elements (of `elem` bytes each: more than 10 MB)
+  head(big);
+  big.u32(10'000'000);
+  big.b.resize(10'000'000, 0);
+  out.push_back({big.b});
+  return out;
+}
+
+/// --raw: the raw variants per kind, from a participant of its own (its types are raw).
+void run_raw(int domain, const std::string& wid, const AbuseOptions& o, double timeout) {
+  Shared sh;
+  std::optional<swarm::MissionConfig> mission;
+  {
+    dds::Participant probe(domain, "swarm-spoof-raw-probe");
+    Observer obs(probe, sh, wid);
+    Closer closer{probe};
+    mission = obs.await_mission(timeout);
+    if (!mission) return;
+    obs.follow_truth();
+    Closer closer2{probe};
+    if (!wait_for(sh, timeout, [&] { return sh.done || (sh.running && sh.truth_step >= o.at_step); }) || sh.done) return;
+  }
+  const auto b = swarm::bounds_of(*mission);
+  const auto part = dds::mission_partition(wid);
+  dds::Participant node(domain, "swarm-spoof-raw");
+  struct Target {
+    std::string topic, type;
+    const char* profile;
+    std::vector<RawSample> samples;
+  };
+  std::vector<Target> targets;
+  const std::uint32_t victim = static_cast<std::uint32_t>(o.victim);
+  auto pose = [](CdrBytes& c) { c.u32(1); c.u32(1); c.u32(0); };
+  if (o.raw.count("share"))
+    targets.push_back({dds::topic::kShare, "swarm::idl::Share", dds::profile::kStepWriter,
+                       raw_variants([&](CdrBytes& c) { c.u32(0); c.u32(victim); pose(c); }, b.cells,
+                                    [&](CdrBytes& c) {
+                                      c.u32(0); c.u32(victim); pose(c);
+                                      c.u32(0);  // h
+                                      c.u32(0);  // links
+                                      c.u32(1);  // one observation
+                                      c.u32(0);
+                                      c.octets(1, 7);  // detected = 7
+                                    })});
+  if (o.raw.count("command"))
+    targets.push_back({dds::topic::kCommand, "swarm::idl::Command", dds::profile::kStepWriter,
+                       raw_variants([&](CdrBytes& c) { c.u32(0); c.u32(victim); c.octets(1); }, b.horizon, {})});
+  if (o.raw.count("status"))
+    targets.push_back({dds::topic::kStatus, "swarm::idl::Status", dds::profile::kStateWriter,
+                       raw_variants([&](CdrBytes& c) { c.u32(1000); }, swarm::kMaxStateBytes + 1, {})});
+  if (o.raw.count("sensor"))
+    targets.push_back({dds::topic::sensor(o.victim), "swarm::idl::SensorReading", dds::profile::kStepWriter,
+                       raw_variants([&](CdrBytes& c) { c.u32(0); c.u32(victim); c.octets(12); pose(c); }, b.observations,
+                                    [&](CdrBytes& c) {
+                                      c.u32(0); c.u32(victim); c.octets(12); pose(c);
+                                      c.u32(1); c.u32(0); c.octets(1, 7);
+                                    })});
+  if (o.raw.count("inbox"))
+    targets.push_back({dds::topic::inbox(o.victim), "swarm::idl::Inbox", dds::profile::kStepWriter,
+                       raw_variants([&](CdrBytes& c) { c.u32(0); c.u32(victim); c.octets(12); }, b.team, {})});
+  std::vector<eprosima::fastdds::dds::DataWriter*> writers;
+  for (auto& t : targets)
+    writers.push_back(node.create_writer(node.topic(t.topic, std::make_unique<RawType>(t.type)), t.profile, part, nullptr));
+  Closer closer{node};
+  // The readers must match first; the samples go to whoever matched.
+  for (int i = 0; i < 50; ++i) {
+    bool all = true;
+    for (auto* w : writers) {
+      eprosima::fastdds::dds::PublicationMatchedStatus st;
+      w->get_publication_matched_status(st);
+      all = all && st.current_count > 0;
+    }
+    if (all) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < targets.size(); ++i)
+    for (auto& sample : targets[i].samples) n += writers[i]->write(&sample);
+  std::cerr << "swarm-spoof: raw: " << n << " samples written\n";
+  for (auto* w : writers) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3.0));
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+}
+
+/// --observe: the ground truth's distinct steps, printed as JSON after DONE.
+int run_observer(int domain, const std::string& wid, double timeout) {
+  Shared sh;
+  dds::Participant node(domain, "swarm-spoof-observer");
+  Observer obs(node, sh, wid);
+  Closer closer{node};
+  if (!obs.await_mission(timeout)) {
+    std::cerr << "swarm-spoof: observe: no mission from world " << wid << "\n";
+    return 1;
+  }
+  obs.follow_truth();
+  Closer closer2{node};
+  const bool done = wait_for(sh, timeout, [&] { return sh.done; });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the last steps may follow DONE's sample
+  std::lock_guard<std::mutex> l(sh.m);
+  std::cout << "{\"steps\": " << sh.truth_steps.size() << ", \"first\": "
+            << (sh.truth_steps.empty() ? -1 : static_cast<long>(*sh.truth_steps.begin())) << ", \"last\": "
+            << (sh.truth_steps.empty() ? -1 : static_cast<long>(*sh.truth_steps.rbegin())) << "}" << std::endl;
+  return done ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -353,15 +729,36 @@ int main(int argc, char** argv) {
   int preempt = 0;
   app.add_flag("--forge-done", forge_done, "publish a DONE as the world from another participant");
   app.add_option("--preempt", preempt, "announce READY for this id before its agent, then stay silent");
+  AbuseOptions abuse;
+  const std::vector<std::string> kinds{"share", "command", "status", "sensor", "inbox"};
+  std::vector<std::string> flood, oversize, raw;
+  app.add_option("--flood", flood, "flood this topic kind (repeatable)")->check(CLI::IsMember(kinds));
+  app.add_option("--count", abuse.count, "samples per flooded kind (default 100000)");
+  app.add_flag("--distinct-ids", abuse.distinct_ids, "flood: a new unknown id per sample");
+  app.add_option("--flood-at", abuse.at_step, "step at which the abuse starts (default 20)");
+  app.add_option("--victim", abuse.victim, "agent id whose topics and id are abused (default 1)");
+  app.add_option("--oversize", oversize, "one oversized sample of this kind (repeatable; also mission)")
+      ->check(CLI::IsMember({"share", "command", "status", "sensor", "inbox", "mission"}));
+  app.add_option("--elements", abuse.elements, "elements of an oversized sample (default 10^7)");
+  app.add_option("--raw", raw, "malformed raw CDR of this kind (repeatable)")->check(CLI::IsMember(kinds));
+  bool observe = false;
+  app.add_flag("--observe", observe, "print the ground-truth steps received, as JSON, after DONE");
   CLI11_PARSE(app, argc, argv);
+  abuse.flood = {flood.begin(), flood.end()};
+  abuse.oversize = {oversize.begin(), oversize.end()};
+  abuse.raw = {raw.begin(), raw.end()};
   try {
+    if (observe) return run_observer(domain, wid, timeout);
     if (forge_done) run_forger(domain, wid, timeout);
     if (preempt > 0) run_preempter(domain, wid, preempt, timeout);
-    std::thread rogue;
-    if (claim > 0) rogue = std::thread([&] { run_rogue(domain, wid, claim, timeout); });
+    std::vector<std::thread> others;
+    if (claim > 0) others.emplace_back([&] { run_rogue(domain, wid, claim, timeout); });
+    if (!abuse.flood.empty()) others.emplace_back([&] { run_flood(domain, wid, abuse, timeout); });
+    if (!abuse.oversize.empty()) others.emplace_back([&] { run_oversize(domain, wid, abuse, timeout); });
+    if (!abuse.raw.empty()) others.emplace_back([&] { run_raw(domain, wid, abuse, timeout); });
     int rc = 0;
     if (id > 0) rc = run_agent(domain, wid, id, inject, timeout);
-    if (rogue.joinable()) rogue.join();
+    for (auto& t : others) t.join();
     return rc;
   } catch (const std::exception& e) {
     std::cerr << "swarm-spoof: " << e.what() << "\n";

@@ -383,5 +383,14 @@ TEST(ConfigNames, EnumStrings) {
   EXPECT_STREQ(to_string(Placement::Random), "random");
 }
 
+// The grid bounds every map sample (MessageBounds): its cell count is a validated limit.
+TEST(ConfigErrors, GridCellCountIsBounded) {
+  EXPECT_EQ(load_error("grid: {cells_x: 2000, cells_y: 1000}\nteam: {placement: random}"),
+            "config: grid.cells_x * grid.cells_y = 2000000: must be at most 1048576 cells (a map of 4 MiB: the bound of "
+            "every map sample)");
+  EXPECT_EQ(load_error("grid: {cells_x: 1024, cells_y: 1024}\nteam: {placement: random}"), "<no error>");
+}
+
 }  // namespace
 }  // namespace swarm
+

@@ -213,13 +213,14 @@ TEST(LockstepHandshake, ReadyRejectionsUnknownIdForeignWorldWrongMission) {
   EXPECT_EQ(r.co.holder(2), nullptr);
   EXPECT_TRUE(r.noticed("READY for world w2"));
   EXPECT_TRUE(r.noticed("mission hash 0123456789abcdef"));
-  // Logged once per kind/reason/id/sender; counted every time.
+  // Logged in full once per kind.reason (whoever sends it); counted every time.
   const int before = r.count_notices("wrong_mission");
   r.co.on_status(K2, wrong, 0);
   EXPECT_EQ(r.rejected("ready.wrong_mission"), 2u);
   EXPECT_EQ(r.count_notices("wrong_mission"), before);
-  r.co.on_status(K3, wrong, 0);  // another sender: logged again
-  EXPECT_EQ(r.count_notices("wrong_mission"), before + 1);
+  r.co.on_status(K3, wrong, 0);  // another sender: counted, in the next summary
+  EXPECT_EQ(r.rejected("ready.wrong_mission"), 3u);
+  EXPECT_EQ(r.count_notices("wrong_mission"), before);
 }
 
 TEST(LockstepHandshake, PreemptiveReadyFromUnmatchedProcessIsReplacedBeforeStart) {
@@ -482,7 +483,7 @@ TEST(LockstepShares, EveryRejectionReasonIsCountedUnderItsKey) {
   EXPECT_EQ(r.co.bytes_in(), 1500u);
 }
 
-TEST(LockstepShares, NoticeLoggedOncePerKindReasonIdAndSender) {
+TEST(LockstepShares, FirstRefusalOfEachKindReasonLoggedInFullTheRestSummarisedOncePerSecond) {
   SampleRig r;
   r.SetUpStep(0);
   r.drain();
@@ -492,20 +493,53 @@ TEST(LockstepShares, NoticeLoggedOncePerKindReasonIdAndSender) {
   for (int i = 0; i < 3; ++i) r.share(K1, bad);
   EXPECT_EQ(r.rejected("share.bad_size"), 3u);
   EXPECT_EQ(r.count_notices("bad_size"), 1) << r.all_notices();
+  EXPECT_TRUE(r.noticed("rejected share claiming agent 1 from participant " + to_hex(K1) + ": bad_size"));
   Share bad2 = r.s2;
   bad2.h.resize(1);
-  r.share(K2, bad2);  // other id and sender
-  EXPECT_EQ(r.count_notices("bad_size"), 2);
+  r.share(K2, bad2);  // another id and sender: counted, not logged again
+  EXPECT_EQ(r.count_notices("bad_size"), 1);
   r.share(K1, r.s1);
   r.share(K1, r.s1);
   r.share(K1, r.s1);
   EXPECT_EQ(r.count_notices(": duplicate"), 1) << r.all_notices();
   EXPECT_EQ(r.rejected("share.duplicate"), 2u);
-  r.share(K3, r.s1);
+  // The summary: what was not logged in full, by kind.reason.
+  r.co.summarize_rejections(5.0);
+  EXPECT_TRUE(r.noticed("refused so far: share.duplicate 1, share.bad_size 3")) << r.all_notices();
+  r.share(K3, r.s1);  // first foreign_participant: in full
   r.share(K4, r.s1);
-  r.share(K4, r.s1);
-  EXPECT_EQ(r.count_notices("foreign_participant"), 2) << "one per sender";
-  EXPECT_TRUE(r.noticed("claiming agent 1 from participant " + to_hex(K4)));
+  r.co.summarize_rejections(5.5);  // within the second: nothing
+  EXPECT_EQ(r.count_notices("refused "), 1) << r.all_notices();
+  r.co.summarize_rejections(6.3);
+  EXPECT_TRUE(r.noticed("refused in the last 1.3 s: share.foreign_participant 1")) << r.all_notices();
+  r.co.summarize_rejections(9.0);  // nothing new: no line
+  EXPECT_EQ(r.count_notices("refused "), 2) << r.all_notices();
+}
+
+TEST(LockstepShares, AFloodOfDistinctFakeIdsIsCountedButLogsOneLine) {
+  SampleRig r;
+  r.SetUpStep(0);
+  r.drain();
+  r.notices.clear();
+  constexpr std::uint32_t kFlood = 100000;
+  Share s = r.s1;
+  s.h.clear();
+  for (std::uint32_t i = 0; i < kFlood; ++i) {
+    s.src = 1000 + i;
+    r.share(key(static_cast<std::uint8_t>(i)), s);
+  }
+  EXPECT_EQ(r.rejected("share.unknown_id"), kFlood);
+  EXPECT_EQ(r.count_notices("unknown_id"), 1) << "one line, not one per id";
+  r.co.summarize_rejections(1.0);
+  EXPECT_TRUE(r.noticed("share.unknown_id 99999")) << r.all_notices();
+  EXPECT_EQ(r.notices.size(), 2u);
+  // Refused before decoding: counted under the same vocabulary.
+  r.co.on_undecodable(MessageKind::Share, RejectReason::TooLarge, 3);
+  EXPECT_EQ(r.rejected("share.too_large"), 3u);
+  EXPECT_TRUE(r.noticed("refused a share before decoding it: too_large"));
+  // The step goes on as if nothing happened.
+  EXPECT_TRUE(r.co.on_share(K1, Share(r.s1), 10).accepted());
+  EXPECT_TRUE(r.co.on_share(K2, Share(r.s2), 10).phase_complete);
 }
 
 TEST(LockstepShares, ShareFromALostAgentIsRefused) {

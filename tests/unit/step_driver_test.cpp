@@ -75,8 +75,9 @@ std::string dump(const std::vector<Notice>& ns) {
   return s;
 }
 std::uint64_t rejected(const StepDriver& d, const std::string& k) {
-  const auto it = d.rejections().find(k);
-  return it == d.rejections().end() ? 0 : it->second;
+  const auto all = d.rejections();
+  const auto it = all.find(k);
+  return it == all.end() ? 0 : it->second;
 }
 
 // A driver for agent 1 that accepted the mission of world "w1" (written by W) and is
@@ -357,6 +358,27 @@ TEST(StepDriverReading, RefusalsAreCountedUnderTheirKeys) {
   auto& ns = f.drain();
   EXPECT_EQ(count_notices(ns, "bad_pose"), 1) << "logged once per key\n" << dump(ns);
   EXPECT_EQ(count_notices(ns, "ignoring a reading: wrong_recipient (for agent 2)"), 1) << dump(ns);
+}
+
+TEST(StepDriverReading, AFloodIsCountedLoggedOnceAndSummarisedOncePerSecondByTick) {
+  Flying f;
+  f.drain();
+  f.notices.clear();
+  for (int i = 0; i < 10000; ++i) f.d.on_reading(key(9), f.reading(1), 1);  // not our world
+  f.d.on_undecodable(MessageKind::Inbox, RejectReason::BadEncoding, 2);
+  EXPECT_EQ(rejected(f.d, "reading.foreign_participant"), 10000u);
+  EXPECT_EQ(rejected(f.d, "inbox.bad_encoding"), 2u);
+  f.d.tick(1.0, true);
+  auto& ns = f.drain();
+  EXPECT_EQ(count_notices(ns, "foreign_participant"), 2) << "the first in full, then the summary\n" << dump(ns);
+  EXPECT_EQ(count_notices(ns, "refused so far: reading.foreign_participant 9999, inbox.bad_encoding 1"), 1) << dump(ns);
+  f.d.on_reading(key(9), f.reading(1), 1.2);
+  f.d.tick(1.5, true);
+  EXPECT_EQ(count_notices(f.d.take_notices(), "refused "), 0) << "at most one summary a second";
+  f.d.tick(2.1, true);
+  const auto later = f.d.take_notices();
+  EXPECT_EQ(count_notices(later, "refused in the last 1.1 s: reading.foreign_participant 1"), 1) << dump(later);
+  EXPECT_EQ(f.read(0), RejectReason::Ok) << "the world's own samples still pass";
 }
 
 TEST(StepDriverReading, NewestReadingWins) {

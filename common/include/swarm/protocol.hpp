@@ -6,6 +6,8 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <string>
 
 #include "swarm/config.hpp"
@@ -40,7 +42,12 @@ enum class RejectReason : std::uint8_t {
   BadLink,             ///< a maintained link to an id not in the team
   BadState,            ///< a status with an unknown state
   NonViableTurn,       ///< a turn that would leave the region (the world flies autopilot)
+  // Decided by the transport before a sample is decoded (common/dds/wire_check.hpp).
+  TooLarge,            ///< a sequence or text longer than the mission's MessageBounds allow
+  BadEncoding,         ///< bytes that are not a sample of the type (lengths past the end, ...)
 };
+inline constexpr int kRejectReasons = static_cast<int>(RejectReason::BadEncoding) + 1;
+inline constexpr int kMessageKinds = static_cast<int>(MessageKind::Command) + 1;
 const char* to_string(RejectReason r);
 
 /// "kind.reason", the key of summary.json "rejections".
@@ -60,6 +67,26 @@ struct MissionShape {
 };
 MissionShape shape_of(const MissionConfig& cfg);
 
+/// Texts: a mission's config_yaml, and a status's detail.
+inline constexpr std::uint32_t kMaxMissionTextBytes = 256u << 10;
+inline constexpr std::uint32_t kMaxDetailBytes = 4096;
+inline constexpr std::uint32_t kMaxStateBytes = 16;      ///< Status.state ("STOPPING")
+inline constexpr std::uint32_t kMissionHashBytes = 16;  ///< text_hash: 16 hex digits
+inline constexpr std::uint32_t kMaxWorldIdBytes = 64;   ///< valid_world_id
+
+/// The longest sequences a correct process of a mission ever writes: the transport
+/// refuses (RejectReason::TooLarge) a sample holding a longer one before it allocates it,
+/// and sizes its reader histories by them (docs/DDS.md, "Bad input"). The defaults are
+/// the validated config limits (any mission).
+struct MessageBounds {
+  std::uint32_t cells = kMaxCells;          ///< floats of a map (exactly this many in a correct one)
+  std::uint32_t observations = kMaxCells;   ///< observations of a reading or share: the FoV (6)
+  std::uint32_t team = kMaxTeamSize;        ///< shares of an inbox, links of a share, UAVs of the ground truth
+  std::uint32_t horizon = kMaxHorizon;      ///< planned poses of a command
+  std::uint32_t targets = kMaxCells;        ///< targets of the ground truth
+};
+MessageBounds bounds_of(const MissionConfig& cfg);
+
 /// Content checks, one per message kind: Ok, or the first reason the message is malformed.
 /// They say nothing of sender, step or duplicates (the protocol layers judge those).
 RejectReason check_message(const SensorReading& r, const MissionShape& shape);
@@ -68,6 +95,30 @@ RejectReason check_message(const Share& s, const MissionShape& shape);
 RejectReason check_message(const Inbox& b, const MissionShape& shape);
 /// A command and its fused map are one sample: refused as a whole.
 RejectReason check_message(const AgentOutput& a, const MissionShape& shape);
+
+/// Counts refused messages by kind and reason and keeps their log bounded whatever the
+/// senders do (one line per sample, or per claimed id, let a flood of fake ids write
+/// 100,000 lines): the first refusal of each kind.reason is logged in full, later ones
+/// are only counted, and summary() gives at most one line per period with the counts
+/// since the last one. Memory is fixed by the vocabulary. Time comes in as an argument.
+class RejectionLog {
+ public:
+  explicit RejectionLog(double period_s = 1.0) : period_s_(period_s) {}
+  /// Counts one refusal; true when it is the first of its kind.reason (log it in full).
+  bool count(MessageKind kind, RejectReason reason, std::uint64_t n = 1);
+  /// "refused in the last 1.3 s: share.unknown_id 31002, command.unknown_id 4" when
+  /// samples not logged in full were refused since the last summary and period_s has
+  /// passed since it; nothing otherwise.
+  std::optional<std::string> summary(double now);
+  /// Every count so far by rejection_key (summary.json "rejections", agent stats).
+  std::map<std::string, std::uint64_t> counts() const;
+
+ private:
+  using Table = std::array<std::array<std::uint64_t, kRejectReasons>, kMessageKinds>;
+  double period_s_;
+  double last_summary_ = -1e300;
+  Table total_{}, pending_{};
+};
 
 /// Process states on the status topic.
 enum class ProcessState : std::uint8_t { Ready, Stopping, Waiting, Running, Done };
