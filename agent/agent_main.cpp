@@ -114,8 +114,10 @@ class AgentShell {
           swarm::StatusMessage msg;
           if (!wire::from_idl(s, msg)) return;  // not a state we know: not our world's DONE either
           std::lock_guard<std::mutex> lock(m_);
-          driver_.on_status(wire::participant_of(info), msg);
-          cv_.notify_all();
+          // Only our world's status matters to the main thread (DONE): other agents'
+          // states, and a flood of statuses, must not wake it.
+          if (driver_.on_status(wire::participant_of(info), msg) == swarm::RejectReason::Ok && msg.agent == 0)
+            cv_.notify_all();
         }, wake(), undecodable(swarm::MessageKind::Status));
     sensor_r_ = std::make_unique<SensorReader>(participant_, wire::topic::sensor(id), wire::profile::kStepReader, partition,
         [this](idl::SensorReading&& r, const auto& info) {

@@ -70,10 +70,8 @@ void LockstepCoordinator::summarize_rejections(double now) {
 
 bool LockstepCoordinator::on_status(const PeerKey& from, const StatusMessage& s, double /*now*/) {
   if (s.agent == 0) return false;  // a world's own announcement
-  if (s.state == ProcessState::Ready) {
-    on_ready(from, s);
-    return true;
-  }
+  // A refused READY changes nothing: no wake-up (a flood of them must not spin the loop).
+  if (s.state == ProcessState::Ready) return on_ready(from, s);
   if (s.state != ProcessState::Stopping) {
     refuse(MessageKind::Status, RejectReason::BadState, s.agent, from, "an agent announcing " + std::string(to_string(s.state)));
     return false;
@@ -91,20 +89,30 @@ bool LockstepCoordinator::on_status(const PeerKey& from, const StatusMessage& s,
   return true;
 }
 
-void LockstepCoordinator::on_ready(const PeerKey& from, const StatusMessage& s) {
+bool LockstepCoordinator::on_ready(const PeerKey& from, const StatusMessage& s) {
   const std::int64_t id = s.agent;
-  if (!shape_.in_team(id)) return refuse(MessageKind::Ready, RejectReason::UnknownId, id, from, "not in the team");
-  if (s.world_id != world_id())
-    return refuse(MessageKind::Ready, RejectReason::ForeignWorld, id, from, "READY for world " + s.world_id);
-  if (s.mission_hash != announcement_.mission_hash)
-    return refuse(MessageKind::Ready, RejectReason::WrongMission, id, from,
-                  "mission hash " + s.mission_hash + ", ours is " + announcement_.mission_hash);
-  if (phase_ == Phase::Done) return;
+  if (!shape_.in_team(id)) {
+    refuse(MessageKind::Ready, RejectReason::UnknownId, id, from, "not in the team");
+    return false;
+  }
+  if (s.world_id != world_id()) {
+    refuse(MessageKind::Ready, RejectReason::ForeignWorld, id, from, "READY for world " + s.world_id);
+    return false;
+  }
+  if (s.mission_hash != announcement_.mission_hash) {
+    refuse(MessageKind::Ready, RejectReason::WrongMission, id, from,
+           "mission hash " + s.mission_hash + ", ours is " + announcement_.mission_hash);
+    return false;
+  }
+  if (phase_ == Phase::Done) return false;
   const int i = static_cast<int>(id);
-  if (!held_[i]) return take_over(i, from, "first READY");
+  if (!held_[i]) {
+    take_over(i, from, "first READY");
+    return true;
+  }
   if (holder_[i] == from) {  // said again: a LOST agent that is still alive comes back
     if (phase_ != Phase::Handshake && !world_.active(i)) rejoin_requested_[i] = 1;
-    return;
+    return true;
   }
   // Another process claims a held id. Before the start a holder whose endpoints never
   // matched is replaced at once; during the mission only a LOST holder is. Otherwise the
@@ -112,10 +120,14 @@ void LockstepCoordinator::on_ready(const PeerKey& from, const StatusMessage& s) 
   // a process that READYs first for an unstarted id nor a killed agent still inside its
   // lease can keep the real or restarted agent out.
   const bool replaceable = phase_ == Phase::Handshake ? !matched_(i, holder_[i]) : !world_.active(i);
-  if (replaceable) return take_over(i, from, phase_ == Phase::Handshake ? "holder never matched" : "holder LOST");
+  if (replaceable) {
+    take_over(i, from, phase_ == Phase::Handshake ? "holder never matched" : "holder LOST");
+    return true;
+  }
   candidate_[i] = from;
   refuse(MessageKind::Ready, RejectReason::DuplicateId, id, from,
          "agent " + std::to_string(id) + " is held by " + to_hex(holder_[i]) + "; takes over if that one is LOST");
+  return true;
 }
 
 void LockstepCoordinator::take_over(int id, const PeerKey& to, const char* why) {

@@ -132,7 +132,8 @@ class LockstepCoordinator {
   /// Common checks of a step sample: returns Ok or why it is refused.
   RejectReason admit(MessageKind kind, std::int64_t id, std::uint32_t step, const PeerKey& from, Collector& c,
                      std::vector<std::int64_t>& last_step);
-  void on_ready(const PeerKey& from, const StatusMessage& s);
+  /// True when the READY changed who holds or claims an id (what the loop waits for).
+  bool on_ready(const PeerKey& from, const StatusMessage& s);
   void take_over(int id, const PeerKey& to, const char* why);
   void promote_candidates();
   void close(Collector& c, const char* what);

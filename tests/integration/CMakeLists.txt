@@ -75,3 +75,19 @@ foreach(_case forged_done preempt restart_in_lease)
             ${_scenarios}/scenario1.yaml ${_domain} ${CMAKE_CURRENT_BINARY_DIR}/admission_${_case})
   set_tests_properties(integration.admission.${_case} PROPERTIES TIMEOUT 150 LABELS integration ENVIRONMENT "${_env}")
 endforeach()
+# Resource bounds under abuse (docs/DDS.md, "Bad input"): a flood of 10^5 samples on every
+# step topic; single samples of 10^7 elements and raw CDR with false length fields; an
+# observer started late with --wait-observers. Each compares with an unabused mission.
+foreach(_case flood bounded observer)
+  if(_case STREQUAL flood)
+    set(_domain 128)
+  elseif(_case STREQUAL bounded)
+    set(_domain 129)
+  else()
+    set(_domain 130)
+  endif()
+  add_test(NAME integration.abuse.${_case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/abuse_test.sh ${_case} ${CMAKE_BINARY_DIR} $<TARGET_FILE:swarm-sim>
+            ${_scenarios}/scenario1.yaml ${_domain} ${CMAKE_CURRENT_BINARY_DIR}/abuse_${_case})
+  set_tests_properties(integration.abuse.${_case} PROPERTIES TIMEOUT 180 LABELS integration ENVIRONMENT "${_env}")
+endforeach()

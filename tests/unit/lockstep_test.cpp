@@ -200,12 +200,13 @@ TEST(LockstepHandshake, TimeoutWithNoReadyAtAllNamesEveryId) {
 TEST(LockstepHandshake, ReadyRejectionsUnknownIdForeignWorldWrongMission) {
   Rig r;
   EXPECT_FALSE(r.co.on_status(K1, r.status(0, ProcessState::Ready), 0)) << "agent 0 is a world: ignored";
-  r.co.on_status(K1, r.ready(3), 0);
-  r.co.on_status(K1, r.ready(99), 0);
-  r.co.on_status(K1, r.status(1, ProcessState::Ready, "w2"), 0);
+  // Refused: nothing the loop waits for changed, so no wake-up (a flood must not spin it).
+  EXPECT_FALSE(r.co.on_status(K1, r.ready(3), 0));
+  EXPECT_FALSE(r.co.on_status(K1, r.ready(99), 0));
+  EXPECT_FALSE(r.co.on_status(K1, r.status(1, ProcessState::Ready, "w2"), 0));
   StatusMessage wrong = r.ready(2);
   wrong.mission_hash = "0123456789abcdef";
-  r.co.on_status(K2, wrong, 0);
+  EXPECT_FALSE(r.co.on_status(K2, wrong, 0));
   EXPECT_EQ(r.rejected("ready.unknown_id"), 2u);
   EXPECT_EQ(r.rejected("ready.foreign_world"), 1u);
   EXPECT_EQ(r.rejected("ready.wrong_mission"), 1u);

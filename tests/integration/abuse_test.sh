@@ -1,0 +1,148 @@
+#!/usr/bin/env bash
+# Resource bounds under abuse (docs/DDS.md, "Bad input"), Scenario 1 with swarm-world and
+# four swarm-agent processes; swarm-spoof is the hostile participant.
+#
+#   abuse_test.sh flood    BIN_DIR SWARM_SIM SCENARIO DOMAIN WORKDIR
+#       a normal mission, then one under a flood of 10^5 samples on every step topic
+#       (shares, commands and READYs claiming a new unknown id each, readings and inboxes
+#       for agent 1 from a foreign participant): the mission completes, equals swarm-sim,
+#       every flood sample that arrived is counted (summary.json, agent stats), the logs
+#       hold summary lines, not one per sample, each process's peak RSS stays under twice
+#       its normal figure and the world keeps at least half its steps/s.
+#   abuse_test.sh bounded  ...   the same pair with single samples of 10^7 elements on every
+#       topic (and a 10^7-byte mission text) plus raw CDR with false length fields, a
+#       boolean 7 and a foreign encapsulation: completes, equals swarm-sim, exact counts of
+#       what the transport refused before decoding, RSS under twice the normal figure.
+#   abuse_test.sh observer ...   swarm-world --wait-observers 1; an observer started after
+#       every agent is READY still receives every step of swarm/ground_truth.
+#
+# Prints the figures (steps/s, peak RSS of every process, normal and abused) for the record.
+set -u
+(($# == 6)) || { echo "usage: $0 flood|bounded|observer BIN_DIR SWARM_SIM SCENARIO DOMAIN WORKDIR" >&2; exit 2; }
+mode=$1 bin=$2 sim=$3 scenario=$4 domain=$5 work=$6
+rm -rf "$work"
+mkdir -p "$work"
+# shellcheck source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+spoof=$bin/tests/integration/swarm-spoof
+
+# mission NAME [swarm-spoof args...]: one mission in $work/NAME, the spoof started with it.
+mission() {
+  local name=$1 wid="abuse-$1-$$-$(date +%s%N)" world i rc extra=()
+  shift
+  [[ $mode == observer && $name == observed ]] && extra=(--wait-observers 1)
+  "$bin/world/swarm-world" "$scenario" --domain "$domain" --world-id "$wid" --out "$work/$name/dds" --force --quiet \
+    "${extra[@]}" >"$work/$name.world.out" 2>&1 &
+  world=$!
+  pids+=("$world")
+  for i in 1 2 3 4; do
+    "$bin/agent/swarm-agent" --id "$i" --domain "$domain" --world-id "$wid" --log-dir "$work/$name/dds" \
+      >/dev/null 2>&1 &
+    pids+=($!)
+  done
+  if (($#)); then
+    "$spoof" --domain "$domain" --world-id "$wid" --timeout 90 "$@" >"$work/$name.spoof.out" 2>&1 &
+    pids+=($!)
+  fi
+  if [[ $mode == observer && $name == observed ]]; then
+    wait_for 30 "$work/$name/dds/world.log" "agents READY" || fail "the agents did not become READY"
+    sleep 1  # without --wait-observers the mission would be hundreds of steps in by now
+    "$spoof" --domain "$domain" --world-id "$wid" --observe --timeout 60 >"$work/$name.observer.json" \
+      2>"$work/$name.observer.err" &
+    observer=$!
+    pids+=("$observer")
+  fi
+  wait "$world"
+  rc=$?
+  ((rc == 0)) || fail "$name: swarm-world exited with $rc (see $work/$name/dds/world.log, $work/$name.world.out)"
+  for i in "${pids[@]}"; do wait "$i" 2>/dev/null; done
+  pids=()
+}
+
+check_same_as_sim() {
+  [[ -d $work/sim ]] || "$sim" "$scenario" --out "$work/sim" --quiet || fail "swarm-sim failed"
+  bash "$(dirname "${BASH_SOURCE[0]}")/../compare_runs.sh" "$work/$1/dds" "$work/sim" || fail "$1: differs from swarm-sim"
+}
+
+if [[ $mode == observer ]]; then
+  mission observed
+  cat "$work/observed.observer.json"
+  python3 - "$work/observed/dds/metrics.csv" "$work/observed.observer.json" <<'EOF' || fail "the observer missed steps"
+import json, sys
+steps = sum(1 for _ in open(sys.argv[1])) - 1
+seen = json.load(open(sys.argv[2]))
+print(f"mission steps {steps}; observer received {seen['steps']} (first {seen['first']}, last {seen['last']})")
+sys.exit(0 if seen["steps"] == steps and seen["first"] == 0 and seen["last"] == steps - 1 else 1)
+EOF
+  echo "PASS"
+  exit 0
+fi
+
+mission normal
+check_same_as_sim normal
+if [[ $mode == flood ]]; then
+  mission abused --flood share --flood command --flood status --flood sensor --flood inbox --distinct-ids \
+    --count 100000 --victim 1 --flood-at 20
+else
+  mission abused --oversize share --oversize command --oversize status --oversize sensor --oversize inbox \
+    --oversize mission --elements 10000000 --raw share --raw command --raw status --raw sensor --raw inbox \
+    --victim 1 --flood-at 20
+fi
+cat "$work/abused.spoof.out"
+check_same_as_sim abused
+
+python3 - "$mode" "$work/normal/dds" "$work/abused/dds" <<'EOF' || fail "bounds not kept (see above)"
+import glob, json, os, sys
+mode, normal, abused = sys.argv[1:]
+def figures(d):
+    s = json.load(open(os.path.join(d, "summary.json")))
+    rss = {"world": s["process"]["peak_rss_kb"]}
+    agents = {}
+    for f in sorted(glob.glob(os.path.join(d, "agent-*.stats.json"))):
+        a = json.load(open(f))
+        rss[f"agent {a['agent']}"] = a["peak_rss_kb"]
+        agents[a["agent"]] = a
+    return s, rss, agents
+s0, rss0, _ = figures(normal)
+s1, rss1, agents = figures(abused)
+ok = True
+sps0, sps1 = s0["process"]["steps_per_s"], s1["process"]["steps_per_s"]
+print(f"steps/s: normal {sps0:.0f}, abused {sps1:.0f} (ratio {sps1 / sps0:.2f})")
+for p in rss0:
+    print(f"peak RSS {p}: normal {rss0[p]} kB, abused {rss1[p]} kB (x{rss1[p] / rss0[p]:.2f})")
+    if rss1[p] > 2 * rss0[p]:
+        print(f"  {p}: peak RSS over twice its normal figure"); ok = False
+if sps1 < 0.5 * sps0:
+    print("  less than half the normal steps/s"); ok = False
+rej, victim = s1["rejections"], agents[1]["rejections"]
+print("world rejections:", json.dumps(rej, sort_keys=True))
+print("agent 1 rejections:", json.dumps(victim, sort_keys=True))
+lines = {p: sum(1 for _ in open(f)) for p, f in [("world", os.path.join(abused, "world.log")),
+                                                 ("agent 1", os.path.join(abused, "agent-1.log"))]}
+print("log lines:", lines)
+if mode == "flood":
+    # Every kind arrived (a reliable KEEP_LAST writer drops what its readers cannot take in time,
+    # so not all 10^5) and was refused; nothing else was.
+    for k in ["share.unknown_id", "command.unknown_id", "ready.unknown_id"]:
+        if not 0 < rej.get(k, 0) <= 100000: print(f"  {k}: {rej.get(k)}"); ok = False
+    for k in ["reading.foreign_participant", "inbox.foreign_participant"]:
+        if not 0 < victim.get(k, 0) <= 100000: print(f"  agent 1 {k}: {victim.get(k)}"); ok = False
+    if set(rej) - {"share.unknown_id", "command.unknown_id", "ready.unknown_id"}:
+        print("  unexpected world rejections"); ok = False
+    # One line per kind.reason, then one summary a second: a few dozen, not 10^5.
+    for p, n in lines.items():
+        if n > 200: print(f"  {p}: {n} log lines"); ok = False
+else:
+    # Raw CDR: a length over the bound (too_large), a length past the end, a boolean 7
+    # (sharing, reading), a foreign encapsulation (bad_encoding). The 10^7-element samples
+    # and the 10 MB raw ones are larger than the readers' payload size: the middleware
+    # drops them before reassembly, so they are in no count.
+    want = {"share.too_large": 1, "share.bad_encoding": 3, "command.too_large": 1, "command.bad_encoding": 2,
+            "status.too_large": 1, "status.bad_encoding": 2}
+    want_victim = {"reading.too_large": 1, "reading.bad_encoding": 3, "inbox.too_large": 1,
+                   "inbox.bad_encoding": 2, "status.too_large": 1, "status.bad_encoding": 2}
+    if rej != want: print(f"  world: expected {want}"); ok = False
+    if victim != want_victim: print(f"  agent 1: expected {want_victim}"); ok = False
+sys.exit(0 if ok else 1)
+EOF
+echo "PASS"
