@@ -14,7 +14,7 @@
                  late (or restarted) get the mission and the world gets their READY.
   swarm_truth_*  ground truth for observers: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 16
                  (a reader that matches while the first steps are written still gets
-                 them; swarm-world --wait-observers N waits for N readers before step 0).
+                 them; the option wait-observers of swarm-world waits for N readers before step 0).
 
   Bounds (docs/DDS.md, "Bad input"): every reader has PREALLOCATED history memory and
   resource limits. Its payloads are the type's payload size, which swarmsearch sets from

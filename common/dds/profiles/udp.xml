@@ -74,6 +74,12 @@
     <data_reader profile_name="swarm_step_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+          <allocated_samples>1</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -83,7 +89,7 @@
       <times>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <data_writer profile_name="swarm_state_writer">
@@ -104,13 +110,19 @@
     <data_reader profile_name="swarm_state_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+          <allocated_samples>1</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
     <data_writer profile_name="swarm_truth_writer">
@@ -119,7 +131,7 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
@@ -131,13 +143,19 @@
     <data_reader profile_name="swarm_truth_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+          <allocated_samples>1</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
   </profiles>
 </dds>
