@@ -6,7 +6,7 @@
 # live agent holds, with a wrong mission hash and for another world, and writing
 # Share/Command/MapTelemetry claiming an unknown id and agent 2. Checks: every bad
 # sample is refused, counted in summary.json "rejections" (exact counts for the
-# injected ones) and logged once per kind, reason, claimed id and source; the run equals
+# injected ones), the first of each kind.reason logged in full (docs/DDS.md); the run equals
 # swarm-sim byte for byte; nothing is left behind.
 #
 #   spoof_test.sh BIN_DIR SWARM_SIM SCENARIO DOMAIN WORKDIR
@@ -59,7 +59,8 @@ print("rejections:", json.dumps(rej, sort_keys=True))
 ok = True
 # Injected once by the legit agent 4 at step 20: exact counts.
 exact = {"share.wrong_step": 1, "share.bad_size": 1, "share.non_finite": 2, "share.duplicate": 1,
-         "command.wrong_step": 1, "command.bad_turn": 1, "command.bad_size": 1, "command.non_finite": 2,
+         # a map one float too long is over the mission's bound: refused before decoding
+         "command.wrong_step": 1, "command.bad_turn": 1, "command.too_large": 1, "command.non_finite": 2,
          "command.duplicate": 1,
          "ready.unknown_id": 1, "ready.duplicate_id": 1, "ready.wrong_mission": 1}
 for k, v in exact.items():
@@ -85,10 +86,11 @@ expect_logged = [(k.split(".")[0], k.split(".")[1], a) for k, a in
 for key in expect_logged:
     if by_reason[key] != 1:
         print(f"  {key}: logged {by_reason[key]} times, expected once"); ok = False
-# Every counted reason was logged.
+# Every counted reason was logged (refusals before decoding name no sender).
+undecoded = {m.groups() for m in map(re.compile(r"refused a (\w+) before decoding it: (\w+)").search, log) if m}
 for k in rej:
     kind, reason = k.split(".", 1)
-    if not any(kd == kind and r == reason for kd, r, _ in by_reason):
+    if not any(kd == kind and r == reason for kd, r, _ in by_reason) and (kind, reason) not in undecoded:
         print(f"  {k} counted but never logged"); ok = False
 sys.exit(0 if ok else 1)
 EOF
