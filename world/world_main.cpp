@@ -135,7 +135,7 @@ class WorldShell {
     }
     const double wall = swarm::now_s() - t_start;
     auto done = coord_.done_status();
-    coord_.summarize_rejections(swarm::now_s() + 1e9);  // whatever is left, now
+    coord_.summarize_rejections(swarm::now_s());
     auto notices = coord_.take_notices();
     lock.unlock();
     progress.finish();
