@@ -12,6 +12,8 @@
 #   --domain D      DDS domain id 0..232 (default $SWARM_DOMAIN_ID, else 42)
 #   --secure DIR    DDS Security with the credentials of `swarm keys DIR --agents N`:
 #                   the world uses DIR/world, agent i DIR/agent-<i> (docs/DEPLOYMENT.md)
+#   --wait-observers N  the world waits (up to 60 s) for N swarm/ground_truth readers
+#                   before step 0 (observers started alongside miss no step)
 #   --out, -o DIR   run folder (default runs/<name>-seed<seed>-<time>)
 #   --seed S        override the scenario's seed
 #   --set KEY=VALUE override a config key, e.g. --set sensor.p_detect=0.7 (repeatable)
@@ -68,6 +70,8 @@ domain_opts=()
 [[ -n $opt_domain ]] && domain_opts=(--domain "$opt_domain")
 # --secure goes with the domain: every process checks its own credentials before DDS starts.
 [[ -n $opt_secure ]] && domain_opts+=(--secure "$opt_secure")
+observer_opts=()
+[[ -n $opt_wait_observers ]] && observer_opts=(--wait-observers "$opt_wait_observers")
 quiet=$opt_quiet
 
 world_bin=$(find_bin swarm-world world) || exit 1
@@ -101,7 +105,7 @@ set -m  # every background job in its own process group
 # -q: the world's log lines (also in DIR/world.log) go to DIR/world.stderr, shown on failure
 world_err=/dev/stderr
 ((quiet)) && world_err=$out/world.stderr
-"$world_bin" "$scenario" "${world_opts[@]}" --force --out "$out" "${domain_opts[@]}" --world-id "$world_id" \
+"$world_bin" "$scenario" "${world_opts[@]}" --force --out "$out" "${domain_opts[@]}" "${observer_opts[@]}" --world-id "$world_id" \
   2>"$world_err" &
 world_pid=$!
 
