@@ -27,7 +27,9 @@
 # and SIGTERM are forwarded once to every child; the world still writes the run folder.
 # When the world exits the agents get a few seconds to see DONE, then the agents' group
 # is terminated, so no process is left behind. Exit code: the world's (0 complete,
-# 1 failure, 2 bad input, 3 step limit, 130 interrupted). Agent logs: DIR/agent-<id>.log.
+# 1 failure, 2 bad input, 3 step limit, 130 interrupted, 128 + N killed by signal N: then
+# summary.json says status "crashed", see launch/tools/finish_crashed.py). Agent logs:
+# DIR/agent-<id>.log.
 set -u
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -137,10 +139,19 @@ done
 case $world_rc in
   0 | 3 | 130) ;;
   *)
-    echo "$prog: error: swarm-world exited with code $world_rc (log: $out/world.log)" >&2
+    if ((world_rc > 128)); then
+      echo "$prog: error: swarm-world was killed by signal $((world_rc - 128)) (log: $out/world.log)" >&2
+    else
+      echo "$prog: error: swarm-world exited with code $world_rc (log: $out/world.log)" >&2
+    fi
     ((quiet)) && tail -n 5 "$out/world.stderr" 2>/dev/null | sed 's/^/    /' >&2
     ;;
 esac
+# A world that died left summary.json at status "running": close the folder (rows up to
+# its last checkpoint, status "crashed" with the exit status or signal).
+if [[ -f $out/summary.json ]] && ! python3 "$here/tools/finish_crashed.py" "$out" "$world_rc"; then
+  echo "$prog: error: could not close the run folder $out" >&2
+fi
 # the same lines are in world.log: keep the copy only when the world failed
 ((quiet)) && [[ $world_rc == 0 || $world_rc == 3 || $world_rc == 130 ]] && rm -f "$out/world.stderr"
 

@@ -174,6 +174,16 @@ void RunRecorder::finish(const std::string& status, const std::string& reason,
             << detail << '\n';
     ended_ = true;
   }
+  write_summary();
+}
+
+void RunRecorder::checkpoint() {
+  if (summary_.status != "running") return;  // finished: the folder is final
+  write_summary();
+}
+
+void RunRecorder::write_summary() {
+  // The CSVs first: summary.json's `steps` never names a step whose rows are not on disk.
   metrics_.flush();
   trajectories_.flush();
   events_.flush();

@@ -72,6 +72,11 @@ class RunRecorder {
   RunRecorder& operator=(const RunRecorder&) = delete;
 
   void record(const StepRecord& rec);
+  /// Makes the folder complete up to the last recorded step: flushes the CSVs, then
+  /// rewrites summary.json (status "running", `steps` = the steps recorded). A process
+  /// that dies after this leaves a folder that launch/tools/finish_crashed.py closes
+  /// (rows past `steps` dropped, status "crashed").
+  void checkpoint();
   /// Writes summary.json (idempotent: the last call wins) and flushes the CSVs. Once the
   /// status is final ("running" is not), events.csv ends with a mission_end row: the
   /// world's own, or, for a mission that stopped without one (Ctrl-C, a handshake
@@ -83,6 +88,7 @@ class RunRecorder {
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
+  void write_summary();
   std::filesystem::path dir_;
   double dt_;
   int cells_x_;

@@ -25,13 +25,14 @@ namespace {
 
 namespace wire = swarm::dds;  // the DDS side: participant, topics, conversions
 namespace idl = swarm::idl;
-using Clock = std::chrono::steady_clock;
+constexpr double kCheckpointS = 0.1;  // run folder on disk at least this often (s of wall clock)
 
 class WorldShell {
  public:
   WorldShell(swarm::World& world, int domain, const std::string& world_id, swarm::LockstepCoordinator::Options opt,
              std::shared_ptr<spdlog::logger> log)
       : log_(std::move(log)),
+        world_(world),
         coord_(world, world_id, opt, [this](int id, const swarm::PeerKey& k) { return matched(id, k); }),
         partition_(wire::mission_partition(world_id)),
         // Room for two steps of inboxes (N of N - 1 float maps) in shared memory.
@@ -68,10 +69,10 @@ class WorldShell {
     cv_.notify_all();
   }
   bool stopped() { std::lock_guard<std::mutex> lock(m_); return stop_; }
-  std::map<std::string, std::uint64_t> rejections() { std::lock_guard<std::mutex> lock(m_); return coord_.rejections(); }
 
-  /// The handshake, the lock-step loop until the mission ends or stop(), then DONE.
-  void run(swarm::RunRecorder& recorder, swarm::ProgressLine& progress) {
+  /// The handshake, the lock-step loop until the mission ends or stop(), the finished run
+  /// folder, then DONE. `t0`: when the process started the mission (wall_time_s).
+  void run(swarm::RunRecorder& recorder, swarm::ProgressLine& progress, double t0_wall) {
     auto announcement = wire::to_idl(coord_.announcement());
     if (!mission_w_.write(announcement)) throw wire::DdsError("cannot publish the mission");
     publish(coord_.waiting_status());
@@ -90,6 +91,7 @@ class WorldShell {
       lock.lock();
     }
     const double t_start = swarm::now_s();
+    double last_checkpoint = t_start;
     while (!coord_.done()) {
       const double t = swarm::now_s(), start_at = coord_.next_step_at(t);
       if (start_at > t) cv_.wait_until(lock, swarm::at_s(start_at), [&] { return stop_; });
@@ -117,6 +119,11 @@ class WorldShell {
       lock.unlock();
       swarm::log_notices(*log_, notices);
       recorder.record(rec);
+      // A crash loses at most kCheckpointS of steps (launch/tools/finish_crashed.py).
+      if (const double t_now = swarm::now_s(); t_now - last_checkpoint >= kCheckpointS) {
+        recorder.checkpoint();
+        last_checkpoint = t_now;
+      }
       truth_w_.write(truth);
       progress.update(rec.metrics);
       lock.lock();
@@ -126,6 +133,16 @@ class WorldShell {
     const double wall = swarm::now_s() - t_start;
     auto done = coord_.done_status();
     auto notices = coord_.take_notices();
+    auto& extra = recorder.summary().extra;
+    const double steps = std::max<std::uint64_t>(steps_, 1);
+    extra["steps_per_s"] = wall > 0 ? steps_ / wall : 0;
+    extra["payload_bytes_to_agents_per_step"] = bytes_out_ / steps;
+    extra["payload_bytes_from_agents_per_step"] = coord_.bytes_in() / steps;
+    phases_.write(extra, "phase_ms_per_step", steps);
+    extra["wall_time_s"] = swarm::now_s() - t0_wall;
+    // The run folder is final before DONE: whatever happens while the agents leave
+    // (a transport fault at teardown), the mission's results are on disk.
+    recorder.finish(swarm::to_string(world_.status()), world_.abort_reason(), coord_.rejections());
     lock.unlock();
     progress.finish();
     swarm::log_notices(*log_, notices);
@@ -133,12 +150,6 @@ class WorldShell {
     lock.lock();
     if (!cv_.wait_for(lock, std::chrono::seconds(3), [&] { return coord_.done_acknowledged(); }))
       log_->warn("not every agent acknowledged DONE within 3 s");
-    auto& extra = recorder.summary().extra;
-    const double steps = std::max<std::uint64_t>(steps_, 1);
-    extra["steps_per_s"] = wall > 0 ? steps_ / wall : 0;
-    extra["payload_bytes_to_agents_per_step"] = bytes_out_ / steps;
-    extra["payload_bytes_from_agents_per_step"] = coord_.bytes_in() / steps;
-    phases_.write(extra, "phase_ms_per_step", steps);
   }
 
  private:
@@ -185,6 +196,7 @@ class WorldShell {
   std::mutex m_;
   std::condition_variable cv_;
   bool stop_ = false;
+  swarm::World& world_;  // its status and abort reason close the run folder; guarded by m_
   swarm::LockstepCoordinator coord_;  // guarded by m_
   std::string partition_;
   std::uint64_t bytes_out_ = 0, steps_ = 0;
@@ -248,11 +260,8 @@ int main(int argc, char** argv) {
       shell.stop();
     });
     swarm::ProgressLine progress(opt.quiet, world.resolved().targets.size());
-    const auto t0 = Clock::now();
-    shell.run(recorder, progress);
-    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    recorder.summary().extra["wall_time_s"] = wall;
-    recorder.finish(swarm::to_string(world.status()), world.abort_reason(), shell.rejections());
+    shell.run(recorder, progress, swarm::now_s());
+    const double wall = recorder.summary().extra["wall_time_s"];
     log->info("mission {} after {} steps, wall {:.2f} s", swarm::to_string(world.status()), world.step(), wall);
     if (!opt.quiet) swarm::print_summary(recorder.summary(), wall, opt.out_dir);
     signals.set_handler(nullptr);

@@ -32,7 +32,12 @@ add_test(NAME integration.interrupt
 add_test(NAME integration.rejoin
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rejoin_test.sh ${CMAKE_BINARY_DIR} ${_scenarios}/scenario1.yaml 104
           ${CMAKE_CURRENT_BINARY_DIR}/rejoin)
-set_tests_properties(integration.interrupt integration.rejoin PROPERTIES
+# The world killed mid-mission (SIGABRT, SIGKILL): exit 128 + signal, the run folder
+# complete up to its last checkpoint, summary.json status "crashed" with the signal.
+add_test(NAME integration.crash
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crash_test.sh ${_run_mission} ${_scenarios}/scenario1.yaml 136
+          ${CMAKE_CURRENT_BINARY_DIR}/crash)
+set_tests_properties(integration.interrupt integration.rejoin integration.crash PROPERTIES
   TIMEOUT 120
   LABELS integration
   ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_QOS_FILE=${PROJECT_SOURCE_DIR}/common/dds/swarm_qos.xml")

@@ -133,5 +133,37 @@ TEST(RunRecorder, CompletedRunKeepsTheWorldsMissionEnd) {
   std::filesystem::remove_all(dir);
 }
 
+int lines_of(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+// checkpoint() puts every recorded step on disk and says how many in summary.json
+// (status still "running"): what launch/tools/finish_crashed.py relies on after a crash.
+TEST(RunRecorder, CheckpointPutsTheRecordedStepsOnDisk) {
+  const auto dir = std::filesystem::temp_directory_path() / ("swarm-recorder-test3-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  MissionConfig cfg;
+  cfg.time.max_steps = 100;
+  EmbeddedEngine engine(cfg);
+  RunRecorder recorder(dir, engine.world().config(), engine.world().resolved());
+  std::atomic<bool> stop{false};
+  int steps = 0;
+  engine.run(nullptr, [&](const StepRecord& rec) { recorder.record(rec); stop = ++steps == 7; }, &stop);
+  recorder.checkpoint();
+  // Read while the recorder is alive (its streams not yet closed).
+  EXPECT_EQ(lines_of(dir / "metrics.csv"), 1 + 7);
+  EXPECT_EQ(lines_of(dir / "trajectories.csv"), 1 + 7 * cfg.team.size);
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  EXPECT_EQ(j["status"], "running");
+  EXPECT_EQ(j["steps"], 7);
+  recorder.finish("aborted", "interrupted", {});
+  recorder.checkpoint();  // a final folder stays final
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir / "summary.json"))["status"], "aborted");
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace swarm
