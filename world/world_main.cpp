@@ -85,6 +85,7 @@ class WorldShell {
     if (stop_) coord_.abort("interrupted");
     else if (!coord_.ready_to_start()) coord_.fail_handshake(swarm::now_s() - t0);
     else log_->info("all {} agents READY after {:.2f} s", coord_.announcement().team_size, swarm::now_s() - t0);
+    handshake_s_ = swarm::now_s() - t0;
     if (!coord_.done()) {
       const auto running = coord_.start(swarm::now_s());
       lock.unlock();  // our own status reader gets the sample in this thread, and takes m_
@@ -143,6 +144,7 @@ class WorldShell {
     extra["payload_bytes_from_agents_per_step"] = coord_.bytes_in() / steps;
     phases_.write(extra, "phase_ms_per_step", steps);
     extra["wall_time_s"] = swarm::now_s() - t0_wall;
+    extra["handshake_s"] = handshake_s_;
     // The run folder is final before DONE: whatever happens while the agents leave
     // (a transport fault at teardown), the mission's results are on disk.
     recorder.finish(swarm::to_string(world_.status()), world_.abort_reason(), coord_.rejections());
@@ -204,6 +206,7 @@ class WorldShell {
   swarm::LockstepCoordinator coord_;  // guarded by m_
   std::string partition_;
   std::uint64_t bytes_out_ = 0, steps_ = 0;
+  double handshake_s_ = 0;  // until every agent was READY and matched (or the handshake ended)
   swarm::PhaseClock phases_{{"readings", "wait_shares", "relay", "inboxes", "wait_commands", "finish"}, 0};
 
   // DDS entities last: constructed after, closed before, the state their callbacks touch.

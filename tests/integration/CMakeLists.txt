@@ -23,6 +23,11 @@ swarm_equivalence_test(scenario2 ${_scenarios}/scenario1.yaml 102 --set comm.ran
 swarm_equivalence_test(loss_delay ${_scenarios}/scenario1.yaml 115 --set comm.range_m=1000 --set comm.loss_prob=0.2
                        --set comm.delay_steps=2)
 
+# 32 agent processes (random placement, R_c = 1000 m so deliveries differ per agent),
+# 150 steps: the relay and deliveries give the same files as the embedded engine.
+swarm_equivalence_test(n32 ${_scenarios}/scenario1.yaml 171 --set team.size=32 --set team.placement=random
+                       --set time.max_steps=150 --set comm.range_m=1000)
+
 # Ctrl-C to the launcher: exit 130, run folder written, nothing left behind.
 add_test(NAME integration.interrupt
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh ${_run_mission} ${_scenarios}/scenario1.yaml 103
