@@ -27,6 +27,9 @@ swarm_equivalence_test(loss_delay ${_scenarios}/scenario1.yaml 115 --set comm.ra
 # 150 steps: the relay and deliveries give the same files as the embedded engine.
 swarm_equivalence_test(n32 ${_scenarios}/scenario1.yaml 171 --set team.size=32 --set team.placement=random
                        --set time.max_steps=150 --set comm.range_m=1000)
+# 33 processes: alone, so that the others' step deadlines do not starve (a parallel
+# integration.rejoin lost all its agents at once while this ran beside it).
+set_tests_properties(integration.equivalence.n32 PROPERTIES RUN_SERIAL TRUE)
 
 # Ctrl-C to the launcher: exit 130, run folder written, nothing left behind.
 add_test(NAME integration.interrupt
