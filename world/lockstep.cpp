@@ -269,21 +269,21 @@ void LockstepCoordinator::close(Collector& c, const char* what) {
                                             world_.config().runtime.step_timeout_s));
 }
 
-RelayPlan LockstepCoordinator::relay(double now) {
+std::vector<Inbox> LockstepCoordinator::relay(double now) {
   if (phase_ != Phase::Share) throw std::logic_error("LockstepCoordinator::relay: not in the share phase");
   close(shares_c_, "share");
-  RelayPlan plan = world_.relay_plan(shares_);
+  std::vector<Inbox> inboxes = world_.relay(shares_);
   shares_.clear();
   commands_c_.expected.assign(n_ + 1, 0);
   commands_c_.received.assign(n_ + 1, 0);
-  for (auto& d : plan.deliveries) {
-    d.recipient = holder_[d.dst];
-    commands_c_.expected[d.dst] = 1;
+  for (auto& b : inboxes) {
+    b.recipient = holder_[b.dst];
+    commands_c_.expected[b.dst] = 1;
   }
-  commands_c_.missing = plan.deliveries.size();
+  commands_c_.missing = inboxes.size();
   deadline_ = now + world_.config().runtime.step_timeout_s;
   phase_ = Phase::Act;
-  return plan;
+  return inboxes;
 }
 
 StepRecord LockstepCoordinator::finish(double /*now*/) {

@@ -91,7 +91,7 @@ std::vector<SensorReading> World::sense() {
   return out;
 }
 
-RelayPlan World::relay_plan(const std::vector<Share>& shares) {
+std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
   const int n = cfg_.team.size;
   std::vector<const Share*> valid(n, nullptr);
   for (const auto& s : shares) {
@@ -105,14 +105,11 @@ RelayPlan World::relay_plan(const std::vector<Share>& shares) {
     last_links_[id - 1] = s.links;
   }
 
-  // Who hears whom (range, loss); each share heard by anyone goes into the relay once.
-  RelayPlan now;
-  now.relay.step = step_;
-  std::vector<std::uint8_t> heard(n, 0);
+  std::vector<Inbox> now;
   for (int dst : active_agents()) {
-    Delivery d;
-    d.step = step_;
-    d.dst = static_cast<std::uint32_t>(dst);
+    Inbox box;
+    box.step = step_;
+    box.dst = static_cast<std::uint32_t>(dst);
     const Vec2 pd = grid_.centre(poses_[dst - 1].cell);
     for (int src = 1; src <= n; ++src) {
       if (src == dst || !valid[src - 1]) continue;
@@ -125,37 +122,26 @@ RelayPlan World::relay_plan(const std::vector<Share>& shares) {
         ++dropped_this_step_;
         continue;
       }
-      d.srcs.push_back(static_cast<std::uint32_t>(src));
-      heard[src - 1] = 1;
+      box.shares.push_back(*valid[src - 1]);
     }
-    now.deliveries.push_back(std::move(d));
+    now.push_back(std::move(box));
   }
-  for (int src = 1; src <= n; ++src)
-    if (heard[src - 1]) now.relay.shares.push_back(*valid[src - 1]);
   if (cfg_.comm.delay_steps == 0) return now;
 
   // Delay: what was sent at step k arrives at step k + d, addressed to whoever is
-  // active then; until then deliveries are empty.
+  // active then; until then inboxes are empty.
   delayed_.push_back(std::move(now));
-  RelayPlan out;
-  out.relay.step = step_;
-  const bool due = static_cast<int>(delayed_.size()) > cfg_.comm.delay_steps;
-  std::vector<std::uint8_t> delivered(n, 0);
+  std::vector<Inbox> out;
   for (int dst : active_agents()) {
-    Delivery d;
-    d.step = step_;
-    d.dst = static_cast<std::uint32_t>(dst);
-    if (due)
-      for (auto& old : delayed_.front().deliveries)
-        if (static_cast<int>(old.dst) == dst) d.srcs = std::move(old.srcs);
-    for (auto src : d.srcs) delivered[src - 1] = 1;
-    out.deliveries.push_back(std::move(d));
+    Inbox box;
+    box.step = step_;
+    box.dst = static_cast<std::uint32_t>(dst);
+    if (static_cast<int>(delayed_.size()) > cfg_.comm.delay_steps)
+      for (auto& old : delayed_.front())
+        if (static_cast<int>(old.dst) == dst) box.shares = std::move(old.shares);
+    out.push_back(std::move(box));
   }
-  if (due) {
-    for (auto& sh : delayed_.front().relay.shares)
-      if (delivered[sh.src - 1]) out.relay.shares.push_back(std::move(sh));
-    delayed_.pop_front();
-  }
+  if (static_cast<int>(delayed_.size()) > cfg_.comm.delay_steps) delayed_.pop_front();
   return out;
 }
 

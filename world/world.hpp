@@ -103,10 +103,8 @@ class World {
 
   /// Phase 3: validates the shares of this step and relays each to the active agents in
   /// range R_c (by the world's own poses, not the claimed ones), with loss and delay.
-  /// Returns each delivered share once and one delivery per active agent, in id order.
-  RelayPlan relay_plan(const std::vector<Share>& shares);
-  /// relay_plan as one inbox per active agent, in id order (the embedded engine).
-  std::vector<Inbox> relay(const std::vector<Share>& shares) { return inboxes_of(relay_plan(shares)); }
+  /// Returns one inbox per active agent, in id order.
+  std::vector<Inbox> relay(const std::vector<Share>& shares);
 
   /// Phase 4: applies the commands (agents without one fly autopilot), computes metrics
   /// and events from their fused maps, advances to the next step.
@@ -163,7 +161,7 @@ class World {
   std::vector<std::int64_t> detected_at_, confirmed_at_;  // per target, -1: not yet
   std::vector<std::uint8_t> false_confirmed_;
   std::vector<std::vector<std::uint32_t>> last_links_;    // maintained links per agent (from shares)
-  std::deque<RelayPlan> delayed_;                          // relays waiting for delivery
+  std::deque<std::vector<Inbox>> delayed_;                // inboxes waiting for delivery
   std::uint64_t sent_this_step_ = 0, dropped_this_step_ = 0;
   std::uint64_t total_sent_ = 0, total_dropped_ = 0;
   std::map<std::string, std::uint64_t> rejection_counts_;

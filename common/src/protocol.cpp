@@ -2,7 +2,6 @@
 
 #include <cstdio>
 #include <stdexcept>
-#include <utility>
 
 namespace swarm {
 
@@ -25,7 +24,6 @@ const char* to_string(MessageKind k) {
     case MessageKind::Share: return "share";
     case MessageKind::Inbox: return "inbox";
     case MessageKind::Command: return "command";
-    case MessageKind::Relay: return "relay";
   }
   return "?";
 }
@@ -50,7 +48,6 @@ const char* to_string(RejectReason r) {
     case RejectReason::BadLink: return "bad_link";
     case RejectReason::BadState: return "bad_state";
     case RejectReason::NonViableTurn: return "non_viable_turn";
-    case RejectReason::NotRelayed: return "not_relayed";
   }
   return "?";
 }
@@ -85,48 +82,8 @@ RejectReason check_message(const Share& s, const MissionShape& shape) {
   return RejectReason::Ok;
 }
 
-RejectReason check_message(const Relay& r, const MissionShape& shape) {
-  std::int64_t previous = 0;
-  for (const auto& s : r.shares) {
-    if (!shape.in_team(s.src)) return RejectReason::UnknownId;
-    if (s.src <= previous) return RejectReason::Duplicate;
-    previous = s.src;
-  }
-  return RejectReason::Ok;
-}
-
-RejectReason check_message(const Delivery& d, const MissionShape& shape) {
-  if (!shape.in_team(d.dst)) return RejectReason::UnknownId;
-  std::int64_t previous = 0;
-  for (auto src : d.srcs) {
-    if (!shape.in_team(src)) return RejectReason::UnknownId;
-    if (src <= previous) return RejectReason::Duplicate;
-    if (src == d.dst) return RejectReason::BadLink;
-    previous = src;
-  }
-  return RejectReason::Ok;
-}
-
-RejectReason assemble_inbox(const Relay& relay, const Delivery& d, Inbox& out) {
-  if (relay.step != d.step) return RejectReason::NotRelayed;
-  Inbox box{d.step, d.dst, d.recipient, {}};
-  box.shares.reserve(d.srcs.size());
-  auto it = relay.shares.begin();
-  for (auto src : d.srcs) {  // both ascending: one pass
-    while (it != relay.shares.end() && it->src < src) ++it;
-    if (it == relay.shares.end() || it->src != src) return RejectReason::NotRelayed;
-    box.shares.push_back(*it);
-  }
-  out = std::move(box);
-  return RejectReason::Ok;
-}
-
-std::vector<Inbox> inboxes_of(const RelayPlan& plan) {
-  std::vector<Inbox> out(plan.deliveries.size());
-  for (std::size_t i = 0; i < out.size(); ++i)
-    if (assemble_inbox(plan.relay, plan.deliveries[i], out[i]) != RejectReason::Ok)
-      throw std::logic_error("inboxes_of: a delivery names a share its relay does not carry");
-  return out;
+RejectReason check_message(const Inbox& b, const MissionShape& shape) {
+  return shape.in_team(b.dst) ? RejectReason::Ok : RejectReason::UnknownId;
 }
 
 RejectReason check_message(const AgentOutput& a, const MissionShape& shape) {

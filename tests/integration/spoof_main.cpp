@@ -51,8 +51,7 @@ struct Shared {
   bool running = false, done = false;
   std::uint32_t truth_step = 0;
   std::deque<swarm::SensorReading> readings;
-  std::deque<swarm::Relay> relays;
-  std::deque<swarm::Delivery> deliveries;
+  std::deque<swarm::Inbox> inboxes;
   std::function<void()> wake() {
     return [this] {
       { std::lock_guard<std::mutex> l(m); }
@@ -220,17 +219,14 @@ void run_preempter(int domain, const std::string& wid, int id, double timeout) {
   Observer obs(node, sh, wid);
   R<idl::SensorReading, idl::SensorReadingPubSubType> sensor(node, dds::topic::sensor(id), dds::profile::kStepReader,
                                                             dds::mission_partition(wid), [](auto&&, const auto&) {});
-  R<idl::Relay, idl::RelayPubSubType> relay(node, dds::topic::kRelay, dds::profile::kStepReader,
+  R<idl::Inbox, idl::InboxPubSubType> inbox(node, dds::topic::inbox(id), dds::profile::kStepReader,
                                             dds::mission_partition(wid), [](auto&&, const auto&) {});
-  R<idl::Delivery, idl::DeliveryPubSubType> inbox(node, dds::topic::inbox(id), dds::profile::kStepReader,
-                                                  dds::mission_partition(wid), [](auto&&, const auto&) {});
   StepWriters out(node, sh, wid);
   Closer closer{node};
   if (!wait_for(sh, timeout, [&] { return sh.mission.has_value(); })) return;
   const auto w = *sh.world;
   wait_for(sh, timeout, [&] {
-    return sensor.matched_with(w) && relay.matched_with(w) && inbox.matched_with(w) && out.share.matched_with(w) &&
-           out.command.matched_with(w);
+    return sensor.matched_with(w) && inbox.matched_with(w) && out.share.matched_with(w) && out.command.matched_with(w);
   });
   out.ready(static_cast<std::uint32_t>(id), wid, sh.mission->mission_hash());
   std::cerr << "swarm-spoof: READY for agent " << id << " announced\n";
@@ -250,19 +246,11 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
         sh.cv.notify_all();
       },
       sh.wake());
-  R<idl::Relay, idl::RelayPubSubType> relay(
-      node, dds::topic::kRelay, dds::profile::kStepReader, dds::mission_partition(wid),
-      [&sh](idl::Relay&& r, const auto& info) {
-        std::lock_guard<std::mutex> l(sh.m);
-        if (sh.world && dds::participant_of(info) == *sh.world) sh.relays.push_back(dds::from_idl(std::move(r)));
-        sh.cv.notify_all();
-      },
-      sh.wake());
-  R<idl::Delivery, idl::DeliveryPubSubType> inbox(
+  R<idl::Inbox, idl::InboxPubSubType> inbox(
       node, dds::topic::inbox(id), dds::profile::kStepReader, dds::mission_partition(wid),
-      [&sh](idl::Delivery&& d, const auto& info) {
+      [&sh](idl::Inbox&& b, const auto& info) {
         std::lock_guard<std::mutex> l(sh.m);
-        if (sh.world && dds::participant_of(info) == *sh.world) sh.deliveries.push_back(dds::from_idl(std::move(d)));
+        if (sh.world && dds::participant_of(info) == *sh.world) sh.inboxes.push_back(dds::from_idl(std::move(b)));
         sh.cv.notify_all();
       },
       sh.wake());
@@ -276,8 +264,8 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
   const std::string hash = sh.mission->mission_hash();
   const auto w = *sh.world;
   if (!wait_for(sh, timeout, [&] {
-        return sensor.matched_with(w) && relay.matched_with(w) && inbox.matched_with(w) &&
-               out.share.matched_with(w) && out.command.matched_with(w);
+        return sensor.matched_with(w) && inbox.matched_with(w) && out.share.matched_with(w) &&
+               out.command.matched_with(w);
       })) {
     std::cerr << "swarm-spoof: the world's endpoints did not match\n";
     return 1;
@@ -315,16 +303,14 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
     swarm::Inbox b;
     {
       std::unique_lock<std::mutex> l(sh.m);
-      if (!sh.cv.wait_until(l, deadline, [&] { return sh.done || (!sh.relays.empty() && !sh.deliveries.empty()); }))
-        return 1;
-      if (sh.relays.empty() || sh.deliveries.empty()) return 0;
-      const auto why = swarm::assemble_inbox(sh.relays.front(), sh.deliveries.front(), b);
-      sh.relays.pop_front();
-      sh.deliveries.pop_front();
-      if (why != swarm::RejectReason::Ok || b.step != k) {
-        std::cerr << "swarm-spoof: no inbox of step " << k << " (" << swarm::to_string(why) << ")\n";
-        return 1;
-      }
+      if (!sh.cv.wait_until(l, deadline, [&] { return sh.done || !sh.inboxes.empty(); })) return 1;
+      if (sh.inboxes.empty()) return 0;
+      b = std::move(sh.inboxes.front());
+      sh.inboxes.pop_front();
+    }
+    if (b.step != k) {
+      std::cerr << "swarm-spoof: inbox of step " << b.step << " after reading " << k << "\n";
+      return 1;
     }
     const auto o = agent.act(b);
     if (k == inject) {

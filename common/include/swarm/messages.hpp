@@ -48,35 +48,12 @@ struct Share {
   std::vector<std::uint32_t> links;    ///< neighbour ids A_i maintains (connectivity)
 };
 
-/// 3. relay: what A_j receives at a step, every share from a UAV in range of j (and not
-/// lost/delayed). The agent's input; over DDS it is assembled from a Relay and a Delivery.
+/// 3. relay: world -> A_j, every share from a UAV in range of j (and not lost/delayed).
 struct Inbox {
   std::uint32_t step = 0;
   std::uint32_t dst = 0;
   PeerKey recipient{};  ///< as SensorReading::recipient
   std::vector<Share> shares;
-};
-
-/// 3a. The radio of one step: each share delivered to at least one agent at this step,
-/// once, in src order (at most one per src). World -> every agent (broadcast).
-struct Relay {
-  std::uint32_t step = 0;
-  std::vector<Share> shares;
-};
-
-/// 3b. Which of the step's relayed shares reach A_j (range, loss, delay: the world's link
-/// model). World -> A_j only, addressed like a reading.
-struct Delivery {
-  std::uint32_t step = 0;
-  std::uint32_t dst = 0;
-  PeerKey recipient{};              ///< as SensorReading::recipient
-  std::vector<std::uint32_t> srcs;  ///< ascending
-};
-
-/// The relay phase's result: the shared shares and one delivery per active agent (id order).
-struct RelayPlan {
-  Relay relay;
-  std::vector<Delivery> deliveries;
 };
 
 struct AgentStats {

@@ -16,7 +16,7 @@ namespace swarm {
 /// A PeerKey (messages.hpp) as 24 hex digits (logs).
 std::string to_hex(const PeerKey& k);
 
-enum class MessageKind : std::uint8_t { Mission, Ready, Status, Reading, Share, Inbox, Command, Relay };
+enum class MessageKind : std::uint8_t { Mission, Ready, Status, Reading, Share, Inbox, Command };
 const char* to_string(MessageKind k);
 
 /// Why a message was refused. The first group is decided from who sent it and when
@@ -40,7 +40,6 @@ enum class RejectReason : std::uint8_t {
   BadLink,             ///< a maintained link to an id not in the team
   BadState,            ///< a status with an unknown state
   NonViableTurn,       ///< a turn that would leave the region (the world flies autopilot)
-  NotRelayed,          ///< a delivery naming a share that the step's relay does not carry
 };
 const char* to_string(RejectReason r);
 
@@ -65,18 +64,8 @@ MissionShape shape_of(const MissionConfig& cfg);
 /// They say nothing of sender, step or duplicates (the protocol layers judge those).
 RejectReason check_message(const SensorReading& r, const MissionShape& shape);
 RejectReason check_message(const Share& s, const MissionShape& shape);
-/// The relay itself: src ids in the team, ascending, once each (UnknownId, Duplicate).
-/// Each share inside is checked on its own by the agent that uses it (Agent::act).
-RejectReason check_message(const Relay& r, const MissionShape& shape);
-/// A delivery: addressee and srcs in the team, srcs ascending, once each, not the
-/// addressee itself (UnknownId, Duplicate, BadLink).
-RejectReason check_message(const Delivery& d, const MissionShape& shape);
-/// The inbox of a delivery: the shares of `relay` that `d` names, in its order, into
-/// `out`. NotRelayed (and `out` untouched) when `d` names a share the relay lacks, or the
-/// steps differ. This is how an agent fuses only what was delivered to it.
-RejectReason assemble_inbox(const Relay& relay, const Delivery& d, Inbox& out);
-/// Every delivery's inbox (the embedded engine, tests).
-std::vector<Inbox> inboxes_of(const RelayPlan& plan);
+/// The inbox itself (its addressee); each share inside is checked on its own.
+RejectReason check_message(const Inbox& b, const MissionShape& shape);
 /// A command and its fused map are one sample: refused as a whole.
 RejectReason check_message(const AgentOutput& a, const MissionShape& shape);
 
