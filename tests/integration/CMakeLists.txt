@@ -23,6 +23,14 @@ swarm_equivalence_test(scenario2 ${_scenarios}/scenario1.yaml 102 --set comm.ran
 swarm_equivalence_test(loss_delay ${_scenarios}/scenario1.yaml 115 --set comm.range_m=1000 --set comm.loss_prob=0.2
                        --set comm.delay_steps=2)
 
+# 32 agent processes (random placement, R_c = 1000 m so deliveries differ per agent),
+# 150 steps: the same files as the embedded engine.
+swarm_equivalence_test(n32 ${_scenarios}/scenario1.yaml 171 --set team.size=32 --set team.placement=random
+                       --set time.max_steps=150 --set comm.range_m=1000)
+# 33 processes: alone, so that the others' step deadlines do not starve (a parallel
+# integration.rejoin lost all its agents at once while this ran beside it).
+set_tests_properties(integration.equivalence.n32 PROPERTIES RUN_SERIAL TRUE)
+
 # Ctrl-C to the launcher: exit 130, run folder written, nothing left behind.
 add_test(NAME integration.interrupt
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh ${_run_mission} ${_scenarios}/scenario1.yaml 103
@@ -32,7 +40,12 @@ add_test(NAME integration.interrupt
 add_test(NAME integration.rejoin
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rejoin_test.sh ${CMAKE_BINARY_DIR} ${_scenarios}/scenario1.yaml 104
           ${CMAKE_CURRENT_BINARY_DIR}/rejoin)
-set_tests_properties(integration.interrupt integration.rejoin PROPERTIES
+# The world killed mid-mission (SIGABRT, SIGKILL): exit 128 + signal, the run folder
+# complete up to its last checkpoint, summary.json status "crashed" with the signal.
+add_test(NAME integration.crash
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crash_test.sh ${_run_mission} ${_scenarios}/scenario1.yaml 136
+          ${CMAKE_CURRENT_BINARY_DIR}/crash)
+set_tests_properties(integration.interrupt integration.rejoin integration.crash PROPERTIES
   TIMEOUT 120
   LABELS integration
   ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_QOS_FILE=${PROJECT_SOURCE_DIR}/common/dds/swarm_qos.xml")
