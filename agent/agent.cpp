@@ -16,14 +16,14 @@ Agent::Agent(const MissionConfig& cfg, int id)
       grid_(make_grid(cfg)),
       pheromone_field_(grid_),
       planner_(grid_, cfg.planner, cfg.comm.range_m),
-      shape_(shape_of(cfg)) {
+      shape_(shape_of(cfg)),
+      thresholds_(cfg.maps.p_max, cfg.maps.p_min) {
   if (id < 1 || id > cfg.team.size) throw std::invalid_argument("Agent: id out of range [1, team.size]");
   const std::size_t cells = static_cast<std::size_t>(grid_.cell_count());
   q_.assign(cells, log_odds(cfg.maps.prior_p));
   h_.assign(cells, static_cast<float>(q_.front()));
   eta_.assign(cells, uncertainty(q_.front(), cfg.maps.k_eta));
   q_cached_ = q_;
-  p_cached_.assign(cells, probability_from_log_odds(q_.front()));
   pheromone_.assign(cells, 0.0);
   release_.assign(cells, 0);
   last_seen_.assign(cells, -1.0);
@@ -132,12 +132,11 @@ AgentStats Agent::update_revisit_and_pheromone(const std::vector<const Share*>& 
     if (q_[c] != q_cached_[c]) {
       q_cached_[c] = q_[c];
       eta_[c] = uncertainty(q_[c], mc.k_eta);
-      p_cached_[c] = probability_from_log_odds(q_[c]);
     }
     if (!pc.revisit) continue;
-    const double p = p_cached_[c];
-    release_[c] = revisit_case1(p, mc.p_max) ||
-                  revisit_case2(last_seen_[c] >= 0, t, last_seen_[c], pc.t0_s, p, mc.p_min, mc.p_max, pc.case2_scope);
+    const double q = q_[c];
+    release_[c] = revisit_case1(q, thresholds_) ||
+                  revisit_case2(last_seen_[c] >= 0, t, last_seen_[c], pc.t0_s, q, thresholds_, pc.case2_scope);
   }
   if (pc.revisit) pheromone_field_.step(pheromone_, release_, pc.g_s, pc.e_s, pc.d_s);  // (18)-(19)
   return stats;

@@ -58,6 +58,7 @@ class Agent {
   PheromoneField pheromone_field_;
   Planner planner_;
   MissionShape shape_;
+  ConfirmationThresholds thresholds_;  // p_max, p_min on Q, shared with the world
   Pose pose_;
   std::uint32_t step_ = 0;
   bool sensed_ = false;
@@ -66,9 +67,9 @@ class Agent {
   std::vector<float> h_;           // H_{i,c,k} (12) as shared
   std::vector<Observation> own_obs_;  // this step's observations behind h_
   std::vector<double> eta_;        // uncertainty map (16)
-  // Q, p of the last (15) evaluation per cell: most cells keep their Q bit for bit from
+  // Q of the last (15) evaluation per cell: most cells keep their Q bit for bit from
   // one step to the next, and exp() was a third of the engine's time.
-  std::vector<double> q_cached_, p_cached_;
+  std::vector<double> q_cached_;
   std::vector<double> pheromone_;  // DPM (17)
   std::vector<std::uint8_t> release_;  // k_i(c, k)
   std::vector<double> last_seen_;  // tau_c; negative: never seen

@@ -14,6 +14,7 @@ add_executable(swarm_unit_tests
   unit/planner_test.cpp
   unit/scenario_test.cpp
   unit/world_test.cpp
+  unit/world_credit_test.cpp
   unit/lockstep_test.cpp
   unit/step_driver_test.cpp
 )

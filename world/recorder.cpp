@@ -84,8 +84,9 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const MissionConfig& 
   trajectories_ = open_or_throw(dir_ / "trajectories.csv");
   events_ = open_or_throw(dir_ / "events.csv");
   links_ = open_or_throw(dir_ / "links.csv");
-  metrics_ << "step,t_s,avg_uncertainty,deviation,coverage,revisited_rate,lambda2,min_distance_m,links,"
-              "maintained_links,active_agents,targets_confirmed,messages_sent,messages_dropped\n";
+  metrics_ << "step,t_s,avg_uncertainty,deviation,deviation_literal,coverage,revisited_rate,lambda2,"
+              "lambda2_maintained,min_distance_m,links,maintained_links,active_agents,targets_confirmed,"
+              "messages_sent,messages_dropped\n";
   trajectories_ << "step,t_s,agent,m,n,cell_id,x_m,y_m,heading_deg,turn,plan_status\n";
   events_ << "step,t_s,event,agent,other,m,n,cell_id,detail\n";
   links_ << "step,a,b,maintained\n";
@@ -94,8 +95,9 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const MissionConfig& 
   summary_.provenance = provenance;
   summary_.min_distance_m = std::numeric_limits<double>::infinity();
   summary_.min_lambda2 = std::numeric_limits<double>::infinity();
+  summary_.min_lambda2_maintained = std::numeric_limits<double>::infinity();
   for (std::size_t t = 0; t < resolved.targets.size(); ++t)
-    summary_.targets.push_back({static_cast<int>(t) + 1, resolved.targets[t]});
+    summary_.targets.push_back({static_cast<int>(t) + 1, resolved.targets[t], -1, -1, 0, 0, {}});
   finish("running", "", {});
 }
 
@@ -109,8 +111,9 @@ RunRecorder::~RunRecorder() {
 void RunRecorder::record(const StepRecord& rec) {
   const auto& m = rec.metrics;
   metrics_ << m.step << ',' << format_number(m.t) << ',' << format_number(m.avg_uncertainty) << ','
-           << format_number(m.deviation) << ',' << format_number(m.coverage) << ',' << format_number(m.revisited_rate)
-           << ',' << format_number(m.lambda2) << ',' << format_number(m.min_distance) << ',' << m.links << ','
+           << format_number(m.deviation) << ',' << format_number(m.deviation_literal) << ','
+           << format_number(m.coverage) << ',' << format_number(m.revisited_rate) << ',' << format_number(m.lambda2)
+           << ',' << format_number(m.lambda2_maintained) << ',' << format_number(m.min_distance) << ',' << m.links << ','
            << m.maintained_links << ',' << m.active_agents << ',' << m.targets_confirmed << ',' << m.messages_sent
            << ',' << m.messages_dropped << '\n';
   // The communication graph of the step (4) and which of its links both ends kept, as the
@@ -138,6 +141,7 @@ void RunRecorder::record(const StepRecord& rec) {
       case EventType::Confirmation:
         summary_.targets[e.other - 1].confirmed_s = e.step * dt_;
         summary_.targets[e.other - 1].confirmed_by = e.agent;
+        summary_.targets[e.other - 1].confirmed_credit = e.credited;
         break;
       case EventType::FalseConfirmation: ++summary_.false_confirmations; break;
       case EventType::Collision: ++summary_.collisions; break;
@@ -155,6 +159,10 @@ void RunRecorder::record(const StepRecord& rec) {
     summary_.min_distance_m = std::min(summary_.min_distance_m, m.min_distance);
     summary_.min_lambda2 = std::min(summary_.min_lambda2, m.lambda2);
     if (m.lambda2 <= 0) ++summary_.steps_disconnected;
+    if (m.step >= 1) {
+      summary_.min_lambda2_maintained = std::min(summary_.min_lambda2_maintained, m.lambda2_maintained);
+      if (m.lambda2_maintained <= 0) ++summary_.steps_disconnected_maintained;
+    }
   }
   summary_.messages_sent += m.messages_sent;
   summary_.messages_dropped += m.messages_dropped;
@@ -210,6 +218,8 @@ std::string summary_json(const RunSummary& s) {
   j["min_distance_m"] = json_number(s.min_distance_m);
   j["min_lambda2"] = json_number(s.min_lambda2);
   j["steps_disconnected"] = s.steps_disconnected;
+  j["min_lambda2_maintained"] = json_number(s.min_lambda2_maintained);
+  j["steps_disconnected_maintained"] = s.steps_disconnected_maintained;
   j["collisions"] = s.collisions;
   j["false_confirmations"] = s.false_confirmations;
   j["lost_events"] = s.lost_events;
@@ -225,7 +235,8 @@ std::string summary_json(const RunSummary& s) {
                             {"first_detection_s", t.first_detection_s < 0 ? json() : json_number(t.first_detection_s)},
                             {"detected_by", t.detected_by},
                             {"confirmed_s", t.confirmed_s < 0 ? json() : json_number(t.confirmed_s)},
-                            {"confirmed_by", t.confirmed_by}});
+                            {"confirmed_by", t.confirmed_by},
+                            {"confirmed_credit", t.confirmed_credit}});
   j["rejections"] = json::object();
   for (const auto& [k, v] : s.rejections) j["rejections"][k] = v;
   j["process"] = json::object();

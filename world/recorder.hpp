@@ -19,7 +19,8 @@ struct TargetOutcome {
   Cell cell;
   double first_detection_s = -1;  ///< -1: never
   double confirmed_s = -1;
-  int detected_by = 0, confirmed_by = 0;
+  int detected_by = 0, confirmed_by = 0;  ///< confirmed_by: the first of confirmed_credit
+  std::vector<int> confirmed_credit;       ///< the agents credited (World::confirmation_credit)
 };
 
 /// Where a run came from (summary.json "provenance"): make_provenance() (process.hpp).
@@ -46,6 +47,9 @@ struct RunSummary {
   double min_distance_m = 0;   ///< over the whole mission
   double min_lambda2 = 0;
   int steps_disconnected = 0;  ///< steps with lambda2 == 0 (and >= 2 agents)
+  /// The same for lambda2_maintained, from step 1: at step 0 no link has been chosen yet.
+  double min_lambda2_maintained = 0;
+  int steps_disconnected_maintained = 0;
   int collisions = 0;
   int false_confirmations = 0;
   int lost_events = 0, rejoin_events = 0;

@@ -35,7 +35,8 @@ const char* to_string(MissionStatus s) {
   return "?";
 }
 
-World::World(const MissionConfig& cfg) : cfg_(cfg), grid_(make_grid(cfg)) {
+World::World(const MissionConfig& cfg)
+    : cfg_(cfg), grid_(make_grid(cfg)), thresholds_(cfg.maps.p_max, cfg.maps.p_min) {
   cfg_.validate();
   shape_ = shape_of(cfg_);
   resolved_ = resolve_mission(cfg_, grid_);
@@ -51,6 +52,9 @@ World::World(const MissionConfig& cfg) : cfg_(cfg), grid_(make_grid(cfg)) {
   detected_at_.assign(resolved_.targets.size(), -1);
   confirmed_at_.assign(resolved_.targets.size(), -1);
   false_confirmed_.assign(grid_.cell_count(), 0);
+  last_hit_step_.assign(grid_.cell_count(), -1);
+  last_hit_agents_.assign(grid_.cell_count(), 0);
+  delivered_.assign(n, {});
 }
 
 std::vector<int> World::active_agents() const {
@@ -70,6 +74,9 @@ std::vector<Rejection> World::take_new_rejections() { return std::exchange(new_r
 std::vector<SensorReading> World::sense() {
   if (done()) throw std::logic_error("World::sense after the mission ended");
   std::vector<SensorReading> out;
+  hits_.push_back({step_, {}});
+  while (hits_.size() > static_cast<std::size_t>(cfg_.comm.delay_steps) + 1) hits_.pop_front();
+  for (auto& d : delivered_) d.clear();
   for (int id : active_agents()) {
     SensorReading r;
     r.step = step_;
@@ -81,6 +88,12 @@ std::vector<SensorReading> World::sense() {
       const bool z = u < (t >= 0 ? cfg_.sensor.p_detect : cfg_.sensor.p_false);
       r.observations.push_back({static_cast<std::uint32_t>(idx), z});
       covered_[idx] = 1;
+      if (z) {
+        hits_.back().second.push_back({static_cast<std::uint32_t>(idx), id});
+        if (last_hit_step_[idx] != step_) last_hit_agents_[idx] = 0;
+        last_hit_step_[idx] = step_;
+        last_hit_agents_[idx] |= std::uint64_t{1} << (id - 1);
+      }
       if (t >= 0 && z && detected_at_[t] < 0) {
         detected_at_[t] = step_;
         pending_events_.push_back({step_, EventType::FirstDetection, id, t + 1, resolved_.targets[t], ""});
@@ -126,7 +139,16 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
     }
     now.push_back(std::move(box));
   }
-  if (cfg_.comm.delay_steps == 0) return now;
+  // What each agent receives this step, for the confirmation credit.
+  const auto note_delivered = [&](const std::vector<Inbox>& boxes) {
+    for (const auto& b : boxes)
+      for (const auto& sh : b.shares) delivered_[b.dst - 1].push_back({static_cast<int>(sh.src), sh.step});
+    return boxes;
+  };
+  if (cfg_.comm.delay_steps == 0) {
+    note_delivered(now);
+    return now;
+  }
 
   // Delay: what was sent at step k arrives at step k + d, addressed to whoever is
   // active then; until then inboxes are empty.
@@ -142,6 +164,7 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
     out.push_back(std::move(box));
   }
   if (static_cast<int>(delayed_.size()) > cfg_.comm.delay_steps) delayed_.pop_front();
+  note_delivered(out);
   return out;
 }
 
@@ -198,15 +221,16 @@ World::Admitted World::accept_outputs(const std::vector<AgentOutput>& outputs) {
 }
 
 /// The uncertainty maps (15) of the fused maps received, in id order, into eta_buffer_
-/// for (33) and (35); and the confirmation events: the first p >= p_max on a target cell
-/// (Confirmation) or on an empty one (FalseConfirmation), in any UAV's map. exp() runs
+/// for (33) and (35); and the confirmation events: the first p >= p_max (thresholds_,
+/// with its tolerance) on a target cell (Confirmation) or on an empty one
+/// (FalseConfirmation), in any UAV's map, credited by confirmation_credit(). exp() runs
 /// only where a map's Q changed since the last step (q_seen_/eta_seen_), which is exact.
 void World::map_metrics(const Admitted& in, StepRecord& rec) {
   const int n = cfg_.team.size;
   const std::size_t cells = static_cast<std::size_t>(grid_.cell_count());
   std::vector<std::vector<double>>& eta = eta_buffer_;  // reused: no per-step allocation
   std::size_t maps = 0;
-  const double q_confirm = log_odds(cfg_.maps.p_max);  // p >= p_max  <=>  Q <= q_confirm
+  std::vector<std::pair<int, std::vector<int>>> crossed;  // cell -> maps over p_max now, first-crossing order
   if (q_seen_.size() < static_cast<std::size_t>(n)) {
     q_seen_.resize(n);
     eta_seen_.resize(n);
@@ -229,20 +253,58 @@ void World::map_metrics(const Admitted& in, StepRecord& rec) {
         eta_seen[c] = uncertainty(m->q[c], cfg_.maps.k_eta);
       }
       e[c] = eta_seen[c];
-      if (m->q[c] <= q_confirm) {
-        if (const int t = target_at_[c]; t >= 0) {
-          if (confirmed_at_[t] < 0) {
-            confirmed_at_[t] = step_;
-            rec.events.push_back({step_, EventType::Confirmation, id, t + 1, resolved_.targets[t], ""});
-          }
-        } else if (!false_confirmed_[c]) {
-          false_confirmed_[c] = 1;
-          rec.events.push_back({step_, EventType::FalseConfirmation, id, 0, grid_.cell_at(static_cast<int>(c)), ""});
-        }
-      }
+      if (!thresholds_.present(m->q[c])) continue;
+      const int t = target_at_[c];
+      if (t >= 0 ? confirmed_at_[t] >= 0 : false_confirmed_[c] != 0) continue;
+      const int cell = static_cast<int>(c);
+      auto it = std::find_if(crossed.begin(), crossed.end(), [&](const auto& x) { return x.first == cell; });
+      if (it == crossed.end()) it = crossed.insert(crossed.end(), {cell, {}});
+      it->second.push_back(id);
     }
   }
   eta.resize(maps);
+  for (const auto& [c, ids] : crossed) {
+    std::vector<int> credit = confirmation_credit(c, ids);
+    std::string detail = "credited=";
+    for (std::size_t i = 0; i < credit.size(); ++i) detail += (i ? ";" : "") + std::to_string(credit[i]);
+    const int t = target_at_[c];
+    if (t >= 0) {
+      confirmed_at_[t] = step_;
+      rec.events.push_back({step_, EventType::Confirmation, credit.front(), t + 1, resolved_.targets[t], detail, credit});
+    } else {
+      false_confirmed_[c] = 1;
+      rec.events.push_back({step_, EventType::FalseConfirmation, credit.front(), 0, grid_.cell_at(c), detail, credit});
+    }
+  }
+}
+
+/// Who completed a confirmation of cell `cell` at this step, given the maps that crossed
+/// p_max now (docs/CONFIG.md, "Mission end and events"): the agents whose detections
+/// (Z = 1) of the cell entered one of those maps at this step, i.e. the map owner's own
+/// detection of this step and, unless fusion is `none`, the detection behind each share
+/// delivered to it now (the share's step, k - delay). If there is none (the map crossed by
+/// averaging evidence that arrived earlier), the agents of the latest detection of the
+/// cell by anyone; if the cell was never detected, the owners of the crossing maps.
+std::vector<int> World::confirmation_credit(int cell, const std::vector<int>& maps) const {
+  const auto detected = [&](std::uint32_t step, int agent) {
+    for (const auto& [s, list] : hits_)
+      if (s == step)
+        return std::find(list.begin(), list.end(), std::pair<std::uint32_t, int>{static_cast<std::uint32_t>(cell), agent}) !=
+               list.end();
+    return false;
+  };
+  std::uint64_t mask = 0;
+  for (int i : maps) {
+    if (detected(step_, i)) mask |= std::uint64_t{1} << (i - 1);
+    if (cfg_.maps.fusion == FusionMode::None) continue;
+    for (const auto& [src, s] : delivered_[i - 1])
+      if (detected(s, src)) mask |= std::uint64_t{1} << (src - 1);
+  }
+  if (mask == 0 && last_hit_step_[cell] >= 0) mask = last_hit_agents_[cell];
+  std::vector<int> ids;
+  for (int id = 1; id <= cfg_.team.size; ++id)
+    if (mask & (std::uint64_t{1} << (id - 1))) ids.push_back(id);
+  return ids.empty() ? maps : ids;
 }
 
 /// The communication graph of Sec. 2.3 at step k over the active UAVs: its edges E(k)
@@ -271,7 +333,7 @@ World::CommGraph World::communication_graph(StepRecord& rec) {
 }
 
 /// The metrics.csv row of step k: (33), (35), (34), (32) over the maps and commands
-/// received, lambda_2 (4) of the graph, the message counters (which restart per step).
+/// received (both forms of (35)), lambda_2 (4) of the graph and of its maintained links, the message counters (which restart per step).
 void World::metrics_row(const Admitted& in, const CommGraph& g, StepRecord& rec) {
   const std::vector<std::vector<double>>& eta = eta_buffer_;
   std::vector<RevisitCounts> revisit;
@@ -283,9 +345,11 @@ void World::metrics_row(const Admitted& in, const CommGraph& g, StepRecord& rec)
   row.t = step_ * cfg_.time.dt_s;
   row.avg_uncertainty = global_average_uncertainty(eta);
   row.deviation = uncertainty_deviation(eta);
+  row.deviation_literal = uncertainty_deviation_literal(eta);
   row.coverage = aggregated_coverage(covered_);
   row.revisited_rate = global_revisited_rate(revisit);
   row.lambda2 = algebraic_connectivity(g.nodes, rec.edges);
+  row.lambda2_maintained = algebraic_connectivity(g.nodes, rec.maintained_edges);
   row.min_distance = g.positions.size() >= 2 ? min_pairwise_distance(g.positions) : 0.0;
   row.links = static_cast<int>(rec.edges.size());
   row.maintained_links = static_cast<int>(rec.maintained_edges.size());

@@ -13,6 +13,7 @@
 #include "swarm/config.hpp"
 #include "swarm/graph.hpp"
 #include "swarm/grid.hpp"
+#include "swarm/maps.hpp"
 #include "swarm/messages.hpp"
 #include "swarm/protocol.hpp"
 #include "swarm/scenario.hpp"
@@ -37,6 +38,9 @@ struct Event {
   int other;       ///< second agent of a collision, target number (1-based) of detections
   Cell cell;
   std::string detail;
+  /// Confirmation / FalseConfirmation: the agents credited with it (CONFIG.md, "Mission
+  /// end and events"), ascending; `agent` is the first of them. Empty for other events.
+  std::vector<int> credited = {};
 };
 
 enum class MissionStatus { Running, Complete, StepLimit, Aborted };
@@ -48,9 +52,11 @@ struct MetricsRow {
   double t = 0;
   double avg_uncertainty = 0;     ///< (33)
   double deviation = 0;           ///< (35), per-cell mean
+  double deviation_literal = 0;   ///< (35) as printed, minus the scalar (33)
   double coverage = 0;            ///< (34)
   double revisited_rate = 0;      ///< (32)
-  double lambda2 = 0;             ///< of the communication graph (4)
+  double lambda2 = 0;             ///< (4) of the communication graph: all links within R_c
+  double lambda2_maintained = 0;  ///< (4) of the maintained links (kept by both ends)
   double min_distance = 0;        ///< between UAVs, metres
   int links = 0;                  ///< edges of the communication graph
   int maintained_links = 0;       ///< links kept by both ends
@@ -144,6 +150,7 @@ class World {
   void kinematics(const Admitted& in, StepRecord& rec);
   void apply_rejoins(StepRecord& rec);
   void end_of_mission(StepRecord& rec);
+  std::vector<int> confirmation_credit(int cell, const std::vector<int>& maps) const;
 
   MissionConfig cfg_;
   Grid grid_;
@@ -160,6 +167,15 @@ class World {
   std::vector<std::uint8_t> covered_;
   std::vector<std::int64_t> detected_at_, confirmed_at_;  // per target, -1: not yet
   std::vector<std::uint8_t> false_confirmed_;
+  ConfirmationThresholds thresholds_;  // p_max, p_min on Q: the agents' rule too
+  // Detections for the confirmation credit: per step (the last delay_steps + 1 of them)
+  // the (cell index, agent) pairs with Z = 1; per cell the last step with a detection and
+  // its agents as a bit mask (team.size <= 64); per agent the shares delivered this step
+  // as (src, step of the share).
+  std::deque<std::pair<std::uint32_t, std::vector<std::pair<std::uint32_t, int>>>> hits_;  // (step, hits)
+  std::vector<std::int64_t> last_hit_step_;
+  std::vector<std::uint64_t> last_hit_agents_;
+  std::vector<std::vector<std::pair<int, std::uint32_t>>> delivered_;
   std::vector<std::vector<std::uint32_t>> last_links_;    // maintained links per agent (from shares)
   std::deque<std::vector<Inbox>> delayed_;                // inboxes waiting for delivery
   std::uint64_t sent_this_step_ = 0, dropped_this_step_ = 0;

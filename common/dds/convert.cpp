@@ -210,9 +210,11 @@ idl::GroundTruth to_idl(const StepRecord& rec, const std::vector<TargetState>& t
   sm.t(m.t);
   sm.avg_uncertainty(m.avg_uncertainty);
   sm.deviation(m.deviation);
+  sm.deviation_literal(m.deviation_literal);
   sm.coverage(m.coverage);
   sm.revisited_rate(m.revisited_rate);
   sm.lambda2(m.lambda2);
+  sm.lambda2_maintained(m.lambda2_maintained);
   sm.min_distance(m.min_distance);
   sm.links(m.links);
   sm.maintained_links(m.maintained_links);

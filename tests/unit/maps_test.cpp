@@ -293,39 +293,80 @@ TEST(Theorem2, MonteCarloEmptyCell) {
 
 // ------------------------------------------------ revisit switches (Sec. 3.3)
 
+// p_max = 0.9, p_min = 0.1 as in Scenario 1.
+const ConfirmationThresholds kTh(0.9, 0.1);
+
+// p_d/p_f = 3 and p_max = 0.9: two full-weight hits give Q = 2 ln(1/3) = ln(1/9) exactly,
+// i.e. p = p_max: confirmed. f32(2 ln 1/3) = -2.19722462 lies below ln(1/9) =
+// -2.1972245773 in double, the double sum 2*ln(1/3) may round either way: the decision
+// must be the same for every rounding of the same real number.
+TEST(ConfirmationThresholds, DecisionDoesNotDependOnRounding) {
+  const double v_hit = observation_increment(true, 0.9, 0.3);  // ln(1/3)
+  const double exact = -std::log(9.0);
+  const double candidates[] = {2 * v_hit, v_hit + v_hit, static_cast<double>(static_cast<float>(2 * v_hit)),
+                               static_cast<double>(static_cast<float>(v_hit) + static_cast<float>(v_hit)),
+                               exact, std::nextafter(exact, 0.0), std::nextafter(exact, -1.0),
+                               static_cast<double>(std::nextafter(static_cast<float>(exact), 0.0f)),
+                               8 * (0.25 * v_hit),  // eight hits at the fusion weight 1/4
+                               static_cast<double>(8 * static_cast<float>(0.25 * v_hit))};
+  for (double q : candidates) EXPECT_TRUE(kTh.present(q)) << q;
+  // The float values really straddle the double threshold, so without the tolerance the
+  // answer would differ between them:
+  EXPECT_LT(static_cast<double>(static_cast<float>(exact)), exact);
+  EXPECT_GT(static_cast<double>(std::nextafter(static_cast<float>(exact), 0.0f)), exact);
+  // The same for absence: two misses at p_d = 0.75, p_f = 0.25 give ln 9 = -ln(1/9).
+  const double v_miss = observation_increment(false, 0.75, 0.25);  // ln(0.75 / 0.25) = ln 3
+  for (double q : {2 * v_miss, static_cast<double>(static_cast<float>(2 * v_miss)), std::nextafter(-exact, 0.0)})
+    EXPECT_TRUE(kTh.absent(q)) << q;
+}
+
+TEST(ConfirmationThresholds, ToleranceOnlyDecidesTies) {
+  const double q_max = -std::log(9.0);  // p = 0.9
+  EXPECT_TRUE(kTh.present(q_max - 0.5));
+  EXPECT_TRUE(kTh.present(q_max + 0.5 * kThresholdTolerance));
+  EXPECT_FALSE(kTh.present(q_max + 2 * kThresholdTolerance));
+  EXPECT_FALSE(kTh.present(q_max + 0.275));  // one fused hit short (v/4 = -0.275)
+  EXPECT_FALSE(kTh.present(0.0));
+  EXPECT_TRUE(kTh.absent(-q_max + 0.1));
+  EXPECT_FALSE(kTh.absent(-q_max - 2 * kThresholdTolerance));
+  EXPECT_FALSE(kTh.absent(0.0));
+  // 7 fused hits of 8 are short, by far more than the tolerance.
+  EXPECT_FALSE(kTh.present(7 * 0.25 * observation_increment(true, 0.9, 0.3)));
+}
+
 TEST(RevisitCase1, OpenBetweenHalfAndPmax) {
-  EXPECT_TRUE(revisit_case1(0.6, 0.9));    // 0.5 < 0.6 < 0.9
-  EXPECT_TRUE(revisit_case1(0.89, 0.9));
-  EXPECT_FALSE(revisit_case1(0.5, 0.9));   // p = 0.5 is "no knowledge", not > 0.5
-  EXPECT_FALSE(revisit_case1(0.9, 0.9));   // confirmed: switch off at p >= p_max
-  EXPECT_FALSE(revisit_case1(0.95, 0.9));
-  EXPECT_FALSE(revisit_case1(0.3, 0.9));   // believes empty
+  EXPECT_TRUE(revisit_case1(log_odds(0.6), kTh));    // 0.5 < 0.6 < 0.9
+  EXPECT_TRUE(revisit_case1(log_odds(0.89), kTh));
+  EXPECT_FALSE(revisit_case1(log_odds(0.5), kTh));   // p = 0.5 is "no knowledge", not > 0.5
+  EXPECT_FALSE(revisit_case1(log_odds(0.9), kTh));   // confirmed: switch off at p >= p_max
+  EXPECT_FALSE(revisit_case1(log_odds(0.95), kTh));
+  EXPECT_FALSE(revisit_case1(log_odds(0.3), kTh));   // believes empty
 }
 
 TEST(RevisitCase2, NeverSeenCellsDoNotRelease) {
-  EXPECT_FALSE(revisit_case2(false, 100.0, -1.0, 10.0, 0.5, 0.1, 0.9, Case2Scope::All));
-  EXPECT_FALSE(revisit_case2(false, 100.0, -1.0, 10.0, 0.5, 0.1, 0.9, Case2Scope::Uncertain));
+  EXPECT_FALSE(revisit_case2(false, 100.0, -1.0, 10.0, log_odds(0.5), kTh, Case2Scope::All));
+  EXPECT_FALSE(revisit_case2(false, 100.0, -1.0, 10.0, log_odds(0.5), kTh, Case2Scope::Uncertain));
 }
 
 TEST(RevisitCase2, StrictlyOlderThanT0) {
   // t - tau = 10 is not > T_0 = 10; 10.5 is.
-  EXPECT_FALSE(revisit_case2(true, 12.0, 2.0, 10.0, 0.5, 0.1, 0.9, Case2Scope::Uncertain));
-  EXPECT_TRUE(revisit_case2(true, 12.5, 2.0, 10.0, 0.5, 0.1, 0.9, Case2Scope::Uncertain));
-  EXPECT_FALSE(revisit_case2(true, 5.0, 2.0, 10.0, 0.5, 0.1, 0.9, Case2Scope::All));
+  EXPECT_FALSE(revisit_case2(true, 12.0, 2.0, 10.0, log_odds(0.5), kTh, Case2Scope::Uncertain));
+  EXPECT_TRUE(revisit_case2(true, 12.5, 2.0, 10.0, log_odds(0.5), kTh, Case2Scope::Uncertain));
+  EXPECT_FALSE(revisit_case2(true, 5.0, 2.0, 10.0, log_odds(0.5), kTh, Case2Scope::All));
 }
 
 TEST(RevisitCase2, ScopeUncertainSkipsConfirmedCells) {
   // Old enough (20 - 0 > 10). p = 0.05 <= p_min and p = 0.95 >= p_max are confirmed.
-  EXPECT_FALSE(revisit_case2(true, 20.0, 0.0, 10.0, 0.05, 0.1, 0.9, Case2Scope::Uncertain));
-  EXPECT_FALSE(revisit_case2(true, 20.0, 0.0, 10.0, 0.95, 0.1, 0.9, Case2Scope::Uncertain));
-  EXPECT_FALSE(revisit_case2(true, 20.0, 0.0, 10.0, 0.1, 0.1, 0.9, Case2Scope::Uncertain));  // p = p_min
-  EXPECT_TRUE(revisit_case2(true, 20.0, 0.0, 10.0, 0.3, 0.1, 0.9, Case2Scope::Uncertain));
+  EXPECT_FALSE(revisit_case2(true, 20.0, 0.0, 10.0, log_odds(0.05), kTh, Case2Scope::Uncertain));
+  EXPECT_FALSE(revisit_case2(true, 20.0, 0.0, 10.0, log_odds(0.95), kTh, Case2Scope::Uncertain));
+  EXPECT_FALSE(revisit_case2(true, 20.0, 0.0, 10.0, log_odds(0.1), kTh, Case2Scope::Uncertain));  // p = p_min
+  EXPECT_TRUE(revisit_case2(true, 20.0, 0.0, 10.0, log_odds(0.3), kTh, Case2Scope::Uncertain));
 }
 
 TEST(RevisitCase2, ScopeAllIsTheLiteralRule) {
-  EXPECT_TRUE(revisit_case2(true, 20.0, 0.0, 10.0, 0.05, 0.1, 0.9, Case2Scope::All));
-  EXPECT_TRUE(revisit_case2(true, 20.0, 0.0, 10.0, 0.95, 0.1, 0.9, Case2Scope::All));
-  EXPECT_TRUE(revisit_case2(true, 20.0, 0.0, 10.0, 0.5, 0.1, 0.9, Case2Scope::All));
+  EXPECT_TRUE(revisit_case2(true, 20.0, 0.0, 10.0, log_odds(0.05), kTh, Case2Scope::All));
+  EXPECT_TRUE(revisit_case2(true, 20.0, 0.0, 10.0, log_odds(0.95), kTh, Case2Scope::All));
+  EXPECT_TRUE(revisit_case2(true, 20.0, 0.0, 10.0, log_odds(0.5), kTh, Case2Scope::All));
 }
 
 // ------------------------------------------------------- evidence-preserving fusion

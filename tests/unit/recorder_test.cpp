@@ -46,7 +46,8 @@ TEST(SummaryJson, KeysInTheirFixedOrder) {
   for (const auto& [k, v] : j.items()) keys.push_back(k);
   const std::vector<std::string> want = {
       "name", "seed", "status", "reason", "steps", "mission_time_s", "final_uncertainty", "final_coverage",
-      "final_deviation", "min_distance_m", "min_lambda2", "steps_disconnected", "collisions", "false_confirmations",
+      "final_deviation", "min_distance_m", "min_lambda2", "steps_disconnected", "min_lambda2_maintained",
+      "steps_disconnected_maintained", "collisions", "false_confirmations",
       "lost_events", "rejoin_events", "messages_sent", "messages_dropped", "all_targets_confirmed", "targets",
       "rejections", "process", "provenance"};
   EXPECT_EQ(keys, want);

@@ -73,16 +73,39 @@ double expected_increment_empty(double p_detect, double p_false);
 double min_observations_target(double p0, double p_max, double p_detect, double p_false);
 double min_observations_empty(double p0, double p_min, double p_detect, double p_false);
 
-/// Revisit Case 1 (Sec. 3.3): 0.5 < p < p_max: the team believes in a target but lacks
-/// evidence, so the cell releases pheromone.
-inline bool revisit_case1(double p, double p_max) { return p > 0.5 && p < p_max; }
+/// The confirmation thresholds p >= p_max (presence) and p <= p_min (absence), decided on
+/// Q (8) with a tolerance: Q <= ln(1/p_max - 1) + kThresholdTolerance, resp.
+/// Q >= ln(1/p_min - 1) - kThresholdTolerance. Without it, a threshold that sits exactly
+/// on a sum of increments is decided by float rounding: with p_d/p_f = 3 and p_max = 0.9,
+/// two full-weight hits (or eight at weight 1/4) give Q = 2 ln(1/3) = ln(1/9) in exact
+/// arithmetic, and f32(2 ln 1/3) lies just below the double ln(1/9). 1e-4 is ~100 times
+/// the float rounding of |Q| <= Q_max = 6 accumulated over many fusions, and far below
+/// any increment v/N of a realistic sensor, so it only decides ties; in p it is ~1e-5.
+/// Used by the world's confirmation events and by revisit Cases 1 and 2: one rule.
+inline constexpr double kThresholdTolerance = 1e-4;
+class ConfirmationThresholds {
+ public:
+  ConfirmationThresholds(double p_max, double p_min)
+      : q_presence_(log_odds(p_max) + kThresholdTolerance), q_absence_(log_odds(p_min) - kThresholdTolerance) {}
+  /// p >= p_max (within the tolerance): the cell is confirmed to hold a target.
+  bool present(double q) const { return q <= q_presence_; }
+  /// p <= p_min (within the tolerance): the cell is confirmed empty.
+  bool absent(double q) const { return q >= q_absence_; }
+
+ private:
+  double q_presence_, q_absence_;
+};
+
+/// Revisit Case 1 (Sec. 3.3): 0.5 < p < p_max, i.e. Q < 0 and not confirmed: the team
+/// believes in a target but lacks evidence, so the cell releases pheromone.
+inline bool revisit_case1(double q, const ConfirmationThresholds& th) { return q < 0 && !th.present(q); }
 /// Revisit Case 2: a cell seen before and not revisited for longer than T_0. With scope
 /// Uncertain (our default) only cells not yet confirmed (p_min < p < p_max) qualify;
 /// All is the literal rule.
-inline bool revisit_case2(bool seen_before, double t_now, double t_last_seen, double t0, double p, double p_min, double p_max,
-                   Case2Scope scope) {
+inline bool revisit_case2(bool seen_before, double t_now, double t_last_seen, double t0, double q,
+                          const ConfirmationThresholds& th, Case2Scope scope) {
   if (!seen_before || t_now - t_last_seen <= t0) return false;
-  return scope == Case2Scope::All || (p > p_min && p < p_max);
+  return scope == Case2Scope::All || (!th.present(q) && !th.absent(q));
 }
 
 /// Digital pheromone map evolution (18) with propagation (19) over the 8-neighbourhood
