@@ -25,9 +25,11 @@ metrics:
   - eta_auc_60s
   - min_lambda2
   - steps_disconnected
+  - min_lambda2_maintained
+  - steps_disconnected_maintained
   - collisions
-series: [avg_uncertainty, coverage, lambda2, deviation]
+series: [avg_uncertainty, coverage, lambda2, lambda2_maintained, deviation]
 series_dt_s: 0.5
 plots:
   bars: [mission_time_s, coverage_at_20s, coverage_at_40s, coverage_at_60s]
-  series: [coverage, avg_uncertainty, lambda2]
+  series: [coverage, avg_uncertainty, lambda2, lambda2_maintained]

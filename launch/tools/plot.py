@@ -55,6 +55,8 @@ SERIES_LABELS = {
     "coverage": ("aggregated coverage (34)", "coverage (%)"),
     "revisited_rate": ("global average revisited rate (32)", "revisited rate (%)"),
     "lambda2": ("second smallest Laplacian eigenvalue", "λ₂ (-)"),
+    "lambda2_maintained": ("λ₂ of the maintained links (Figs. 24, 28)", "λ₂ (-)"),
+    "deviation_literal": ("uncertainty deviation (35) as printed", "Δη̄ (-)"),
     "min_distance_m": ("minimum distance between UAVs", "distance (m)"),
     "maintained_links": ("maintained links", "links (-)"),
     "links": ("links in range", "links (-)"),
@@ -242,6 +244,11 @@ def plot_run(run_dir, out_dir, times, dpi, trail_s=20.0):
         ax.set_xlabel("t (s)")
         ax.set_ylabel(ylab)
         ax.grid(True, lw=0.3)
+        if c == "lambda2" and metrics.get("lambda2_maintained"):
+            # the paper's Figs. 24 and 28 plot the maintained topology; both are recorded
+            ax.lines[-1].set_label("all links within R_c")
+            ax.plot(ts, metrics["lambda2_maintained"], lw=1.0, zorder=3, clip_on=False, label="maintained links")
+            ax.legend()
         if c == "min_distance_m":
             ax.axhline(cs, color="red", ls="--", lw=0.8, label=f"collision distance {cs:g} m")
             ax.legend()

@@ -10,6 +10,8 @@
                      into docs/results/<experiment>/plots/, and the snapshots of seed 1
                      of Scenarios 1 and 2 (both groups) from the run folders.
                      REPRO_DIR/reproduction.json (written by reproduce.sh) is copied too.
+--calibration DIR    copy the calibration study's outputs (launch/tools/calibrate.py --out
+                     DIR) to docs/results/calibration/ (its section of RESULTS.md).
 Without --collect only the committed files are read, so RESULTS.md can be regenerated
 from the repository alone. Every claim of the paper's Section 5 is one row: the claim,
 our measured effect with its 95% CI, and whether it holds. The claims (metric, groups,
@@ -116,6 +118,19 @@ def M(data, e, g, m):
         return None
 
 
+RUN_SNAPSHOTS = ("s51_revisit", "s52_topology", "s51c_revisit_calibrated")  # seed-1 run figures of these
+
+
+def collect_calibration(src, docs):
+    """Copies the calibration study's outputs (calibrate.py --out SRC) to docs/results/calibration/."""
+    dst = os.path.join(docs, "results", "calibration")
+    os.makedirs(dst, exist_ok=True)
+    for f in ("runs.csv", "points.csv", "calibration.json", "story.json", "stages.json", "pareto.png",
+              "lhs_points.json", "refine_points.json", "final_points.json"):
+        if os.path.exists(os.path.join(src, f)):
+            shutil.copyfile(os.path.join(src, f), os.path.join(dst, f))
+
+
 def collect(repro, docs, experiments):
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import plot
@@ -132,7 +147,7 @@ def collect(repro, docs, experiments):
         if os.path.isdir(os.path.join(dst, "plots")):
             shutil.rmtree(os.path.join(dst, "plots"))
         plot.main([dst, "--dpi", "80"])
-        if e in ("s51_revisit", "s52_topology"):
+        if e in RUN_SNAPSHOTS:
             with open(os.path.join(src, "summary.json"), encoding="utf-8") as f:
                 groups = [g["id"] for g in json.load(f)["groups"]]
             for g in groups:
@@ -406,6 +421,7 @@ def write_report(docs, spec=None, discussion=DISCUSSION):
             L.append(f"| {row['scenario']}, {gr['label']} | {tname} | {tp} | "
                      f"{mci(d)} | {d['n'] if d else 0} / {gr['runs']} |")
     L.append("")
+    L.extend(calibration_section(docs, data, spec))
     # studies
     for e in experiments:
         if e not in data:
@@ -429,6 +445,142 @@ def write_report(docs, spec=None, discussion=DISCUSSION):
     return text
 
 
+def _rms(pairs):
+    """RMS of (ours - paper) over the (ours, paper) pairs with a value; None if none."""
+    xs = [(o - p) ** 2 for o, p in pairs if o is not None]
+    return (sum(xs) / len(xs)) ** 0.5 if xs else None
+
+
+def calibration_section(docs, data, spec):
+    """The calibration study (launch/tools/calibrate.py; docs/results/calibration/) and its
+    100-run check (the confirmation_times rows with parameters: calibrated)."""
+    d = os.path.join(docs, "results", "calibration")
+    p = os.path.join(d, "calibration.json")
+    if not os.path.exists(p):
+        return []
+    with open(p, encoding="utf-8") as f:
+        cal = json.load(f)
+    story = None
+    if os.path.exists(os.path.join(d, "story.json")):
+        with open(os.path.join(d, "story.json"), encoding="utf-8") as f:
+            story = json.load(f)
+    best = cal["best"]
+    keys = [x["key"] for x in cal["space"]]
+    L = ["## Calibration (ours): what the paper's unpublished parameters must have been\n"]
+    L.append("The paper gives no value for the parameters below (docs/CONFIG.md marks them \"ours\"). We searched "
+             "them for the values that bring our mean confirmation times closest to the paper's twelve "
+             "(Sec. 5.1.1-5.2.2), with the four groups of `s51_revisit` and `s52_topology` run at every point. "
+             "This is our study, not the paper's: the paper reports one run per group, so its times are single "
+             "draws, and a calibration to them fits noise as well as parameters.\n")
+    stages = cal.get("stages", [])
+    walls = {}
+    for s_ in stages:
+        walls[s_["stage"]] = walls.get(s_["stage"], 0) + s_["wall_s"]
+    L.append(f"- **Method** (`launch/tools/calibrate.py`): {cal['method']}. Points evaluated: "
+             + ", ".join(f"{k} {v}" for k, v in cal["points"].items()) + ".")
+    L.append("- **Space**: " + "; ".join(
+        f"`{x['key']}` " + (" | ".join(map(str, x["range"])) if x["kind"] == "cat" else
+                            f"{x['range'][0]}…{x['range'][1]} ({x['kind']})") for x in cal["space"])
+             + ". Fixed at their defaults: everything else (λ_A = λ_C = λ_D = 1, K_η, p_min, Q_max, the "
+               "planner's collision rules).")
+    L.append(f"- **Budget**: {cal['runs']} missions, **{cal['cpu_s'] / 60:.1f} CPU-minutes** (the engine's own "
+             "CPU time, summed over the runs: `cpu_s` in `runs.csv`), "
+             + (f"wall time {fmt_duration(sum(walls.values()))} with 2 jobs on the shared 2-core machine ("
+                + ", ".join(f"{k} {fmt_duration(v)}" for k, v in walls.items()) + "; niced, other sessions "
+                "running)" if walls else "wall time not recorded")
+             + ". Separate from the reproduction's time.")
+    L.append("- **Files**: `docs/results/calibration/` holds `runs.csv` (every mission), `points.csv` (one row "
+             "per point and stage), `calibration.json`, `story.json`, `pareto.png`; rerun with the commands in "
+             "the tool's header.\n")
+    # best point
+    L.append("**Best point** (smallest distance in the final stage, "
+             f"{best['runs_per_group']} seeds per group) against our defaults; the calibrated scenario files are "
+             "`launch/scenarios/scenario1_calibrated.yaml` and `scenario2_calibrated.yaml`, run with 100 seeds "
+             "per group by `s51c_revisit_calibrated` and `s52c_topology_calibrated`:\n")
+    defaults = {"maps.p_max": 0.9, "maps.fusion": "consensus", "planner.lambda_b": 0.2, "pheromone.g_s": 0.2,
+                "pheromone.e_s": 0.05, "pheromone.d_s": 1, "pheromone.t0_s": 60, "planner.horizon": 3}
+    L.append("| parameter | default | calibrated |")
+    L.append("|---|---|---|")
+    for k in keys:
+        L.append(f"| `{k}` | {defaults.get(k, '?')} | {best[k]} |")
+    L.append("")
+    # twelve times, 100 runs each
+    rows = []
+    for row in spec["confirmation_times"]:
+        e, g = row["experiment"], row["group"]
+        if e in data and g in data[e]["groups"]:
+            rows.append(row)
+    default_rows = [r for r in rows if r.get("parameters", "default") == "default"]
+    cal_rows = {(r["scenario"].replace(" (calibrated)", ""), r["group"]): r for r in rows
+                if r.get("parameters") == "calibrated"}
+    pairs_def, pairs_cal = [], []
+    L.append("The twelve confirmation times, 100 runs per group, mean [95% CI] over the runs that confirmed "
+             "the target (n):\n")
+    L.append("| scenario, group | target | paper (s) | default (s) | calibrated (s) |")
+    L.append("|---|---|---|---|---|")
+    for r in default_rows:
+        gd = data[r["experiment"]]["groups"][r["group"]]
+        rc = cal_rows.get((r["scenario"], r["group"]))
+        gc = data[rc["experiment"]]["groups"][rc["group"]] if rc else None
+        for tname, tp in r["paper"].items():
+            dd = gd["metrics"].get(f"confirm_{tname}_s")
+            dc = gc["metrics"].get(f"confirm_{tname}_s") if gc else None
+            pairs_def.append((dd["mean"] if dd and dd["n"] else None, tp))
+            pairs_cal.append((dc["mean"] if dc and dc["n"] else None, tp))
+            L.append(f"| {r['scenario']}, {gd['label']} | {tname} | {tp} | {mci(dd)} (n={dd['n'] if dd else 0}) | "
+                     + (f"{mci(dc)} (n={dc['n'] if dc else 0})" if gc else "–") + " |")
+    L.append("")
+    rd, rc_ = _rms(pairs_def), _rms(pairs_cal)
+    L.append(f"**Distance** (RMS over the twelve of our mean − the paper's): default **{fmt(rd)} s**, calibrated "
+             f"**{fmt(rc_)} s** (100 runs per group, confirmed runs only); in the calibration itself, where an "
+             f"unconfirmed target counts the run's end, {fmt(best['distance_rms_s'])} s at the best point"
+             + (f" and {fmt(cal['default']['distance_rms_s'])} s at the defaults ({cal['default']['runs_per_group']} "
+                f"seeds)" if cal.get("default") else "") + ".\n")
+    # joint claims
+    jc = cal["joint_claims"]
+    L.append(f"**Both Sec. 5.1 claims at once?** Of the {jc['points']} point evaluations, "
+             f"{jc['both_mission_time']} have a revisit-on mean that confirms the last target sooner *and* ends "
+             f"the mission (η̄ ≤ 0.01) sooner than revisit off, and {jc['both_t_eta_0.1']} confirm sooner *and* "
+             "reach η̄ ≤ 0.1 sooner (at their own few-seed means, so a handful are noise).")
+    if jc.get("examples"):
+        L.append(" The best of them by mission-time gain: " + "; ".join(
+            f"p_max {x['maps.p_max']}, {x['maps.fusion']}, λ_B {x['planner.lambda_b']}, T {x['planner.horizon']}: "
+            f"Δ last confirmation {fmt(x['d_last_confirmation_s'])} s, Δ mission {fmt(x['d_mission_time_s'])} s "
+            f"({x['runs_per_group']} seeds, {x['stage']})" for x in jc["examples"][:3]) + ".")
+    L.append(" The 100-run verdict at the calibrated point is in the claims table above (rows marked "
+             "\"calibrated\").\n")
+    # Pareto
+    if os.path.exists(os.path.join(d, "pareto.png")):
+        L.append("**Pareto front** of the last confirmation against the mission time (Scenario 1, revisit on; each "
+                 "point a parameter set at its stage's seeds; lower-left is better on both):\n")
+        L.append("![calibration pareto.png](results/calibration/pareto.png)\n")
+    if cal.get("pareto"):
+        L.append("| p_max | fusion | λ_B | G_s | E_s | d_s | T_0 | T | mission time (s) | last confirmation (s) | "
+                 "distance (s) |")
+        L.append("|---|---|---|---|---|---|---|---|---|---|---|")
+        for x in cal["pareto"]:
+            L.append(f"| {x['maps.p_max']} | {x['maps.fusion']} | {x['planner.lambda_b']} | {x['pheromone.g_s']} | "
+                     f"{x['pheromone.e_s']} | {x['pheromone.d_s']} | {x['pheromone.t0_s']} | {x['planner.horizon']} | "
+                     f"{fmt(x['mission_time_s'])} | {fmt(x['last_confirmation_s'])} | {fmt(x['distance_rms_s'])} |")
+        L.append("")
+    if story:
+        on, off = story["groups"]["S1_on"], story["groups"]["S1_off"]
+        L.append(f"**The story of Sec. 5.1.1** (A_1 turns back over T_1 and confirms it at once; in Group B it "
+                 f"does not), checked on the trajectories of {story['seeds']} runs per group at the calibrated "
+                 "point (`calibrate.py --stage story`; a *visit* is a maximal run of steps with T_1 in A_1's FoV; "
+                 "\"turned back and confirmed\": T_1 confirmed, credited to A_1, within 5 s of A_1's first "
+                 "sight, after at least two visits):\n")
+        L.append("| group | runs | A_1 turned back and confirmed | A_1 confirmed within 5 s | T_1 credited to A_1 | "
+                 "median T_1 confirmation (s) | median first sight by A_1 (s) |")
+        L.append("|---|---|---|---|---|---|---|")
+        for lab, g in (("revisit on", on), ("revisit off", off)):
+            L.append(f"| {lab} | {g['runs']} | {g['A1_turned_back_and_confirmed']} | {g['A1_confirmed_within_5s']} | "
+                     f"{g['T1_credited_to_A1']} | {fmt(g['T1_median_confirmed_s'])} | "
+                     f"{fmt(g['A1_median_first_sight_s'])} |")
+        L.append("")
+    return L
+
+
 def fmt_duration(s):
     if s is None:
         return "?"
@@ -441,6 +593,7 @@ def fmt_duration(s):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--collect", help="reproduction folder with one experiment folder per study")
+    ap.add_argument("--calibration", help="calibrate.py output folder to copy to docs/results/calibration")
     ap.add_argument("--docs", default=os.path.join(ROOT, "docs"), help="docs folder (default: this checkout's)")
     ap.add_argument("--claims", default=CLAIMS, help="claims, target times and tables (default: %(default)s)")
     ap.add_argument("--discussion", default=DISCUSSION, help="closing section, copied verbatim (default: %(default)s)")
@@ -448,6 +601,8 @@ def main(argv=None):
     spec = load_spec(a.claims)
     if a.collect:
         collect(a.collect, a.docs, list(spec["tables"]))
+    if a.calibration:
+        collect_calibration(a.calibration, a.docs)
     write_report(a.docs, spec, a.discussion)
     print(os.path.join(a.docs, "RESULTS.md"))
     return 0

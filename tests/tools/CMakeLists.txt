@@ -13,7 +13,7 @@ foreach(_case StatsTest ResumeTest DeterminismTest PlotTest)
 endforeach()
 
 # results.py, the statistics and the metric registry: no simulation, the committed docs/results.
-foreach(_case StatisticsTest RegistryTest ClaimsTest ReportTest)
+foreach(_case StatisticsTest RegistryTest ClaimsTest ReportTest CalibrationTest)
   add_test(NAME tools.${_case}
     COMMAND ${_py} -W ignore::ResourceWarning ${CMAKE_CURRENT_SOURCE_DIR}/test_results.py ${_case})
   set_tests_properties(tools.${_case} PROPERTIES TIMEOUT 120 LABELS tools)

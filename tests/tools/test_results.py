@@ -24,6 +24,7 @@ sys.path.insert(0, TOOLS)
 import metrics as reg  # noqa: E402
 import results  # noqa: E402
 import swarmstats as st  # noqa: E402
+import calibrate  # noqa: E402
 
 
 def summary(mean, sd, n):
@@ -222,6 +223,46 @@ class ReportTest(unittest.TestCase):
         g = d2["s57_cooperation"]["groups"]
         g["B_cooperative"]["metrics"]["mission_time_s"] = dict(g["A_uncooperative"]["metrics"]["mission_time_s"])
         self.assertEqual(results.evaluate_claim(d2, c)[3], "not significant")
+
+
+class CalibrationTest(unittest.TestCase):
+    """launch/tools/calibrate.py without the engine: design decoding, aggregation, Pareto front."""
+
+    def test_decode_encode_round_trip(self):
+        p = calibrate.decode([0.5] * len(calibrate.SPACE))
+        self.assertAlmostEqual(p["maps.p_max"], 0.795)                    # 0.6 + 0.5 * 0.39
+        self.assertEqual(p["maps.fusion"], "evidence")                    # [0.5, 1) -> the second
+        self.assertAlmostEqual(p["planner.lambda_b"], math.sqrt(0.02 * 5), places=3)  # log midpoint 0.316
+        self.assertEqual(p["planner.horizon"], 3)                         # 2, 3, 4: the middle third
+        self.assertEqual(calibrate.decode(calibrate.encode(p)), p)
+
+    def test_aggregate_distance_and_claims(self):
+        """Every group confirms T_j at 10 j s in run 1 and 10 j + 2 s in run 2 (mean 10 j + 1), except
+        S1_off T3, unconfirmed in run 2 at mission end 50 s: mean (30 + 50) / 2 = 40."""
+        rows = []
+        for g in calibrate.GROUPS:
+            for seed in (1, 2):
+                r = {"stage": "lhs", "point": "0", **{k: "1" for k in calibrate.NAMES}, "group": g, "seed": str(seed),
+                     "status": "complete", "mission_time_s": "50" if g == "S1_off" else "40",
+                     "t_eta_0.1_s": "20", "last_confirmation_s": "30", "cpu_s": "0.5"}
+                for j in (1, 2, 3):
+                    r[f"confirm_T{j}_s"] = str(10 * j + 2 * (seed - 1))
+                if g == "S1_off" and seed == 2:
+                    r["confirm_T3_s"] = ""
+                    r["last_confirmation_s"] = "50"
+                rows.append(r)
+        (a,) = calibrate.aggregate(rows)
+        self.assertEqual(a["S1_off_T3"], 40.0)
+        self.assertEqual(a["S1_off_T3_unconfirmed"], 1)
+        errs = [(10 * j + 1 if (g, j) != ("S1_off", 3) else 40.0) - t for (g, j), t in calibrate.PAPER.items()]
+        self.assertAlmostEqual(a["distance_rms_s"], math.sqrt(sum(e * e for e in errs) / 12))
+        self.assertEqual(a["d_last_confirmation_s"], 30 - 40)   # on 30, off (30 + 50) / 2
+        self.assertEqual(a["d_mission_time_s"], 40 - 50)
+        self.assertEqual(a["cpu_s"], 4.0)
+
+    def test_pareto_front(self):
+        pts = [{"x": 1, "y": 5}, {"x": 2, "y": 3}, {"x": 3, "y": 4}, {"x": 4, "y": 1}, {"x": 2, "y": 6}]
+        self.assertEqual(calibrate.pareto(pts, "x", "y"), [0, 1, 3])  # (3, 4) and (2, 6) are dominated
 
 
 if __name__ == "__main__":

@@ -89,11 +89,54 @@ claims:
     measured: "MST − full = {diff}"
   - section: "5.2"
     experiment: s52_topology
-    claim: "λ₂ stays > 0: connectivity is maintained (Figs. 24, 28)"
+    # Figs. 24 and 28 plot lambda_2 of the maintained topology (Sec. 5.2.1: "only the
+    # communication links in the MST topology are maintained"), so the claim is tested on
+    # the maintained links (kept by both ends, steps >= 1); the in-range graph is shown too.
+    claim: "λ₂ of the maintained topology stays > 0: connectivity is maintained (Figs. 24, 28)"
     zero:
-      metric: steps_disconnected
+      metric: steps_disconnected_maintained
       in: [{experiment: s52_topology, groups: [A_MST, B_full], tag: S2, where: Scenario 2}]
-    measured: "steps with λ₂ = 0 per run: MST {mci:A_MST:steps_disconnected}, full {mci:B_full:steps_disconnected}"
+    measured: "steps with λ₂ = 0 per run, maintained links: MST {mci:A_MST:steps_disconnected_maintained},
+      full {mci:B_full:steps_disconnected_maintained} (smallest λ₂: MST {mci:A_MST:min_lambda2_maintained},
+      full {mci:B_full:min_lambda2_maintained}); all links within R_c: MST {mci:A_MST:steps_disconnected},
+      full {mci:B_full:steps_disconnected}"
+  # The same claims at the calibrated parameters (ours: launch/tools/calibrate.py; the
+  # scenario files scenario1_calibrated.yaml, scenario2_calibrated.yaml).
+  - section: "5.1 (calibrated)"
+    experiment: s51c_revisit_calibrated
+    claim: "The controllable revisit confirms the targets sooner (Figs. 11-17)"
+    difference: {metric: last_confirmation_s, groups: [A_revisit_on, B_revisit_off], direction: lower}
+    measured: "last confirmation on − off = {diff}; unconfirmed targets at mission end:
+      {count:A_revisit_on:unconfirmed_targets} (on) vs {count:B_revisit_off:unconfirmed_targets} (off)
+      in {runs:A_revisit_on} runs each"
+  - section: "5.1 (calibrated)"
+    experiment: s51c_revisit_calibrated
+    claim: "The revisit makes the global average uncertainty fall to 0 faster (Fig. 20): mission time (η̄ ≤ 0.01)"
+    difference: {metric: mission_time_s, groups: [A_revisit_on, B_revisit_off], direction: lower}
+    measured: "on − off = {diff} (on {mci:A_revisit_on:mission_time_s}, off {mci:B_revisit_off:mission_time_s})"
+  - section: "5.1 (calibrated)"
+    experiment: s51c_revisit_calibrated
+    claim: "The revisit makes the global average uncertainty fall to 0 faster (Fig. 20): time to η̄ ≤ 0.1"
+    difference: {metric: t_eta_0.1_s, groups: [A_revisit_on, B_revisit_off], direction: lower}
+    measured: "on − off = {diff} (on {mci:A_revisit_on:t_eta_0.1_s}, off {mci:B_revisit_off:t_eta_0.1_s})"
+  - section: "5.2 (calibrated)"
+    experiment: s52c_topology_calibrated
+    claim: "MST reaches a higher aggregated coverage (34) than the full topology (Fig. 29), t = 20 s"
+    difference: {metric: coverage_at_20s, groups: [A_MST, B_full], direction: higher}
+    measured: "MST − full = {diff} (MST {mci:A_MST:coverage_at_20s}, full {mci:B_full:coverage_at_20s})"
+  - section: "5.2 (calibrated)"
+    experiment: s52c_topology_calibrated
+    claim: "MST maps converge faster than with the full topology (Fig. 30): mission time"
+    difference: {metric: mission_time_s, groups: [A_MST, B_full], direction: lower}
+    measured: "MST − full = {diff}"
+  - section: "5.2 (calibrated)"
+    experiment: s52c_topology_calibrated
+    claim: "λ₂ of the maintained topology stays > 0 (Figs. 24, 28)"
+    zero:
+      metric: steps_disconnected_maintained
+      in: [{experiment: s52c_topology_calibrated, groups: [A_MST, B_full], tag: S2c, where: Scenario 2 calibrated}]
+    measured: "steps with λ₂ = 0 per run, maintained links: MST {mci:A_MST:steps_disconnected_maintained},
+      full {mci:B_full:steps_disconnected_maintained}"
   - section: "5.3"
     experiment: s53_uavs
     claim: "AMCT decreases with the number of UAVs N (Fig. 31, η̄ ≤ 0.01)"
@@ -177,20 +220,34 @@ claims:
     measured: "mean deviation coop − uncoop = {diff}; at mission end: coop {mci:B_cooperative:final_deviation},
       uncoop {mci:A_uncooperative:final_deviation}"
 
-# The paper's target confirmation times (Sec. 5.1.1, 5.1.2, 5.2.1, 5.2.2), in s, against ours.
+# The paper's target confirmation times (Sec. 5.1.1, 5.1.2, 5.2.1, 5.2.2), in s, against ours;
+# parameters: default (our defaults, docs/CONFIG.md) or calibrated (the calibration study).
 confirmation_times:
   - {experiment: s51_revisit, scenario: Scenario 1, group: A_revisit_on, paper: {T1: 1.4, T2: 7.7, T3: 18.2}}
   - {experiment: s51_revisit, scenario: Scenario 1, group: B_revisit_off, paper: {T2: 6.9, T3: 30.2, T1: 33.2}}
   - {experiment: s52_topology, scenario: Scenario 2, group: A_MST, paper: {T1: 1.4, T2: 8.9, T3: 19.4}}
   - {experiment: s52_topology, scenario: Scenario 2, group: B_full, paper: {T2: 9.2, T1: 27.9, T3: 56.0}}
+  - {experiment: s51c_revisit_calibrated, scenario: Scenario 1 (calibrated), group: A_revisit_on,
+     parameters: calibrated, paper: {T1: 1.4, T2: 7.7, T3: 18.2}}
+  - {experiment: s51c_revisit_calibrated, scenario: Scenario 1 (calibrated), group: B_revisit_off,
+     parameters: calibrated, paper: {T2: 6.9, T3: 30.2, T1: 33.2}}
+  - {experiment: s52c_topology_calibrated, scenario: Scenario 2 (calibrated), group: A_MST,
+     parameters: calibrated, paper: {T1: 1.4, T2: 8.9, T3: 19.4}}
+  - {experiment: s52c_topology_calibrated, scenario: Scenario 2 (calibrated), group: B_full,
+     parameters: calibrated, paper: {T2: 9.2, T1: 27.9, T3: 56.0}}
 
 # One section per experiment, in this order, with a table of these metrics per group.
 tables:
   s51_revisit: [confirm_T1_s, confirm_T2_s, confirm_T3_s, unconfirmed_targets, last_confirmation_s,
                 mission_time_s, t_eta_0.1_s, revisited_rate_mean, collisions]
   s51b_revisit_weight: [last_confirmation_s, unconfirmed_targets, mission_time_s, t_eta_0.1_s]
+  s51c_revisit_calibrated: [confirm_T1_s, confirm_T2_s, confirm_T3_s, unconfirmed_targets, last_confirmation_s,
+                            mission_time_s, t_eta_0.1_s, revisited_rate_mean, collisions]
   s52_topology: [coverage_at_20s, coverage_at_40s, coverage_at_60s, last_confirmation_s,
-                 mission_time_s, steps_disconnected, min_lambda2, collisions]
+                 mission_time_s, steps_disconnected, min_lambda2, steps_disconnected_maintained,
+                 min_lambda2_maintained, collisions]
+  s52c_topology_calibrated: [coverage_at_20s, coverage_at_40s, coverage_at_60s, last_confirmation_s,
+                             mission_time_s, steps_disconnected_maintained, min_lambda2_maintained, collisions]
   s53_uavs: [mission_time_s, last_confirmation_s, t_eta_0.1_s]
   s54_sensing: [mission_time_s, last_confirmation_s, t_eta_0.5_s]
   s55_sensor: [mission_time_s, last_confirmation_s, t_eta_0.1_s, false_confirmations]
