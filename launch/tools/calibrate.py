@@ -24,6 +24,7 @@ Stages (each appends to OUT/runs.csv; a rerun skips the runs already there: resu
     calibrate.py --out OUT --stage final --top 3 --seeds 30 --jobs 2
     calibrate.py --out OUT --stage report
     calibrate.py --out OUT --stage story --seeds 30 --jobs 2
+    calibrate.py --out OUT --stage scenarios    # launch/scenarios/scenario{1,2}_calibrated.yaml
 
 Runs the embedded engine (build/world/swarm-sim, or $SWARM_BIN_DIR/world/swarm-sim)
 directly; each run's folder is read (summary.json, metrics.csv through the metric registry)
@@ -260,6 +261,20 @@ def best_points(out, top):
     return [{n: typed(n, a[n]) for n in NAMES} for a in ranked[:top]]
 
 
+def joint_points(out, top):
+    """The `top` distinct parameter sets at which both Sec. 5.1 claims hold at their means
+    (revisit on - off < 0 for the last confirmation and for the mission time), largest
+    mission-time gain first: the final stage checks them with more seeds."""
+    best = {}
+    for a in aggregate(load_runs(out)):
+        if a["d_last_confirmation_s"] < 0 and a["d_mission_time_s"] < 0:
+            k = tuple(str(a[n]) for n in NAMES)
+            if k not in best or a["S1_on_runs"] > best[k]["S1_on_runs"]:
+                best[k] = a
+    ranked = sorted(best.values(), key=lambda a: a["d_mission_time_s"])
+    return [{n: typed(n, a[n]) for n in NAMES} for a in ranked[:top]]
+
+
 def typed(name, v):
     spec = next(s for s in SPACE if s[0] == name)
     if spec[1] == "cat":
@@ -434,13 +449,49 @@ def story(out, params, seeds, jobs):
     print(json.dumps(res["groups"], indent=1))
 
 
+def write_scenarios(out):
+    """launch/scenarios/scenario{1,2}_calibrated.yaml: scenario1/2.yaml with the best point's
+    values (a comment names the study), so the experiments can run them with 100 seeds."""
+    cal = json.loads((out / "calibration.json").read_text())
+    best = cal["best"]
+    for src, dst in (("scenario1.yaml", "scenario1_calibrated.yaml"), ("scenario2.yaml", "scenario2_calibrated.yaml")):
+        sections = {}
+        for n in NAMES:
+            sec, key = n.split(".")
+            sections.setdefault(sec, {})[key] = best[n]
+        text = (ROOT / "launch" / "scenarios" / src).read_text()
+        lines = [ln for ln in text.splitlines() if not ln.startswith("#")]
+        body = []
+        for ln in lines:
+            if ln.startswith("name: "):
+                ln = ln + "_calibrated"
+            sec = ln.split(":")[0]
+            if sec in sections and ln.startswith(sec + ": {"):
+                # merge into the existing flow mapping, e.g. pheromone: {revisit: true}
+                inner = ln[len(sec) + 3:].rstrip("}").strip()
+                extra = ", ".join(f"{k}: {v}" for k, v in sections.pop(sec).items())
+                ln = f"{sec}: {{{inner + ', ' if inner else ''}{extra}}}"
+            body.append(ln)
+        for sec, kv in sections.items():  # sections the base file does not have
+            body.insert(next(i for i, ln in enumerate(body) if ln.startswith("team:")),
+                        f"{sec}: {{" + ", ".join(f"{k}: {v}" for k, v in kv.items()) + "}")
+        head = (f"# {src} at the parameters of the calibration study (ours: launch/tools/calibrate.py,\n"
+                f"# docs/RESULTS.md \"Calibration\"): the point closest to the paper's twelve confirmation\n"
+                f"# times, {best['runs_per_group']} seeds per group, RMS distance {best['distance_rms_s']:.1f} s. "
+                f"Written by calibrate.py --stage scenarios.\n")
+        (ROOT / "launch" / "scenarios" / dst).write_text(head + "\n".join(body) + "\n")
+        print(ROOT / "launch" / "scenarios" / dst)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True, type=Path)
-    ap.add_argument("--stage", required=True, choices=["lhs", "refine", "final", "report", "story"])
+    ap.add_argument("--stage", required=True, choices=["lhs", "refine", "final", "report", "story", "scenarios"])
     ap.add_argument("--points", type=int, default=96, help="lhs: points; refine: points per best point")
     ap.add_argument("--seeds", type=int, default=3, help="seeds 1..S per point and group")
     ap.add_argument("--top", type=int, default=4, help="refine/final: how many best points")
+    ap.add_argument("--joint", type=int, default=2,
+                    help="final: also the best points where both Sec. 5.1 claims hold at their means")
     ap.add_argument("--step", type=float, default=0.12, help="refine: perturbation, fraction of each range")
     ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args()
@@ -467,7 +518,12 @@ def main():
             return points
         run_points(a.out, "refine", stage_points(a.out, "refine", make), seeds, a.jobs)
     elif a.stage == "final":
-        run_points(a.out, "final", stage_points(a.out, "final", lambda: best_points(a.out, a.top)), seeds, a.jobs)
+        def make():
+            points = best_points(a.out, a.top)
+            return points + [p for p in joint_points(a.out, a.joint) if p not in points]
+        run_points(a.out, "final", stage_points(a.out, "final", make), seeds, a.jobs)
+    elif a.stage == "scenarios":
+        write_scenarios(a.out)
     elif a.stage == "story":
         best = json.loads((a.out / "calibration.json").read_text())["best"]
         story(a.out, {n: best[n] for n in NAMES}, seeds, a.jobs)

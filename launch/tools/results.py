@@ -388,7 +388,8 @@ def write_report(docs, spec=None, discussion=DISCUSSION):
     L.append("```sh\nlaunch/tools/reproduce.sh runs/repro 100 2     # all experiments: OUT, runs per group, jobs\n"
              "# which is, per experiment:\n"
              "launch/swarm experiment launch/experiments/s51_revisit.yaml --runs 100 --jobs 2 --out runs/repro/s51_revisit\n"
-             "# ... s51b_revisit_weight s52_topology s53_uavs s54_sensing s55_sensor s56_range s57_cooperation, then:\n"
+             "# ... s51b_revisit_weight s51c_revisit_calibrated s52_topology s52c_topology_calibrated s53_uavs s54_sensing\n"
+             "#     s55_sensor s56_range s57_cooperation, then:\n"
              "launch/tools/results.py --collect runs/repro      # copy summaries + figures to docs/results, write this file\n"
              "launch/swarm plot runs/repro/s51_revisit/runs/A_revisit_on/seed1   # any run folder\n```\n")
     # claims

@@ -156,6 +156,9 @@ TEST(Convert, GroundTruthTakesPosesEdgesMetricsAndTargetsFromTheStep) {
   rec.metrics.step = 12;
   rec.metrics.t = 1.2;
   rec.metrics.lambda2 = 0.5;
+  rec.metrics.lambda2_maintained = 0.25;
+  rec.metrics.deviation = 0.0625;
+  rec.metrics.deviation_literal = 0.125;
   rec.metrics.links = 1;
   rec.metrics.messages_sent = 6;
   rec.edges = {{1, 2}};
@@ -176,6 +179,9 @@ TEST(Convert, GroundTruthTakesPosesEdgesMetricsAndTargetsFromTheStep) {
   EXPECT_EQ(gt.lambda2(), 0.5);
   EXPECT_EQ(gt.metrics().t(), 1.2);
   EXPECT_EQ(gt.metrics().messages_sent(), 6u);
+  EXPECT_EQ(gt.metrics().lambda2_maintained(), 0.25);
+  EXPECT_EQ(gt.metrics().deviation(), 0.0625);
+  EXPECT_EQ(gt.metrics().deviation_literal(), 0.125);
 }
 
 }  // namespace
