@@ -15,6 +15,8 @@ Stages (each appends to OUT/runs.csv; a rerun skips the runs already there: resu
   final   the best points again, with more seeds (their distance with less noise)
   story   Sec. 5.1.1 from trajectories: Scenario 1 revisit on/off at the best point, per
           run whether A_1 turns back over T_1 and confirms it at once (OUT/story.json)
+  joint   both Sec. 5.1 claims at once, Welch CIs with many seeds, at the final point where
+          both held with the largest mission-time gain (OUT/joint.json)
   report  OUT/points.csv (one row per point and stage: parameters, means, distance,
           the two Sec. 5.1 differences), OUT/calibration.json (best point, per-target
           comparison, joint-claims answer, Pareto front, cost), OUT/pareto.png
@@ -25,6 +27,7 @@ Stages (each appends to OUT/runs.csv; a rerun skips the runs already there: resu
     calibrate.py --out OUT --stage report
     calibrate.py --out OUT --stage story --seeds 30 --jobs 2
     calibrate.py --out OUT --stage scenarios    # launch/scenarios/scenario{1,2}_calibrated.yaml
+    calibrate.py --out OUT --stage joint --seeds 100 --jobs 2   # both Sec. 5.1 claims, 100 runs
 
 Runs the embedded engine (build/world/swarm-sim, or $SWARM_BIN_DIR/world/swarm-sim)
 directly; each run's folder is read (summary.json, metrics.csv through the metric registry)
@@ -173,10 +176,10 @@ def stage_points(out, stage, make):
     return points
 
 
-def run_points(out, stage, points, seeds, jobs):
+def run_points(out, stage, points, seeds, jobs, groups=tuple(GROUPS)):
     """Runs every (point, group, seed) not yet in runs.csv; appends as they finish."""
     done = {(r["stage"], r["point"], r["group"], r["seed"]) for r in load_runs(out)}
-    todo = [(i, p, g, s) for i, p in enumerate(points) for g in GROUPS for s in seeds
+    todo = [(i, p, g, s) for i, p in enumerate(points) for g in groups for s in seeds
             if (stage, str(i), g, str(s)) not in done]
     binary = sim_binary()
     path = out / "runs.csv"
@@ -275,6 +278,36 @@ def joint_points(out, top):
     return [{n: typed(n, a[n]) for n in NAMES} for a in ranked[:top]]
 
 
+def joint_check(out, seeds, jobs):
+    """Sec. 5.1's two claims at once, with many seeds: Scenario 1 revisit on/off at the
+    final-stage point where both held at their means with the largest mission-time gain.
+    Writes OUT/joint.json: the point and the Welch 95% CIs of on - off."""
+    import swarmstats as st
+    cands = [a for a in aggregate(load_runs(out)) if a["stage"] == "final"
+             and a["d_last_confirmation_s"] < 0 and a["d_mission_time_s"] < 0]
+    if not cands:
+        (out / "joint.json").write_text(json.dumps({"point": None}) + "\n")
+        return
+    a = min(cands, key=lambda a: a["d_mission_time_s"])
+    point = {n: typed(n, a[n]) for n in NAMES}
+    run_points(out, "joint", stage_points(out, "joint", lambda: [point]), seeds, jobs, groups=("S1_on", "S1_off"))
+    rows = [r for r in load_runs(out) if r["stage"] == "joint"]
+    res = {"point": point, "runs_per_group": len(rows) // 2, "on_minus_off": {}}
+    for m in ("last_confirmation_s", "mission_time_s", "t_eta_0.1_s"):
+        on = [fnum(r[m]) for r in rows if r["group"] == "S1_on"]
+        off = [fnum(r[m]) for r in rows if r["group"] == "S1_off"]
+        w = st.welch(on, off)
+        res["on_minus_off"][m] = {"diff": w["diff"], "lo": w["lo"], "hi": w["hi"], "p": w["p"],
+                                  "on": float(np.nanmean(on)), "off": float(np.nanmean(off))}
+    for (g, j), t in PAPER.items():
+        if g in ("S1_on", "S1_off"):
+            xs = [fnum(r[f"confirm_T{j}_s"]) if r[f"confirm_T{j}_s"] != "" else fnum(r["mission_time_s"])
+                  for r in rows if r["group"] == g]
+            res.setdefault("times", {})[f"{g}_T{j}"] = {"paper": t, "ours": float(np.mean(xs))}
+    (out / "joint.json").write_text(json.dumps(res, indent=2) + "\n")
+    print(json.dumps(res, indent=1))
+
+
 def typed(name, v):
     spec = next(s for s in SPACE if s[0] == name)
     if spec[1] == "cat":
@@ -361,6 +394,13 @@ def report(out):
         ax.plot(fx, fy, "k-", lw=1.2, label="Pareto front")
         ax.scatter([best["S1_on_mission_time_s"]], [best["S1_on_last_confirmation_s"]], s=80, marker="*",
                    color="red", label="best point (distance)", zorder=5)
+        xmax, ymax = 200.0, 120.0  # a few very slow points would squeeze the rest
+        out_of_view = sum(a["S1_on_mission_time_s"] > xmax or a["S1_on_last_confirmation_s"] > ymax for a in agg)
+        ax.set_xlim(left=min(a["S1_on_mission_time_s"] for a in agg) - 5, right=xmax)
+        ax.set_ylim(0, ymax)
+        if out_of_view:
+            ax.text(0.98, 0.02, f"{out_of_view} points beyond the axes", transform=ax.transAxes, ha="right",
+                    va="bottom", fontsize=7)
         ax.set_xlabel("mission time, η̄ ≤ 0.01 (s), Scenario 1 revisit on")
         ax.set_ylabel("last confirmation (s), Scenario 1 revisit on")
         ax.set_title("Calibration: last confirmation vs mission time")
@@ -486,7 +526,7 @@ def write_scenarios(out):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True, type=Path)
-    ap.add_argument("--stage", required=True, choices=["lhs", "refine", "final", "report", "story", "scenarios"])
+    ap.add_argument("--stage", required=True, choices=["lhs", "refine", "final", "report", "story", "scenarios", "joint"])
     ap.add_argument("--points", type=int, default=96, help="lhs: points; refine: points per best point")
     ap.add_argument("--seeds", type=int, default=3, help="seeds 1..S per point and group")
     ap.add_argument("--top", type=int, default=4, help="refine/final: how many best points")
@@ -522,6 +562,8 @@ def main():
             points = best_points(a.out, a.top)
             return points + [p for p in joint_points(a.out, a.joint) if p not in points]
         run_points(a.out, "final", stage_points(a.out, "final", make), seeds, a.jobs)
+    elif a.stage == "joint":
+        joint_check(a.out, seeds, a.jobs)
     elif a.stage == "scenarios":
         write_scenarios(a.out)
     elif a.stage == "story":

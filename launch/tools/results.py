@@ -125,8 +125,8 @@ def collect_calibration(src, docs):
     """Copies the calibration study's outputs (calibrate.py --out SRC) to docs/results/calibration/."""
     dst = os.path.join(docs, "results", "calibration")
     os.makedirs(dst, exist_ok=True)
-    for f in ("runs.csv", "points.csv", "calibration.json", "story.json", "stages.json", "pareto.png",
-              "lhs_points.json", "refine_points.json", "final_points.json"):
+    for f in ("runs.csv", "points.csv", "calibration.json", "story.json", "stages.json", "pareto.png", "joint.json",
+              "lhs_points.json", "refine_points.json", "final_points.json", "joint_points.json"):
         if os.path.exists(os.path.join(src, f)):
             shutil.copyfile(os.path.join(src, f), os.path.join(dst, f))
 
@@ -548,7 +548,30 @@ def calibration_section(docs, data, spec):
             f"p_max {x['maps.p_max']}, {x['maps.fusion']}, λ_B {x['planner.lambda_b']}, T {x['planner.horizon']}: "
             f"Δ last confirmation {fmt(x['d_last_confirmation_s'])} s, Δ mission {fmt(x['d_mission_time_s'])} s "
             f"({x['runs_per_group']} seeds, {x['stage']})" for x in jc["examples"][:3]) + ".")
-    L.append(" The 100-run verdict at the calibrated point is in the claims table above (rows marked "
+    jp = os.path.join(d, "joint.json")
+    if os.path.exists(jp):
+        with open(jp, encoding="utf-8") as f:
+            joint = json.load(f)
+        if joint.get("point"):
+            x, w = joint["point"], joint["on_minus_off"]
+
+            def wt(m):
+                return f"{fmt(w[m]['diff'])} s [{fmt(w[m]['lo'])}, {fmt(w[m]['hi'])}]"
+            holds = [m for m in ("last_confirmation_s", "mission_time_s", "t_eta_0.1_s") if w[m]["hi"] < 0]
+            L.append(f" **Checked with {joint['runs_per_group']} runs per group** (`calibrate.py --stage joint`) at "
+                     f"the final-stage point where both held with the largest mission-time gain (p_max "
+                     f"{x['maps.p_max']}, fusion {x['maps.fusion']}, λ_B {x['planner.lambda_b']}, G_s "
+                     f"{x['pheromone.g_s']}, E_s {x['pheromone.e_s']}, d_s {x['pheromone.d_s']}, T_0 "
+                     f"{x['pheromone.t0_s']}, T {x['planner.horizon']}): revisit on − off, last confirmation "
+                     f"{wt('last_confirmation_s')}, mission time {wt('mission_time_s')}, time to η̄ ≤ 0.1 "
+                     f"{wt('t_eta_0.1_s')} (Welch 95% CIs): "
+                     + ("**both claims hold at once** there" if {"last_confirmation_s", "mission_time_s"} <= set(holds)
+                        else "**not both significant** there")
+                     + (f"; its distance to the paper's times is larger, though (its Scenario 1 means: "
+                        + ", ".join(f"{k.replace('S1_', '').replace('_', ' ')} {fmt(v['ours'])} s (paper {v['paper']})"
+                                    for k, v in joint.get("times", {}).items()) + ")" if joint.get("times") else "")
+                     + ".")
+    L.append(" The 100-run verdicts at the calibrated point are in the claims table above (rows marked "
              "\"calibrated\").\n")
     # Pareto
     if os.path.exists(os.path.join(d, "pareto.png")):
