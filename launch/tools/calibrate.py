@@ -373,7 +373,7 @@ def report(out):
                                        "d_last_confirmation_s": a["d_last_confirmation_s"],
                                        "d_mission_time_s": a["d_mission_time_s"],
                                        "d_t_eta_0.1_s": a["d_t_eta_0.1_s"], "distance_rms_s": a["distance_rms_s"]}
-                                      for a in sorted(both, key=lambda a: a["d_mission_time_s"])[:5]]},
+                                      for a in sorted(both, key=lambda a: (-a["S1_on_runs"], a["d_mission_time_s"]))[:5]]},
         "pareto": [{**{n: typed(n, agg[i][n]) for n in NAMES}, "stage": agg[i]["stage"],
                     "mission_time_s": agg[i]["S1_on_mission_time_s"],
                     "last_confirmation_s": agg[i]["S1_on_last_confirmation_s"],

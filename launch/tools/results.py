@@ -539,12 +539,13 @@ def calibration_section(docs, data, spec):
                 f"seeds)" if cal.get("default") else "") + ".\n")
     # joint claims
     jc = cal["joint_claims"]
-    L.append(f"**Both Sec. 5.1 claims at once?** Of the {jc['points']} point evaluations, "
+    para = []  # one paragraph
+    para.append(f"**Both Sec. 5.1 claims at once?** Of the {jc['points']} point evaluations, "
              f"{jc['both_mission_time']} have a revisit-on mean that confirms the last target sooner *and* ends "
              f"the mission (η̄ ≤ 0.01) sooner than revisit off, and {jc['both_t_eta_0.1']} confirm sooner *and* "
              "reach η̄ ≤ 0.1 sooner (at their own few-seed means, so a handful are noise).")
     if jc.get("examples"):
-        L.append(" The best of them by mission-time gain: " + "; ".join(
+        para.append("The best of them by mission-time gain: " + "; ".join(
             f"p_max {x['maps.p_max']}, {x['maps.fusion']}, λ_B {x['planner.lambda_b']}, T {x['planner.horizon']}: "
             f"Δ last confirmation {fmt(x['d_last_confirmation_s'])} s, Δ mission {fmt(x['d_mission_time_s'])} s "
             f"({x['runs_per_group']} seeds, {x['stage']})" for x in jc["examples"][:3]) + ".")
@@ -558,7 +559,7 @@ def calibration_section(docs, data, spec):
             def wt(m):
                 return f"{fmt(w[m]['diff'])} s [{fmt(w[m]['lo'])}, {fmt(w[m]['hi'])}]"
             holds = [m for m in ("last_confirmation_s", "mission_time_s", "t_eta_0.1_s") if w[m]["hi"] < 0]
-            L.append(f" **Checked with {joint['runs_per_group']} runs per group** (`calibrate.py --stage joint`) at "
+            para.append(f"**Checked with {joint['runs_per_group']} runs per group** (`calibrate.py --stage joint`) at "
                      f"the final-stage point where both held with the largest mission-time gain (p_max "
                      f"{x['maps.p_max']}, fusion {x['maps.fusion']}, λ_B {x['planner.lambda_b']}, G_s "
                      f"{x['pheromone.g_s']}, E_s {x['pheromone.e_s']}, d_s {x['pheromone.d_s']}, T_0 "
@@ -571,8 +572,9 @@ def calibration_section(docs, data, spec):
                         + ", ".join(f"{k.replace('S1_', '').replace('_', ' ')} {fmt(v['ours'])} s (paper {v['paper']})"
                                     for k, v in joint.get("times", {}).items()) + ")" if joint.get("times") else "")
                      + ".")
-    L.append(" The 100-run verdicts at the calibrated point are in the claims table above (rows marked "
-             "\"calibrated\").\n")
+    para.append("The 100-run verdicts at the calibrated point are in the claims table above (rows marked "
+                "\"calibrated\").")
+    L.append(" ".join(para) + "\n")
     # Pareto
     if os.path.exists(os.path.join(d, "pareto.png")):
         L.append("**Pareto front** of the last confirmation against the mission time (Scenario 1, revisit on; each "
