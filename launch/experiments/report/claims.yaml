@@ -239,10 +239,10 @@ confirmation_times:
 # One section per experiment, in this order, with a table of these metrics per group.
 tables:
   s51_revisit: [confirm_T1_s, confirm_T2_s, confirm_T3_s, unconfirmed_targets, last_confirmation_s,
-                mission_time_s, t_eta_0.1_s, revisited_rate_mean, collisions]
+                mission_time_s, t_eta_0.1_s, revisited_rate_mean, false_confirmations, collisions]
   s51b_revisit_weight: [last_confirmation_s, unconfirmed_targets, mission_time_s, t_eta_0.1_s]
   s51c_revisit_calibrated: [confirm_T1_s, confirm_T2_s, confirm_T3_s, unconfirmed_targets, last_confirmation_s,
-                            mission_time_s, t_eta_0.1_s, revisited_rate_mean, collisions]
+                            mission_time_s, t_eta_0.1_s, revisited_rate_mean, false_confirmations, collisions]
   s52_topology: [coverage_at_20s, coverage_at_40s, coverage_at_60s, last_confirmation_s,
                  mission_time_s, steps_disconnected, min_lambda2, steps_disconnected_maintained,
                  min_lambda2_maintained, collisions]
