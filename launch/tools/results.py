@@ -371,6 +371,8 @@ def write_report(docs, spec=None, discussion=DISCUSSION):
         L.append(f"- **total wall time of the reproduction: {fmt_duration(tot)}** "
                  f"(per experiment: " + ", ".join(f"{k} {fmt_duration(v)}" for k, v in
                                                    repro.get("wall_time_s", {}).items()) + ")")
+        if repro.get("note"):
+            L.append(f"- how it ran: {repro['note']}")
         walls = repro.get("wall_time_s", {})
         if isinstance(runs, dict) and any(v != 100 for v in runs.values()):
             est = sum(w * 100.0 / runs.get(k, 100) for k, w in walls.items())
@@ -545,7 +547,7 @@ def calibration_section(docs, data, spec):
              f"the mission (η̄ ≤ 0.01) sooner than revisit off, and {jc['both_t_eta_0.1']} confirm sooner *and* "
              "reach η̄ ≤ 0.1 sooner (at their own few-seed means, so a handful are noise).")
     if jc.get("examples"):
-        para.append("The best of them by mission-time gain: " + "; ".join(
+        para.append("Those with the most seeds: " + "; ".join(
             f"p_max {x['maps.p_max']}, {x['maps.fusion']}, λ_B {x['planner.lambda_b']}, T {x['planner.horizon']}: "
             f"Δ last confirmation {fmt(x['d_last_confirmation_s'])} s, Δ mission {fmt(x['d_mission_time_s'])} s "
             f"({x['runs_per_group']} seeds, {x['stage']})" for x in jc["examples"][:3]) + ".")
