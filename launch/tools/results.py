@@ -570,7 +570,7 @@ def calibration_section(docs, data, spec):
                      f"{wt('t_eta_0.1_s')} (Welch 95% CIs): "
                      + ("**both claims hold at once** there" if {"last_confirmation_s", "mission_time_s"} <= set(holds)
                         else "**not both significant** there")
-                     + (f"; its distance to the paper's times is larger, though (its Scenario 1 means: "
+                     + (f"; and its Scenario 1 times are far from the paper's (means: "
                         + ", ".join(f"{k.replace('S1_', '').replace('_', ' ')} {fmt(v['ours'])} s (paper {v['paper']})"
                                     for k, v in joint.get("times", {}).items()) + ")" if joint.get("times") else "")
                      + ".")
