@@ -199,7 +199,7 @@ template <class V> void target_state(V& v) {
   v.boolean();     // confirmed
 }
 template <class V> void step_metrics(V& v) {
-  v.fixed(7 * 8, 8);  // t .. min_distance
+  v.fixed(9 * 8, 8);  // t .. min_distance (with deviation_literal, lambda2_maintained)
   v.fixed(4 * 4, 4);  // links .. targets_confirmed
   v.fixed(2 * 8, 8);  // messages_sent, messages_dropped
 }
