@@ -33,7 +33,7 @@ target_link_libraries(swarm_property_tests PRIVATE swarm::engine rapidcheck rapi
 gtest_discover_tests(swarm_property_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # The DDS shells' conversions between the IDL and the core message structs.
-add_executable(swarm_dds_unit_tests dds/convert_test.cpp)
+add_executable(swarm_dds_unit_tests dds/convert_test.cpp dds/type_support_test.cpp)
 target_link_libraries(swarm_dds_unit_tests PRIVATE swarm::dds GTest::gtest_main)
 gtest_discover_tests(swarm_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
@@ -48,6 +48,11 @@ add_subdirectory(integration)
 # End-to-end checks of swarm-sim.
 add_subdirectory(sim)
 add_subdirectory(tools)
+
+# libFuzzer targets (-DSWARM_FUZZ=ON, clang).
+if(SWARM_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Across namespaces and containers (root; skipped otherwise).
 add_subdirectory(netns)

@@ -22,10 +22,17 @@ int exit_code_for(MissionStatus s) {
   return kExitFailure;
 }
 
-MissionConfig load_with_overrides(const std::string& path, const std::vector<std::string>& sets, long long seed) {
+MissionConfig load_with_overrides(const std::string& path, const std::vector<std::string>& sets,
+                                  const std::string& seed) {
   MissionConfig cfg = load_mission_file(path);
   std::vector<std::string> all = sets;
-  if (seed >= 0) all.insert(all.begin(), "seed=" + std::to_string(seed));
+  if (!seed.empty()) {
+    // The whole range of the generator's seed (uint64), read by the config's own rule:
+    // 18446744073709551616 is an error, not a clamp.
+    if (seed.find_first_not_of("0123456789") != std::string::npos)
+      throw ConfigError("--seed '" + seed + "': expected an integer in [0, 18446744073709551615]");
+    all.insert(all.begin(), "seed=" + seed);
+  }
   if (!all.empty()) apply_overrides(cfg, all);
   return cfg;
 }
@@ -37,7 +44,7 @@ void add_run_options(CLI::App& app, RunOptions& opt, const std::string& exe) {
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--out,-o", opt.out_dir, "run folder (default runs/<name>-seed<seed>-<time>)");
-  app.add_option("--seed", opt.seed, "override the scenario's seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", opt.seed, "override the scenario's seed, an integer in [0, 2^64 - 1]");
   app.add_option("--set", opt.sets, "override a config key, e.g. --set sensor.p_detect=0.7 (repeatable)");
   app.add_flag("--realtime", opt.realtime, "pace steps at time.dt_s of wall clock (runtime.realtime=true)");
   app.add_option("--pace", opt.pace_s, "start a step every S seconds of wall clock (0: as fast as possible); the "

@@ -20,7 +20,7 @@ struct RunOptions {
   std::string scenario;
   std::string out_dir;  ///< default_run_dir() when not given
   std::vector<std::string> sets;
-  long long seed = -1;
+  std::string seed;  ///< --seed as given ("": not given); read by the config's seed rule (uint64)
   bool realtime = false;
   double pace_s = 0;
   bool quiet = false;
@@ -45,7 +45,8 @@ void check_out_dir(const std::string& dir, bool force, bool agent_files_allowed 
 int exit_code_for(MissionStatus s);
 
 /// Loads the scenario file, applies --seed and --set overrides; throws ConfigError.
-MissionConfig load_with_overrides(const std::string& path, const std::vector<std::string>& sets, long long seed);
+MissionConfig load_with_overrides(const std::string& path, const std::vector<std::string>& sets,
+                                  const std::string& seed);
 
 /// runs/<name>-seed<seed>-<UTC timestamp> when no --out is given.
 std::string default_run_dir(const MissionConfig& cfg);

@@ -27,6 +27,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "type_support.hpp"
 #include "swarm/messages.hpp"
 
 namespace swarm::dds {
@@ -172,7 +173,7 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
   Writer(Participant& p, const std::string& topic_name, const char* profile_name, const std::string& partition,
          std::function<void()> on_change = {})
       : on_change_(std::move(on_change)) {
-    writer_ = p.create_writer(p.topic(topic_name, std::make_unique<PST>()), profile_name, partition, this);
+    writer_ = p.create_writer(p.topic(topic_name, std::make_unique<GuardedType<PST>>()), profile_name, partition, this);
   }
   /// Returns false when the middleware refused the sample (logged by the caller).
   bool write(T& sample) { return writer_->write(&sample); }
@@ -205,7 +206,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   Reader(Participant& p, const std::string& topic_name, const char* profile_name, const std::string& partition,
          Handler on_sample, std::function<void()> on_change = {})
       : on_sample_(std::move(on_sample)), on_change_(std::move(on_change)) {
-    reader_ = p.create_reader(p.topic(topic_name, std::make_unique<PST>()), profile_name, partition, this);
+    reader_ = p.create_reader(p.topic(topic_name, std::make_unique<GuardedType<PST>>()), profile_name, partition, this);
   }
   int matched() const { return matches_.current(); }
   int matched_total() const { return matches_.total(); }

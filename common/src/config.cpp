@@ -1,12 +1,16 @@
 #include "swarm/config.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <limits>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <type_traits>
@@ -148,8 +152,159 @@ template <class T> struct is_vector<std::vector<T>> : std::true_type {};
 
 std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
+// A text as a message shows it: at most 60 bytes, control and non-ASCII bytes as \xNN, so
+// an error message stays one readable line whatever the input held.
+std::string shown(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size() && i < 60; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  if (text.size() > 60) out += "...(" + std::to_string(text.size()) + " bytes)";
+  return out;
+}
+
+// Valid UTF-8 (no overlong forms, no surrogates, at most U+10FFFF) without control
+// characters (C0, DEL, C1): what summary.json, CSV headers and terminals can carry.
+bool clean_text(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      if (c < 0x20 || c == 0x7f) return false;
+      ++i;
+      continue;
+    }
+    int len = 0;
+    std::uint32_t cp = 0;
+    if ((c & 0xe0) == 0xc0) len = 2, cp = c & 0x1f;
+    else if ((c & 0xf0) == 0xe0) len = 3, cp = c & 0x0f;
+    else if ((c & 0xf8) == 0xf0) len = 4, cp = c & 0x07;
+    else return false;
+    if (i + len > s.size()) return false;
+    for (int k = 1; k < len; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d & 0xc0) != 0x80) return false;
+      cp = (cp << 6) | (d & 0x3f);
+    }
+    static constexpr std::uint32_t min_of_len[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < min_of_len[len] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return false;
+    if (cp >= 0x80 && cp <= 0x9f) return false;  // C1 controls
+    i += len;
+  }
+  return true;
+}
+
+// "scenario.yaml:7:3" where a file says it; an override's text has no useful line.
+std::string where(const std::string& origin, const YAML::Mark& mark) {
+  return mark.line >= 0 && origin != "override"
+             ? origin + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1)
+             : origin;
+}
+
+// The structure rules, checked on the whole tree before any key is read: no tags, keys
+// are plain scalars and appear once per mapping, bounded depth and size (an alias counts
+// each time it is used, so no "billion laughs").
+class ShapeCheck {
+ public:
+  explicit ShapeCheck(std::string origin) : origin_(std::move(origin)) {}
+
+  void node(const YAML::Node& n, const std::string& path, int depth) {
+    if (++nodes_ > kMaxConfigNodes)
+      throw ConfigError(origin_ + ": more than " + std::to_string(kMaxConfigNodes) +
+                        " YAML nodes (aliases counted each time used): not a scenario");
+    if (depth > kMaxConfigDepth)
+      throw ConfigError(where(origin_, n.Mark()) + ": " + (path.empty() ? std::string("top level") : path) +
+                        ": nested deeper than " + std::to_string(kMaxConfigDepth) + " levels: not a scenario");
+    tag(n, path);
+    if (n.IsMap()) {
+      std::map<std::string, YAML::Mark> seen;
+      for (const auto& kv : n) {
+        const YAML::Node& k = kv.first;
+        if (!k.IsScalar())
+          throw ConfigError(where(origin_, k.Mark()) + ": " + (path.empty() ? std::string("top level") : path) +
+                            ": a key must be a plain name, got " + (k.IsSequence() ? "a list" : k.IsMap() ? "a mapping" : "nothing") +
+                            " as a key");
+        tag(k, join(path, shown(k.Scalar())));
+        const std::string field = join(path, shown(k.Scalar()));
+        const auto [it, fresh] = seen.emplace(k.Scalar(), k.Mark());
+        if (!fresh) {
+          const bool lines = origin_ != "override" && it->second.line >= 0;
+          throw ConfigError(where(origin_, k.Mark()) + ": " + field + ": duplicate key" +
+                            (lines ? " (first at line " + std::to_string(it->second.line + 1) + ", again at line " +
+                                         std::to_string(k.Mark().line + 1) + ")"
+                                   : "") +
+                            "; give each key once");
+        }
+        node(kv.second, field, depth + 1);
+      }
+    } else if (n.IsSequence()) {
+      for (std::size_t i = 0; i < n.size(); ++i) node(n[i], path + "[" + std::to_string(i) + "]", depth + 1);
+    }
+  }
+
+ private:
+  void tag(const YAML::Node& n, const std::string& path) const {
+    // "?" : a plain scalar or a collection, "!" : a quoted scalar; anything else was written.
+    const std::string& t = n.Tag();
+    if (t.empty() || t == "?" || t == "!") return;
+    throw ConfigError(where(origin_, n.Mark()) + ": " + (path.empty() ? std::string("top level") : path) +
+                      ": YAML tags are not accepted (got '" + shown(t) + "'); write the plain value");
+  }
+  std::string origin_;
+  std::size_t nodes_ = 0;
+};
+
+// Counts the documents of a text (and where the second starts); nothing else.
+struct DocumentCounter : YAML::EventHandler {
+  int documents = 0;
+  YAML::Mark second;
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents == 2) second = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// Exactly one YAML document of at most kMaxConfigBytes (its shape is checked by the caller,
+// on the whole tree).
+YAML::Node parse_document(const std::string& text, const std::string& origin, const std::string& what) {
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError(origin + ": " + what + " is " + std::to_string(text.size()) + " bytes, more than the limit of " +
+                      std::to_string(kMaxConfigBytes) + " (1 MiB, docs/CONFIG.md)");
+  YAML::Node root;
+  DocumentCounter counter;
+  try {
+    root = YAML::Load(text);
+    // A second document? At most two parser calls: YAML::LoadAll never returns on a
+    // stray ',' (yaml-cpp 0.7; found by tests/fuzz/fuzz_config).
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    for (int i = 0; i < 2 && parser.HandleNextDocument(counter); ++i) {
+    }
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + ": not valid YAML: " + e.what());
+  }
+  if (counter.documents > 1)
+    throw ConfigError(where(origin, counter.second) + ": text after the first YAML document; " + what +
+                      " is one document (remove the '---' or '...' separators, or a stray ',', ']' or '}')");
+  return root;
+}
+
 std::string scalar_text(const YAML::Node& n) {
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsScalar()) return "'" + shown(n.Scalar()) + "'";
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a mapping";
   return "nothing";
@@ -212,15 +367,11 @@ class Reader {
 
   void finish() const {
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = kv.first.Scalar();  // ShapeCheck: keys are scalars
       if (seen_.count(key)) continue;
-      // Where a file says it ("scenario.yaml:7:3: ..."); an override has no line.
-      const YAML::Mark mark = kv.first.Mark();
-      const std::string where = mark.line >= 0 && origin_ != "override"
-                                    ? origin_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1)
-                                    : origin_;
-      const std::string hint = closest_key(key, known_);
-      throw ConfigError(where + ": " + join(path_, key) + ": unknown key" +
+      // Long keys get no hint (edit distance is quadratic, and no key is that long).
+      const std::string hint = key.size() <= 64 ? closest_key(key, known_) : "";
+      throw ConfigError(where(origin_, kv.first.Mark()) + ": " + join(path_, shown(key)) + ": unknown key" +
                         (hint.empty() ? "" : "; did you mean '" + join(path_, hint) + "'?") +
                         " (see docs/CONFIG.md for the keys of '" + (path_.empty() ? std::string("top level") : path_) +
                         "')");
@@ -257,7 +408,7 @@ class Reader {
           out = value;
           return;
         }
-      fail(field, "'" + n.Scalar() + "' is not one of " + enum_choices<T>());
+      fail(field, "'" + shown(n.Scalar()) + "' is not one of " + enum_choices<T>());
     } else if constexpr (is_struct_v<T>) {
       read_struct(n, field, origin_, out);
     } else {
@@ -266,8 +417,9 @@ class Reader {
       if constexpr (std::is_same_v<T, bool>) {
         if (s == "true") out = true;
         else if (s == "false") out = false;
-        else fail(field, "expected true or false, got '" + s + "'");
+        else fail(field, "expected true or false, got '" + shown(s) + "'");
       } else if constexpr (std::is_same_v<T, std::string>) {
+        if (!clean_text(s)) fail(field, "'" + shown(s) + "' is not valid UTF-8 text without control characters");
         out = s;
       } else {
         // Parse strictly: "12abc" or "1.5" for an integer is an error, not a truncation.
@@ -278,16 +430,16 @@ class Reader {
           const char* end = s.data() + s.size();
           const auto [ptr, ec] = std::from_chars(s.data(), end, v);
           if (ec == std::errc::result_out_of_range)
-            fail(field, "'" + s + "' is out of range [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+            fail(field, "'" + shown(s) + "' is out of range [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
                             std::to_string(std::numeric_limits<T>::max()) + "]");
           if (ec != std::errc() || ptr != end)
             fail(field, std::string(std::is_unsigned_v<T> ? "expected a non-negative integer" : "expected an integer") +
-                            ", got '" + s + "'");
+                            ", got '" + shown(s) + "'");
           out = v;
         } else {
           double v = 0;
           if (!(is >> v) || !(is >> std::ws).eof() || !std::isfinite(v))
-            fail(field, "expected a finite number, got '" + s + "'");
+            fail(field, "expected a finite number, got '" + shown(s) + "'");
           out = v;
         }
       }
@@ -351,6 +503,14 @@ void require(bool ok, const std::string& field, double value, const std::string&
   if (!ok) invalid(field, value, rule);
 }
 
+// lo <= v <= hi, with the rule spelled "must be in [lo, hi]" plus why.
+void require_range(double v, double lo, double hi, const std::string& field, const std::string& why = "") {
+  std::ostringstream os;
+  os.precision(10);
+  os << "must be in [" << lo << ", " << hi << "]" << (why.empty() ? "" : " (" + why + ")");
+  require(v >= lo && v <= hi, field, v, os.str());
+}
+
 }  // namespace
 
 std::string format_shortest(double v) {
@@ -365,64 +525,79 @@ const char* to_string(ConnectivityMode m) { return enum_name(m); }
 const char* to_string(Placement p) { return enum_name(p); }
 
 void MissionConfig::validate() const {
+  // name: it names the run folder (runs/<name>-seed<seed>-<time>) and sits in summary.json.
+  if (name.empty() || name.size() > 64 || !clean_text(name) || name.find_first_of("/\\") != std::string::npos ||
+      name.front() == '.')
+    throw ConfigError("name = '" + shown(name) +
+                      "': must be 1..64 bytes of UTF-8 text without control characters, '/' or '\\', not starting "
+                      "with '.' (it names the run folder)");
+  // Every number has a range: finite is checked on reading, and the ranges keep tiny,
+  // huge and degenerate values out (a 1e-300 s timeout, a FoV loop over 1e12 cells).
   const auto& g = grid;
   require(g.cells_x >= 2 && g.cells_x <= 2000, "grid.cells_x", g.cells_x, "must be in [2, 2000]");
   require(g.cells_y >= 2 && g.cells_y <= 2000, "grid.cells_y", g.cells_y, "must be in [2, 2000]");
-  require(g.cell_size_m > 0, "grid.cell_size_m", g.cell_size_m, "must be > 0");
-  require(time.dt_s > 0, "time.dt_s", time.dt_s, "must be > 0");
+  require_range(g.cell_size_m, 0.01, 1e5, "grid.cell_size_m");
+  require_range(time.dt_s, 1e-4, 3600, "time.dt_s");
   require(time.max_steps >= 1 && time.max_steps <= 10'000'000, "time.max_steps", time.max_steps,
           "must be in [1, 10000000]");
-  require(uav.speed_mps > 0, "uav.speed_mps", uav.speed_mps, "must be > 0");
+  require(uav.speed_mps > 0 && uav.speed_mps <= 1e5, "uav.speed_mps", uav.speed_mps, "must be in (0, 100000]");
   {
     // Kinematics (1) must move the UAV at least one cell per step in every heading,
-    // otherwise In[.] rounds the diagonal move to zero and the UAV stands still.
+    // otherwise In[.] rounds the diagonal move to zero and the UAV stands still; and at
+    // most across the region (In[.] of a larger move is no cell of the grid).
     const double step_cells = uav.speed_mps * time.dt_s / g.cell_size_m;
+    require(step_cells <= std::max(g.cells_x, g.cells_y), "uav.speed_mps", uav.speed_mps,
+            "speed_mps * dt_s / cell_size_m must not exceed the longer side of the grid in cells");
     require(std::lround(step_cells * std::cos(M_PI / 4)) >= 1, "uav.speed_mps", uav.speed_mps,
             "speed_mps * dt_s / cell_size_m * cos(45 deg) must round to >= 1 cell (kinematics (1))");
   }
   require(sensor.radius_m >= 0, "sensor.radius_m", sensor.radius_m,
           "must be >= 0 so the FoV (6) holds at least the UAV's own cell");
+  require(sensor.radius_m <= g.cell_size_m * std::max(g.cells_x, g.cells_y), "sensor.radius_m", sensor.radius_m,
+          "must not exceed cell_size_m * the longer side of the grid (the FoV (6) need not reach past the region)");
   require(sensor.p_false > 0 && sensor.p_false < 0.5, "sensor.p_false", sensor.p_false,
           "must satisfy 0 < p_false < 0.5 < p_detect < 1 (Theorem 1)");
   require(sensor.p_detect > 0.5 && sensor.p_detect < 1, "sensor.p_detect", sensor.p_detect,
           "must satisfy 0 < p_false < 0.5 < p_detect < 1 (Theorem 1)");
-  require(comm.range_m > 0, "comm.range_m", comm.range_m, "must be > 0");
+  require(comm.range_m > 0 && comm.range_m <= 1e9, "comm.range_m", comm.range_m, "must be in (0, 1e9]");
   require(comm.loss_prob >= 0 && comm.loss_prob < 1, "comm.loss_prob", comm.loss_prob, "must be in [0, 1)");
   require(comm.delay_steps >= 0 && comm.delay_steps <= 1000, "comm.delay_steps", comm.delay_steps,
           "must be in [0, 1000]");
   require(maps.prior_p > 0 && maps.prior_p < 1, "maps.prior_p", maps.prior_p, "must be in (0, 1) (Theorem 1)");
   require(maps.p_max > 0.5 && maps.p_max < 1, "maps.p_max", maps.p_max, "must be in (0.5, 1)");
   require(maps.p_min > 0 && maps.p_min < 0.5, "maps.p_min", maps.p_min, "must be in (0, 0.5)");
-  require(maps.q_max > 0, "maps.q_max", maps.q_max, "must be > 0");
+  require(maps.q_max > 0 && maps.q_max <= 50, "maps.q_max", maps.q_max,
+          "must be in (0, 50] (|Q| = 50 is p = 1 - 2e-22; exp(Q) must not overflow)");
   {
     const double q_needed = std::max(std::abs(std::log(1 / maps.p_max - 1)), std::abs(std::log(1 / maps.p_min - 1)));
     require(maps.q_max > q_needed, "maps.q_max", maps.q_max,
             "must exceed |ln(1/p - 1)| of p_max and p_min, or no cell can ever be confirmed");
   }
-  require(maps.k_eta > 0, "maps.k_eta", maps.k_eta, "must be > 0 (15)");
+  require(maps.k_eta > 0 && maps.k_eta <= 100, "maps.k_eta", maps.k_eta, "must be in (0, 100] (15)");
   require(pheromone.g_s > 0 && pheromone.g_s < 1, "pheromone.g_s", pheromone.g_s, "must be in (0, 1) (18)");
   require(pheromone.e_s >= 0 && pheromone.e_s < 1, "pheromone.e_s", pheromone.e_s, "must be in [0, 1) (18)");
-  require(pheromone.d_s >= 0, "pheromone.d_s", pheromone.d_s, "must be >= 0");
-  require(pheromone.t0_s > 0, "pheromone.t0_s", pheromone.t0_s, "must be > 0");
+  require_range(pheromone.d_s, 0, 1e6, "pheromone.d_s");
+  require(pheromone.t0_s > 0 && pheromone.t0_s <= 1e9, "pheromone.t0_s", pheromone.t0_s, "must be in (0, 1e9]");
   const auto& p = planner;
   require(p.horizon >= 1 && p.horizon <= 10, "planner.horizon", p.horizon, "must be in [1, 10] (3^T paths)");
-  require(p.lambda_a >= 0, "planner.lambda_a", p.lambda_a, "must be >= 0");
-  require(p.lambda_b >= 0, "planner.lambda_b", p.lambda_b, "must be >= 0");
-  require(p.lambda_c >= 0, "planner.lambda_c", p.lambda_c, "must be >= 0");
-  require(p.lambda_d >= 0, "planner.lambda_d", p.lambda_d, "must be >= 0");
-  require(p.rival_range_m >= 0, "planner.rival_range_m", p.rival_range_m, "must be >= 0");
+  require_range(p.lambda_a, 0, 1e6, "planner.lambda_a");
+  require_range(p.lambda_b, 0, 1e6, "planner.lambda_b");
+  require_range(p.lambda_c, 0, 1e6, "planner.lambda_c");
+  require_range(p.lambda_d, 0, 1e6, "planner.lambda_d");
+  require_range(p.rival_range_m, 0, 1e9, "planner.rival_range_m");
   require(p.rival_heading_deg >= 0 && p.rival_heading_deg <= 90, "planner.rival_heading_deg", p.rival_heading_deg,
           "must be in [0, 90]");
-  require(p.rival_gain >= 0, "planner.rival_gain", p.rival_gain, "must be >= 0");
-  require(p.collision_penalty >= 0, "planner.collision_penalty", p.collision_penalty, "must be >= 0");
+  require_range(p.rival_gain, 0, 1e6, "planner.rival_gain");
+  require_range(p.collision_penalty, 0, 1e9, "planner.collision_penalty");
   require(p.safety_depth >= 0 && p.safety_depth <= 6, "planner.safety_depth", p.safety_depth, "must be in [0, 6]");
   require(p.r_c_ratio > 0 && p.r_c_ratio < 1, "planner.r_c_ratio", p.r_c_ratio, "must be in (0, 1) (28)");
   require(mission.stop_uncertainty > 0 && mission.stop_uncertainty < 1, "mission.stop_uncertainty",
           mission.stop_uncertainty, "must be in (0, 1)");
 
-  require(runtime.step_timeout_s > 0 && runtime.step_timeout_s <= 3600, "runtime.step_timeout_s",
-          runtime.step_timeout_s, "must be in (0, 3600]");
-  require(runtime.lost_after >= 1, "runtime.lost_after", runtime.lost_after, "must be >= 1");
+  require_range(runtime.step_timeout_s, 0.05, 3600, "runtime.step_timeout_s",
+                "below 50 ms no DDS round trip and plan fits: every agent would be declared LOST");
+  require(runtime.lost_after >= 1 && runtime.lost_after <= 1'000'000, "runtime.lost_after", runtime.lost_after,
+          "must be in [1, 1000000]");
 
   const long long cells = static_cast<long long>(g.cells_x) * g.cells_y;
   require(team.size >= 1 && team.size <= 64, "team.size", team.size, "must be in [1, 64]");
@@ -459,15 +634,15 @@ void MissionConfig::validate() const {
 }
 
 MissionConfig load_mission_yaml(const std::string& yaml_text, const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(origin + ": not valid YAML: " + e.what());
-  }
+  const YAML::Node root = parse_document(yaml_text, origin, "a scenario");
+  ShapeCheck(origin).node(root, "", 0);
   MissionConfig cfg;
   if (root.IsNull()) throw ConfigError(origin + ": empty file; expected a mapping of mission keys");
-  Reader::read_struct(root, "", origin, cfg);
+  try {
+    Reader::read_struct(root, "", origin, cfg);
+  } catch (const YAML::Exception& e) {  // the reader checks kinds first: not expected, but never uncaught
+    throw ConfigError(origin + ": " + e.what());
+  }
   try {
     cfg.validate();
   } catch (const ConfigError& e) {
@@ -477,11 +652,28 @@ MissionConfig load_mission_yaml(const std::string& yaml_text, const std::string&
 }
 
 MissionConfig load_mission_file(const std::string& path) {
-  std::ifstream in(path);
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (!ec && fs::is_directory(st)) throw ConfigError(path + ": is a folder, not a scenario file");
+  const std::string limit = std::to_string(kMaxConfigBytes) + " bytes (1 MiB, docs/CONFIG.md)";
+  if (!ec && fs::is_regular_file(st)) {
+    const auto size = fs::file_size(path, ec);
+    if (!ec && size > kMaxConfigBytes)
+      throw ConfigError(path + ": the file is " + std::to_string(size) + " bytes, more than the limit of " + limit);
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_mission_yaml(ss.str(), path);
+  // Never more than the limit (and one byte to tell): a device (/dev/zero), a pipe or a
+  // file that grows cannot make the reader hold more.
+  std::string text(kMaxConfigBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw ConfigError(path + ": cannot read the file");
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError(path + ": more than " + limit + " (" + (fs::is_regular_file(st) ? "a file that grew" : "not a regular file") +
+                      "): not a scenario");
+  return load_mission_yaml(text, path);
 }
 
 namespace {
@@ -491,26 +683,48 @@ namespace {
 void read_override(MissionConfig& cfg, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw ConfigError("override '" + assignment + "': expected KEY=VALUE, e.g. sensor.p_detect=0.7");
+    throw ConfigError("override '" + shown(assignment) + "': expected KEY=VALUE, e.g. sensor.p_detect=0.7");
   const std::string key = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);
+  const std::string what = "override '" + shown(assignment) + "'";
+  // The key's size first: every key of docs/CONFIG.md is short and at most 2 levels deep.
+  if (key.size() > kMaxOverrideKeyBytes)
+    throw ConfigError(what + ": the key is " + std::to_string(key.size()) + " bytes; keys are at most " +
+                      std::to_string(kMaxOverrideKeyBytes) + " (see docs/CONFIG.md)");
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (parts.back().empty()) throw ConfigError(what + ": empty level in the key (KEY is a.b.c)");
+    if (static_cast<int>(parts.size()) > kMaxOverrideKeyLevels)
+      throw ConfigError(what + ": the key has more than " + std::to_string(kMaxOverrideKeyLevels) +
+                        " levels (see docs/CONFIG.md)");
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
   // Build {a: {b: {c: value}}} and read it over the existing config.
   YAML::Node leaf;
   try {
-    leaf = YAML::Load(value);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("override '" + assignment + "': value is not valid YAML: " + e.what());
+    leaf = parse_document(value, "value", "a value");
+  } catch (const ConfigError& e) {
+    throw ConfigError(what + ": " + e.what());
   }
-  std::vector<std::string> parts;
-  std::stringstream ks(key);
-  for (std::string part; std::getline(ks, part, '.');) parts.push_back(part);
   YAML::Node root = leaf;
   for (auto it = parts.rbegin(); it != parts.rend(); ++it) {
     YAML::Node parent(YAML::NodeType::Map);
     parent[*it] = root;
     root = parent;
   }
-  Reader::read_struct(root, "", "override", cfg);
+  try {
+    ShapeCheck("override").node(root, "", 0);
+  } catch (const ConfigError& e) {
+    throw ConfigError(what + ": " + e.what());
+  }
+  try {
+    Reader::read_struct(root, "", "override", cfg);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(what + ": " + e.what());
+  }
 }
 
 }  // namespace
@@ -525,7 +739,7 @@ void apply_overrides(MissionConfig& cfg, const std::vector<std::string>& assignm
     updated.validate();
   } catch (const ConfigError& e) {
     std::string list;
-    for (const auto& a : assignments) list += (list.empty() ? "'" : ", '") + a + "'";
+    for (const auto& a : assignments) list += (list.empty() ? "'" : ", '") + shown(a) + "'";
     throw ConfigError(std::string(assignments.size() == 1 ? "override " : "overrides ") + list + ": " + e.what());
   }
   cfg = std::move(updated);

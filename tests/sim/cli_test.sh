@@ -51,6 +51,37 @@ for exe in "$sim" "$world"; do
   run 2 "typo.yaml:4:3: sensor.p_detcet: unknown key; did you mean 'sensor.p_detect'?" "$exe" "$work/typo.yaml" --check
 done
 
+# Hostile input (issue 13): each class refused with exit 2 and a message naming where and
+# the rule, by both executables, fast, and before anything is written.
+printf '[1, 2]: 3\n' >"$work/listkey.yaml"
+printf 'sensor:\n  p_detect: 0.9\n  p_detect: 7\n' >"$work/dup.yaml"
+printf 'name: a\n---\nname: b\n' >"$work/twodocs.yaml"
+printf 'seed: !!str 5\n' >"$work/tag.yaml"
+printf 'name: "bad\xff\xfe"\n' >"$work/utf8.yaml"
+{ echo "name: big"; head -c 2000000 /dev/zero | tr '\0' '#'; echo; } >"$work/big.yaml"
+deep=$(printf 'a.%.0s' $(seq 1 20000))a
+for exe in "$sim" "$world"; do
+  run 2 "listkey.yaml:1:1: top level: a key must be a plain name, got a list as a key" "$exe" "$work/listkey.yaml" --check
+  run 2 "override 'grid={[1, 2]: 3}': override: grid: a key must be a plain name" "$exe" "$scenario" --set 'grid={[1, 2]: 3}' --check
+  run 2 "dup.yaml:3:3: sensor.p_detect: duplicate key (first at line 2, again at line 3)" "$exe" "$work/dup.yaml" --check
+  run 2 "twodocs.yaml:2:1: text after the first YAML document" "$exe" "$work/twodocs.yaml" --check
+  run 2 "tag.yaml:1:7: seed: YAML tags are not accepted" "$exe" "$work/tag.yaml" --check
+  run 2 "name: 'bad\xff\xfe' is not valid UTF-8 text" "$exe" "$work/utf8.yaml" --check
+  run 2 "big.yaml: the file is 2000011 bytes, more than the limit of 1048576 bytes" "$exe" "$work/big.yaml" --check
+  run 2 "/dev/zero: more than 1048576 bytes (1 MiB, docs/CONFIG.md) (not a regular file)" "$exe" /dev/zero --check
+  run 2 "runtime.step_timeout_s = 1e-300: must be in [0.05, 3600]" "$exe" "$scenario" --set runtime.step_timeout_s=1e-300 --check
+  start=$SECONDS
+  run 2 "the key is 40001 bytes; keys are at most 256" "$exe" "$scenario" --set "$deep=1" --check
+  ((SECONDS - start <= 5)) || bad "a 20000-level --set key took $((SECONDS - start)) s"
+  # --seed: the generator's whole range (uint64), an error beyond it (no silent clamp).
+  run 0 "" "$exe" "$scenario" --seed 18446744073709551615 --check
+  run 2 "seed: '18446744073709551616' is out of range [0, 18446744073709551615]" "$exe" "$scenario" --seed 18446744073709551616 --check
+  run 2 "--seed '1e3': expected an integer in [0, 18446744073709551615]" "$exe" "$scenario" --seed 1e3 --check
+done
+# The full seed reaches the run: summary.json says it, exactly.
+run 3 "" "$sim" "$scenario" --seed 18446744073709551615 --set time.max_steps=3 -q --out "$work/bigseed"  # 3: step limit
+grep -q '"seed": 18446744073709551615' "$work/bigseed/summary.json" || bad "summary.json lacks the full seed: $(grep seed "$work/bigseed/summary.json")"
+
 # --out into a non-empty folder: refused (exit 2, names the folder, says --force) unless --force.
 mkdir -p "$work/full" "$work/empty"
 echo keep >"$work/full/notes.txt"

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <unistd.h>
 #include <limits>
 #include <string>
 
@@ -229,6 +231,154 @@ TEST(ConfigLoad, FullRangeSeedRoundTrips) {
   EXPECT_EQ(back.seed, cfg.seed);
 }
 
+// ------------------------------------------------------- hostile input (issue 13)
+
+// A key must be a plain name: a list or mapping as a key is an error naming where, in a
+// file and in an override's value (it used to escape as a yaml-cpp exception).
+TEST(ConfigHostile, NonScalarKeysNameTheLocation) {
+  EXPECT_EQ(load_error("[1, 2]: 3"), "config:1:1: top level: a key must be a plain name, got a list as a key");
+  EXPECT_EQ(load_error("grid:\n  {a: 1}: 3"), "config:2:3: grid: a key must be a plain name, got a mapping as a key");
+  EXPECT_EQ(override_error("grid={[1, 2]: 3}"),
+            "override 'grid={[1, 2]: 3}': override: grid: a key must be a plain name, got a list as a key");
+  EXPECT_EQ(override_error("team={uavs: [{[1]: 2}]}"),
+            "override 'team={uavs: [{[1]: 2}]}': override: team.uavs[0]: a key must be a plain name, got a list as a "
+            "key");
+}
+
+// The second of two equal keys is an error naming both lines (it used to be ignored:
+// the first value won).
+TEST(ConfigHostile, DuplicateKeysNameBothLines) {
+  EXPECT_EQ(load_error("sensor:\n  p_detect: 0.9\n  p_detect: 7\n"),
+            "config:3:3: sensor.p_detect: duplicate key (first at line 2, again at line 3); give each key once");
+  EXPECT_EQ(load_error("name: a\nseed: 2\nname: b\n"),
+            "config:3:1: name: duplicate key (first at line 1, again at line 3); give each key once");
+  EXPECT_EQ(override_error("grid={cells_x: 5, cells_x: 6}"),
+            "override 'grid={cells_x: 5, cells_x: 6}': override: grid.cells_x: duplicate key; give each key once");
+}
+
+TEST(ConfigHostile, ExtraDocumentsAndTagsAreErrors) {
+  const std::string one_document =
+      ": text after the first YAML document; a scenario is one document (remove the '---' or '...' separators, or "
+      "a stray ',', ']' or '}')";
+  EXPECT_EQ(load_error("name: a\n---\nname: b\n"), "config:2:1" + one_document);
+  EXPECT_EQ(load_error("name: a\n...\n---\nseed: 3\n"), "config:3:1" + one_document);
+  // yaml-cpp's LoadAll never returns on these (fuzz_config finding): an error, at once.
+  EXPECT_NE(load_error(","), "<no error>");
+  EXPECT_NE(load_error("name: a\n,\n"), "<no error>");
+  EXPECT_EQ(load_error("seed: !!str 5"),
+            "config:1:7: seed: YAML tags are not accepted (got 'tag:yaml.org,2002:str'); write the plain value");
+  EXPECT_EQ(load_error("grid: !custom {cells_x: 5}"),
+            "config:1:7: grid: YAML tags are not accepted (got '!custom'); write the plain value");
+  EXPECT_NE(load_error("--- !x\nname: a\n").find("YAML tags are not accepted"), std::string::npos);
+  EXPECT_NE(override_error("seed=!!int 5").find("YAML tags are not accepted"), std::string::npos);
+  EXPECT_NE(override_error("seed=5\n---\n6").find("text after the first YAML document; a value is one document"),
+            std::string::npos);
+  // Quoted scalars ("!" tag) and plain ones ("?") stay fine.
+  EXPECT_EQ(load_error("name: \"quoted\"\nseed: 5\n"), "<no error>");
+}
+
+// Depth and alias fan-out are bounded before any key is read ("billion laughs").
+TEST(ConfigHostile, DepthAndNodeCountAreBounded) {
+  EXPECT_EQ(load_error("name: " + std::string(17, '[') + std::string(17, ']')),
+            "config:1:23: name[0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0]: nested deeper than 16 levels: not a "
+            "scenario");
+  std::string laughs = "a: &a [x, x, x, x, x, x, x, x, x, x]\n";
+  for (char c = 'b'; c <= 'g'; ++c)
+    laughs += std::string(1, c) + ": &" + c + " [*" + char(c - 1) + ", *" + char(c - 1) + ", *" + char(c - 1) +
+              ", *" + char(c - 1) + ", *" + char(c - 1) + ", *" + char(c - 1) + ", *" + char(c - 1) + ", *" +
+              char(c - 1) + ", *" + char(c - 1) + ", *" + char(c - 1) + "]\n";
+  EXPECT_EQ(load_error(laughs), "config: more than 100000 YAML nodes (aliases counted each time used): not a scenario");
+}
+
+// Text must be UTF-8 without control characters (a non-UTF-8 name made summary.json
+// invalid JSON); the name also names the run folder.
+TEST(ConfigHostile, StringsAreCleanUtf8AndNamesAreFolderSafe) {
+  EXPECT_EQ(load_error("name: \"a\\x07\""),  // YAML's own escape for BEL
+            "config: name: 'a\\x07' is not valid UTF-8 text without control characters");
+  EXPECT_EQ(load_error("name: \"a\\xff\""), "<no error>");  // YAML's \xff is U+00FF: valid UTF-8
+  EXPECT_EQ(load_error(std::string("name: a\xff")),
+            "config: name: 'a\\xff' is not valid UTF-8 text without control characters");
+  const auto npos = std::string::npos;
+  EXPECT_NE(load_error(std::string("name: \"a\\x1b[2J\"")).find("is not valid UTF-8 text without control"), npos);
+  EXPECT_NE(load_error(std::string("name: \xc0\xaf")).find("'\\xc0\\xaf' is not valid UTF-8"), npos);  // overlong '/'
+  EXPECT_NE(load_error(std::string("name: \xed\xa0\x80")).find("is not valid UTF-8"), npos);            // surrogate
+  EXPECT_NE(load_error(std::string("name: \"\\u0085\"")).find("is not valid UTF-8"), npos);           // C1 NEL
+  EXPECT_EQ(load_error("name: \"\xc3\xa9t\xc3\xa9 \xe2\x9c\x93\""), "<no error>");          // "été ✓"
+  const std::string rule =
+      "': must be 1..64 bytes of UTF-8 text without control characters, '/' or '\\', not starting with '.' (it "
+      "names the run folder)";
+  EXPECT_EQ(load_error("name: ../etc"), "config: name = '../etc" + rule);
+  EXPECT_EQ(load_error("name: a/b"), "config: name = 'a/b" + rule);
+  EXPECT_EQ(load_error("name: \"\""), "config: name = '" + rule);
+  EXPECT_EQ(load_error("name: " + std::string(65, 'x')), "config: name = '" + std::string(60, 'x') + "...(65 bytes)" + rule);
+}
+
+// Every duration and size has a range: tiny, huge and degenerate values that used to
+// pass (and then broke the run) are refused naming field, value and rule.
+TEST(ConfigHostile, AbsurdNumbersAreOutOfRange) {
+  EXPECT_EQ(override_error("runtime.step_timeout_s=1e-300"),
+            "override 'runtime.step_timeout_s=1e-300': runtime.step_timeout_s = 1e-300: must be in [0.05, 3600] (below "
+            "50 ms no DDS round trip and plan fits: every agent would be declared LOST)");
+  EXPECT_EQ(override_error("runtime.step_timeout_s=0.05"), "<no error>");
+  EXPECT_NE(override_error("runtime.step_timeout_s=1e300").find("must be in [0.05, 3600]"), std::string::npos);
+  EXPECT_NE(override_error("runtime.lost_after=2000000").find("must be in [1, 1000000]"), std::string::npos);
+  EXPECT_NE(override_error("time.dt_s=1e-300").find("time.dt_s = 1e-300: must be in [0.0001, 3600]"), std::string::npos);
+  EXPECT_NE(override_error("grid.cell_size_m=1e-300").find("grid.cell_size_m = 1e-300: must be in [0.01, 100000]"),
+            std::string::npos);
+  EXPECT_NE(override_error("uav.speed_mps=1e300").find("uav.speed_mps = 1e+300: must be in (0, 100000]"),
+            std::string::npos);
+  EXPECT_NE(override_error("uav.speed_mps=90000").find("must not exceed the longer side of the grid"), std::string::npos);
+  EXPECT_NE(override_error("sensor.radius_m=1e9").find("sensor.radius_m = 1000000000: must not exceed cell_size_m"),
+            std::string::npos);
+  EXPECT_NE(override_error("maps.q_max=1e300").find("maps.q_max = 1e+300: must be in (0, 50]"), std::string::npos);
+  EXPECT_NE(override_error("maps.k_eta=1e300").find("must be in (0, 100]"), std::string::npos);
+  EXPECT_NE(override_error("pheromone.t0_s=1e300").find("must be in (0, 1e9]"), std::string::npos);
+  EXPECT_NE(override_error("pheromone.d_s=1e300").find("must be in [0, 1000000]"), std::string::npos);
+  EXPECT_NE(override_error("comm.range_m=1e300").find("must be in (0, 1e9]"), std::string::npos);
+  for (const char* k : {"planner.lambda_a", "planner.lambda_b", "planner.lambda_c", "planner.lambda_d",
+                        "planner.rival_gain"})
+    EXPECT_NE(override_error(std::string(k) + "=1e300").find("must be in [0, 1000000]"), std::string::npos) << k;
+  EXPECT_NE(override_error("planner.collision_penalty=1e300").find("must be in [0, 1000000000]"), std::string::npos);
+  EXPECT_NE(override_error("planner.rival_range_m=1e300").find("must be in [0, 1000000000]"), std::string::npos);
+  for (const char* v : {"nan", ".nan", "inf", ".inf", "-.inf", "1e999"})
+    EXPECT_NE(override_error(std::string("sensor.radius_m=") + v).find("expected a finite number"), std::string::npos) << v;
+}
+
+// A --set key is short and shallow: 20,000 dotted levels are refused at once (building
+// them used to take super-linear time).
+TEST(ConfigHostile, OverrideKeysAreBounded) {
+  std::string deep = "a";
+  for (int i = 0; i < 20000; ++i) deep += ".a";
+  EXPECT_EQ(override_error(deep + "=1").substr(0, 10), "override '");
+  EXPECT_NE(override_error(deep + "=1").find("the key is 40001 bytes; keys are at most 256"), std::string::npos);
+  EXPECT_NE(override_error("a.b.c.d.e.f.g.h.i=1").find("the key has more than 8 levels"), std::string::npos);
+  EXPECT_NE(override_error("sensor..p_detect=1").find("empty level in the key"), std::string::npos);
+  EXPECT_NE(override_error(".seed=1").find("empty level in the key"), std::string::npos);
+  EXPECT_NE(override_error("seed.=1").find("empty level in the key"), std::string::npos);
+}
+
+// Size limits: text over 1 MiB is refused before parsing; a file before reading it, a
+// device or pipe after reading at most the limit; a folder by name.
+TEST(ConfigHostile, SizeLimitAndNonRegularFiles) {
+  const std::string big = "name: x\n" + std::string(kMaxConfigBytes, '#');
+  EXPECT_EQ(load_error(big), "config: a scenario is 1048584 bytes, more than the limit of 1048576 (1 MiB, docs/CONFIG.md)");
+  const auto dir = std::filesystem::temp_directory_path() / ("swarm_cfg_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = (dir / "big.yaml").string();
+  {
+    std::ofstream(file) << big;
+  }
+  EXPECT_EQ(error_of([&] { load_mission_file(file); }),
+            file + ": the file is 1048584 bytes, more than the limit of 1048576 bytes (1 MiB, docs/CONFIG.md)");
+  EXPECT_EQ(error_of([&] { load_mission_file(dir.string()); }), dir.string() + ": is a folder, not a scenario file");
+  std::filesystem::remove_all(dir);
+  if (std::filesystem::exists("/dev/zero"))
+    EXPECT_EQ(error_of([] { load_mission_file("/dev/zero"); }),
+              "/dev/zero: more than 1048576 bytes (1 MiB, docs/CONFIG.md) (not a regular file): not a scenario");
+  EXPECT_NE(override_error("name=" + std::string(kMaxConfigBytes + 1, 'x')).find("a value is 1048577 bytes"),
+            std::string::npos);
+}
+
 // -------------------------------------------------------------- apply_override
 
 // team.size=5 alone breaks the 4-entry table; with placement=random in the same set it
@@ -286,7 +436,7 @@ TEST(ConfigOverride, Errors) {
   EXPECT_EQ(override_error("team.size=3"),
             "override 'team.size=3': team.uavs = 4: placement 'table' needs exactly team.size = 3 entries");
   EXPECT_EQ(override_error("sensor.p_detect=["),
-            "override 'sensor.p_detect=[': value is not valid YAML: yaml-cpp: error at line 1, column 1: end of "
+            "override 'sensor.p_detect=[': value: not valid YAML: yaml-cpp: error at line 1, column 1: end of "
             "sequence flow not found");
 }
 

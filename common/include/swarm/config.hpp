@@ -6,6 +6,7 @@
 // rivaling force) are ours; docs/CONFIG.md lists every key and says which are ours.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -144,9 +145,22 @@ struct MissionConfig {
   void validate() const;
 };
 
-/// Parses YAML text. Unknown keys, wrong types and invalid values throw ConfigError;
-/// `origin` prefixes messages (a file name).
+/// The largest scenario text (file, --set value or mission announcement) the loader reads:
+/// 1 MiB, about 50,000 target-table entries; anything bigger is refused before parsing.
+inline constexpr std::size_t kMaxConfigBytes = std::size_t{1} << 20;
+/// YAML structure limits, checked before any key is read: nesting depth and nodes
+/// (aliases count once per use), and a --set key's length and dotted levels.
+inline constexpr int kMaxConfigDepth = 16;
+inline constexpr std::size_t kMaxConfigNodes = 100'000;
+inline constexpr std::size_t kMaxOverrideKeyBytes = 256;
+inline constexpr int kMaxOverrideKeyLevels = 8;
+
+/// Parses YAML text: exactly one document, no tags, no duplicate keys, keys are plain
+/// scalars, strings valid UTF-8 without control characters. Unknown keys, wrong types and
+/// invalid values throw ConfigError; `origin` prefixes messages (a file name).
 MissionConfig load_mission_yaml(const std::string& yaml_text, const std::string& origin = "config");
+/// Refuses a folder, and any file (or device, or pipe) longer than kMaxConfigBytes without
+/// reading more than that.
 MissionConfig load_mission_file(const std::string& path);
 
 /// Applies "a.b.c=value" overrides (command lines, experiment sweeps) with the same
