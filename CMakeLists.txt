@@ -21,6 +21,7 @@ find_package(fastrtps REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+include(cmake/SwarmHardening.cmake)
 
 add_subdirectory(idl)
 add_subdirectory(common)

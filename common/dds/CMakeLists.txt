@@ -8,3 +8,10 @@ target_link_libraries(swarm_dds PUBLIC swarm::core swarm::world swarm::idl fastr
 target_compile_definitions(swarm_dds PRIVATE SWARM_QOS_SOURCE_PATH="${CMAKE_CURRENT_SOURCE_DIR}/swarm_qos.xml")
 # The profile file next to the executables' build root (found at run time).
 configure_file(swarm_qos.xml ${CMAKE_BINARY_DIR}/swarm_qos.xml COPYONLY)
+
+# ASan build: the narrow skip of Fast DDS's new-delete-type-mismatch at exit, in every
+# executable that links Fast DDS (tests/sanitizers/fastdds_delete_mismatch.cpp says why).
+if(SWARM_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_sources(swarm_dds INTERFACE ${PROJECT_SOURCE_DIR}/tests/sanitizers/fastdds_delete_mismatch.cpp)
+  target_link_libraries(swarm_dds PUBLIC ${CMAKE_DL_LIBS})
+endif()

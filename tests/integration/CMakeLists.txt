@@ -23,6 +23,13 @@ swarm_equivalence_test(scenario2 ${_scenarios}/scenario1.yaml 102 --set comm.ran
 swarm_equivalence_test(loss_delay ${_scenarios}/scenario1.yaml 115 --set comm.range_m=1000 --set comm.loss_prob=0.2
                        --set comm.delay_steps=2)
 
+# The sanitizer stage's DDS test (launch/swarm test, build-asan/: docs/HARDENING.md): a
+# short mission, world + agents under ASan/UBSan, equal to the embedded engine.
+if(SWARM_SANITIZE)
+  swarm_equivalence_test(sanitized ${_scenarios}/scenario1.yaml 116 --set time.max_steps=150)
+  set_tests_properties(integration.equivalence.sanitized PROPERTIES LABELS "integration;sanitizer")
+endif()
+
 # Ctrl-C to the launcher: exit 130, run folder written, nothing left behind.
 add_test(NAME integration.interrupt
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh ${_run_mission} ${_scenarios}/scenario1.yaml 103
