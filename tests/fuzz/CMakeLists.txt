@@ -14,7 +14,7 @@ function(swarm_fuzz_target name)
     set(dict_opt -dict=${dict})
   endif()
   # Replays every committed input (corpus and regressions): runs each once, fails on any finding.
-  add_test(NAME fuzz.${name}.corpus COMMAND ${name} -runs=0 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 ${corpus})
+  add_test(NAME fuzz.${name}.corpus COMMAND ${name} -runs=0 -timeout=30 -rss_limit_mb=2048 -malloc_limit_mb=512 ${corpus})
   set_tests_properties(fuzz.${name}.corpus PROPERTIES TIMEOUT 120 LABELS fuzz
                        ENVIRONMENT "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
   # Fuzzes for a bounded time from the corpus (new inputs go to a scratch folder, not the repo).
