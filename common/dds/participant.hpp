@@ -27,6 +27,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "type_support.hpp"
 #include "swarm/messages.hpp"
 #include "swarm/protocol.hpp"
 #include "wire_check.hpp"
@@ -124,53 +125,6 @@ class MatchCount {
   std::map<ParticipantKey, int> peers_;
   std::atomic<int> current_{0};
   std::atomic<int> total_{0};
-};
-
-/// What the bounded types refused to decode in this thread since the last clear(): the
-/// Reader clears it before each take and reads it after, so it knows which samples the
-/// middleware took but could not decode (Fast DDS 2.9 drops none of them itself: it
-/// hands a sample whose deserialize failed to the caller as valid data).
-struct WireRefusals {
-  std::array<std::uint32_t, kRejectReasons> count{};
-  bool last_failed = false;  ///< the last decode in this thread failed
-  void clear() {
-    count = {};
-    last_failed = false;
-  }
-};
-WireRefusals& wire_refusals();
-
-/// A generated type support PST of T whose reader side decodes only what check_cdr
-/// accepts under the participant's MessageBounds, and whose payload size (m_typeSize,
-/// the readers' preallocated history payloads, swarm_qos.xml) is max_cdr_size: a
-/// larger sample is dropped by the middleware before it is reassembled.
-template <class T, class PST>
-class BoundedType : public PST {
- public:
-  explicit BoundedType(const MessageBounds& bounds) : bounds_(bounds) {
-    this->m_typeSize = static_cast<std::uint32_t>(max_cdr_size<T>(bounds));
-  }
-  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
-    RejectReason why = check_cdr<T>(payload->data, payload->length, bounds_);
-    if (why == RejectReason::Ok) {
-      try {
-        if (PST::deserialize(payload, data)) {
-          wire_refusals().last_failed = false;
-          return true;
-        }
-      } catch (const std::exception&) {  // nothing may leave a DDS thread; check_cdr should make this unreachable
-      }
-      why = RejectReason::BadEncoding;
-    }
-    *static_cast<T*>(data) = T();  // Fast CDR leaves a vector at the claimed size when it throws
-    auto& refused = wire_refusals();
-    ++refused.count[static_cast<int>(why)];
-    refused.last_failed = true;
-    return false;
-  }
-
- private:
-  MessageBounds bounds_;
 };
 
 /// A DomainParticipant with one publisher and one subscriber per partition ("" is the

@@ -30,6 +30,12 @@ swarm_equivalence_test(n32 ${_scenarios}/scenario1.yaml 171 --set team.size=32 -
 # 33 processes: alone, so that the others' step deadlines do not starve (a parallel
 # integration.rejoin lost all its agents at once while this ran beside it).
 set_tests_properties(integration.equivalence.n32 PROPERTIES RUN_SERIAL TRUE)
+# The sanitizer stage's DDS test (launch/swarm test, build-asan/: docs/HARDENING.md): a
+# short mission, world + agents under ASan/UBSan, equal to the embedded engine.
+if(SWARM_SANITIZE)
+  swarm_equivalence_test(sanitized ${_scenarios}/scenario1.yaml 116 --set time.max_steps=150)
+  set_tests_properties(integration.equivalence.sanitized PROPERTIES LABELS "integration;sanitizer")
+endif()
 
 # Ctrl-C to the launcher: exit 130, run folder written, nothing left behind.
 add_test(NAME integration.interrupt
