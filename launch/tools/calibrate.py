@@ -179,7 +179,7 @@ def stage_points(out, stage, make):
 def run_points(out, stage, points, seeds, jobs, groups=tuple(GROUPS)):
     """Runs every (point, group, seed) not yet in runs.csv; appends as they finish."""
     done = {(r["stage"], r["point"], r["group"], r["seed"]) for r in load_runs(out)}
-    todo = [(i, p, g, s) for i, p in enumerate(points) for g in groups for s in seeds
+    pending = [(i, p, g, s) for i, p in enumerate(points) for g in groups for s in seeds
             if (stage, str(i), g, str(s)) not in done]
     binary = sim_binary()
     path = out / "runs.csv"
@@ -190,19 +190,19 @@ def run_points(out, stage, points, seeds, jobs, groups=tuple(GROUPS)):
         w = csv.DictWriter(fh, fieldnames=RUN_FIELDS)
         if new:
             w.writeheader()
-        futs = {pool.submit(one_run, binary, p, g, s): (i, p, g, s) for i, p, g, s in todo}
+        futs = {pool.submit(one_run, binary, p, g, s): (i, p, g, s) for i, p, g, s in pending}
         for n, fut in enumerate(cf.as_completed(futs), 1):
             i, p, g, s = futs[fut]
             v = fut.result()
             w.writerow({"stage": stage, "point": i, **p, "group": g, "seed": s,
                         **{k: ("" if isinstance(x, float) and math.isnan(x) else x) for k, x in v.items()}})
             fh.flush()
-            if n % 50 == 0 or n == len(todo):
-                print(f"{stage}: {n}/{len(todo)} runs, {time.monotonic() - t0:.0f} s", file=sys.stderr)
+            if n % 50 == 0 or n == len(pending):
+                print(f"{stage}: {n}/{len(pending)} runs, {time.monotonic() - t0:.0f} s", file=sys.stderr)
     # wall time of each invocation (the machine is shared: the CPU time is in runs.csv)
     f = out / "stages.json"
     log = json.loads(f.read_text()) if f.exists() else []
-    log.append({"stage": stage, "runs": len(todo), "jobs": jobs, "wall_s": round(time.monotonic() - started, 1),
+    log.append({"stage": stage, "runs": len(pending), "jobs": jobs, "wall_s": round(time.monotonic() - started, 1),
                 "loadavg_end": open("/proc/loadavg").read().split()[:3]})
     f.write_text(json.dumps(log, indent=1) + "\n")
 
