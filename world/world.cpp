@@ -118,8 +118,23 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
     last_links_[id - 1] = s.links;
   }
 
+  // One LinkStat per directed link between active UAVs, in (src, dst) order.
+  const std::vector<int> active = active_agents();
+  link_stats_.clear();
+  std::vector<int> stat_at(static_cast<std::size_t>(n) * n, -1);  // (src-1)*n + dst-1
+  for (int src : active)
+    for (int dst : active)
+      if (src != dst) {
+        stat_at[(src - 1) * n + dst - 1] = static_cast<int>(link_stats_.size());
+        link_stats_.push_back(LinkStat{.src = src, .dst = dst});
+      }
+  const auto stat = [&](int src, int dst) -> LinkStat* {
+    const int i = stat_at[(src - 1) * n + dst - 1];
+    return i < 0 ? nullptr : &link_stats_[i];
+  };
+
   std::vector<Inbox> now;
-  for (int dst : active_agents()) {
+  for (int dst : active) {
     Inbox box;
     box.step = step_;
     box.dst = static_cast<std::uint32_t>(dst);
@@ -131,8 +146,12 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
       const bool in_range = std::hypot(ps.x - pd.x, ps.y - pd.y) <= cfg_.comm.range_m;
       const bool lost = cfg_.comm.loss_prob > 0 &&
                         counter_uniform(cfg_.seed, Purpose::LinkLoss, step_, src, dst) < cfg_.comm.loss_prob;
+      LinkStat& ls = *stat(src, dst);
+      ++ls.attempted;
+      ls.bytes_sent += wire_bytes(*valid[src - 1]);
       if (!in_range || lost) {
         ++dropped_this_step_;
+        ++(in_range ? ls.lost_random : ls.lost_range);
         continue;
       }
       box.shares.push_back(*valid[src - 1]);
@@ -142,7 +161,13 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
   // What each agent receives this step, for the confirmation credit.
   const auto note_delivered = [&](const std::vector<Inbox>& boxes) {
     for (const auto& b : boxes)
-      for (const auto& sh : b.shares) delivered_[b.dst - 1].push_back({static_cast<int>(sh.src), sh.step});
+      for (const auto& sh : b.shares) {
+        delivered_[b.dst - 1].push_back({static_cast<int>(sh.src), sh.step});
+        if (LinkStat* ls = stat(static_cast<int>(sh.src), static_cast<int>(b.dst))) {
+          ++ls->delivered;
+          ls->bytes_delivered += wire_bytes(sh);
+        }
+      }
     return boxes;
   };
   if (cfg_.comm.delay_steps == 0) {
@@ -154,7 +179,7 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
   // active then; until then inboxes are empty.
   delayed_.push_back(std::move(now));
   std::vector<Inbox> out;
-  for (int dst : active_agents()) {
+  for (int dst : active) {
     Inbox box;
     box.step = step_;
     box.dst = static_cast<std::uint32_t>(dst);
@@ -190,6 +215,7 @@ StepRecord World::finish_step(const std::vector<AgentOutput>& outputs) {
   if (done()) throw std::logic_error("World::finish_step after the mission ended");
   StepRecord rec;
   rec.events = std::exchange(pending_events_, {});  // first detections of sense()
+  rec.link_stats = std::exchange(link_stats_, {});  // of relay()
   const Admitted in = accept_outputs(outputs);
   map_metrics(in, rec);
   const CommGraph g = communication_graph(rec);

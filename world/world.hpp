@@ -75,12 +75,26 @@ struct TrajectoryRow {
   PlanStatus plan;
 };
 
+/// What one directed radio link src -> dst carried in a step (links.csv, summary.json
+/// "links"). Only links between two active UAVs appear.
+struct LinkStat {
+  int src = 0;
+  int dst = 0;
+  std::uint32_t attempted = 0;   ///< shares src offered to dst this step
+  std::uint32_t delivered = 0;   ///< shares handed to dst this step (older ones included)
+  std::uint32_t lost_range = 0;  ///< beyond R_c (disk model)
+  std::uint32_t lost_random = 0; ///< comm.loss_prob (i.i.d.)
+  std::uint64_t bytes_sent = 0;       ///< wire_bytes of the attempted shares
+  std::uint64_t bytes_delivered = 0;  ///< wire_bytes of the delivered shares
+};
+
 struct StepRecord {
   MetricsRow metrics;
   std::vector<TrajectoryRow> trajectory;  ///< poses at this step, then the turn taken
   std::vector<Event> events;
   std::vector<Edge> edges;             ///< E(k) of the metrics: active UAVs within R_c (Sec. 2.3)
   std::vector<Edge> maintained_edges;  ///< of those, the links both ends keep (from the shares)
+  std::vector<LinkStat> link_stats;    ///< per directed link between active UAVs, (src, dst) order
 };
 
 /// A message the world refused (summary.json counts them by rejection_key).
@@ -178,6 +192,7 @@ class World {
   std::vector<std::vector<std::pair<int, std::uint32_t>>> delivered_;
   std::vector<std::vector<std::uint32_t>> last_links_;    // maintained links per agent (from shares)
   std::deque<std::vector<Inbox>> delayed_;                // inboxes waiting for delivery
+  std::vector<LinkStat> link_stats_;                      // of this step's relay()
   std::uint64_t sent_this_step_ = 0, dropped_this_step_ = 0;
   std::uint64_t total_sent_ = 0, total_dropped_ = 0;
   std::map<std::string, std::uint64_t> rejection_counts_;

@@ -28,6 +28,7 @@ MissionConfig two_uavs_apart() {
 struct Step {
   MetricsRow metrics;
   std::vector<Edge> edges, maintained_edges;
+  std::vector<LinkStat> link_stats;
   double distance;
 };
 
@@ -44,7 +45,7 @@ Step scripted_step(World& world, Agent& a1, Agent& a2, Turn t1, Turn t2) {
   const Vec2 p1 = world.grid().centre(world.pose(1).cell), p2 = world.grid().centre(world.pose(2).cell);
   const double d = std::hypot(p1.x - p2.x, p1.y - p2.y);
   StepRecord rec = world.finish_step(outputs);
-  return {rec.metrics, std::move(rec.edges), std::move(rec.maintained_edges), d};
+  return {rec.metrics, std::move(rec.edges), std::move(rec.maintained_edges), std::move(rec.link_stats), d};
 }
 
 TEST(RangeLimit, SharesOnlyInsideRcAndDeviationFollowsTheLinks) {
@@ -69,6 +70,20 @@ TEST(RangeLimit, SharesOnlyInsideRcAndDeviationFollowsTheLinks) {
     const std::vector<Edge> in_range{{1, 2}};
     EXPECT_EQ(s.edges, s.distance <= cfg.comm.range_m ? in_range : std::vector<Edge>()) << "step " << k;
     EXPECT_TRUE(s.maintained_edges.empty()) << "step " << k;
+    // Per directed link: one share offered, delivered or lost to range, its wire bytes
+    // 20 + 4 + 4 * 800 cells + 4 (no links) + 4 (no observations: consensus fusion).
+    const bool near = s.distance <= cfg.comm.range_m;
+    ASSERT_EQ(s.link_stats.size(), 2u) << "step " << k;
+    for (const auto& ls : s.link_stats) {
+      EXPECT_EQ(ls.attempted, 1u);
+      EXPECT_EQ(ls.delivered, near ? 1u : 0u) << "step " << k;
+      EXPECT_EQ(ls.lost_range, near ? 0u : 1u) << "step " << k;
+      EXPECT_EQ(ls.lost_random, 0u);
+      EXPECT_EQ(ls.bytes_sent, 3232u);
+      EXPECT_EQ(ls.bytes_delivered, near ? 3232u : 0u);
+    }
+    EXPECT_EQ(s.link_stats[0].src, 1);
+    EXPECT_EQ(s.link_stats[1].src, 2);
     if (s.distance > cfg.comm.range_m) {
       saw_apart = true;
       deviation_apart_max = std::max(deviation_apart_max, s.metrics.deviation);

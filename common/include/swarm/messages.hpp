@@ -5,6 +5,7 @@
 
 #include <array>
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -47,6 +48,13 @@ struct Share {
   std::vector<Observation> observations;  ///< this step's Z behind H (fusion: evidence only)
   std::vector<std::uint32_t> links;    ///< neighbour ids A_i maintains (connectivity)
 };
+
+/// Bytes a share occupies on the radio: what the link model fragments and its bitrate cap
+/// counts. The XCDR1 payload of idl/swarm.idl's Share (float32 H): header 20 B, then each
+/// sequence as a 4-byte length and its elements (an Observation pads to 8 B).
+inline std::size_t wire_bytes(const Share& s) {
+  return 20 + 4 + 4 * s.h.size() + 4 + 4 * s.links.size() + 4 + 8 * s.observations.size();
+}
 
 /// 3. relay: world -> A_j, every share from a UAV in range of j (and not lost/delayed).
 struct Inbox {
