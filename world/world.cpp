@@ -53,7 +53,7 @@ World::World(const MissionConfig& cfg)
   confirmed_at_.assign(resolved_.targets.size(), -1);
   false_confirmed_.assign(grid_.cell_count(), 0);
   last_hit_step_.assign(grid_.cell_count(), -1);
-  last_hit_agents_.assign(grid_.cell_count(), 0);
+  last_hit_agents_.assign(grid_.cell_count(), {});
   delivered_.assign(n, {});
 }
 
@@ -90,9 +90,9 @@ std::vector<SensorReading> World::sense() {
       covered_[idx] = 1;
       if (z) {
         hits_.back().second.push_back({static_cast<std::uint32_t>(idx), id});
-        if (last_hit_step_[idx] != step_) last_hit_agents_[idx] = 0;
+        if (last_hit_step_[idx] != step_) last_hit_agents_[idx].reset();
         last_hit_step_[idx] = step_;
-        last_hit_agents_[idx] |= std::uint64_t{1} << (id - 1);
+        last_hit_agents_[idx].set(id - 1);
       }
       if (t >= 0 && z && detected_at_[t] < 0) {
         detected_at_[t] = step_;
@@ -319,17 +319,17 @@ std::vector<int> World::confirmation_credit(int cell, const std::vector<int>& ma
                list.end();
     return false;
   };
-  std::uint64_t mask = 0;
+  std::bitset<kMaxTeamSize> credited;
   for (int i : maps) {
-    if (detected(step_, i)) mask |= std::uint64_t{1} << (i - 1);
+    if (detected(step_, i)) credited.set(i - 1);
     if (cfg_.maps.fusion == FusionMode::None) continue;
     for (const auto& [src, s] : delivered_[i - 1])
-      if (detected(s, src)) mask |= std::uint64_t{1} << (src - 1);
+      if (detected(s, src)) credited.set(src - 1);
   }
-  if (mask == 0 && last_hit_step_[cell] >= 0) mask = last_hit_agents_[cell];
+  if (credited.none() && last_hit_step_[cell] >= 0) credited = last_hit_agents_[cell];
   std::vector<int> ids;
   for (int id = 1; id <= cfg_.team.size; ++id)
-    if (mask & (std::uint64_t{1} << (id - 1))) ids.push_back(id);
+    if (credited.test(id - 1)) ids.push_back(id);
   return ids.empty() ? maps : ids;
 }
 

@@ -3,6 +3,7 @@
 // (embedded) drive the same class.
 #pragma once
 
+#include <bitset>
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -184,11 +185,11 @@ class World {
   ConfirmationThresholds thresholds_;  // p_max, p_min on Q: the agents' rule too
   // Detections for the confirmation credit: per step (the last delay_steps + 1 of them)
   // the (cell index, agent) pairs with Z = 1; per cell the last step with a detection and
-  // its agents as a bit mask (team.size <= 64); per agent the shares delivered this step
+  // its agents as a set; per agent the shares delivered this step
   // as (src, step of the share).
   std::deque<std::pair<std::uint32_t, std::vector<std::pair<std::uint32_t, int>>>> hits_;  // (step, hits)
   std::vector<std::int64_t> last_hit_step_;
-  std::vector<std::uint64_t> last_hit_agents_;
+  std::vector<std::bitset<kMaxTeamSize>> last_hit_agents_;
   std::vector<std::vector<std::pair<int, std::uint32_t>>> delivered_;
   std::vector<std::vector<std::uint32_t>> last_links_;    // maintained links per agent (from shares)
   std::deque<std::vector<Inbox>> delayed_;                // inboxes waiting for delivery

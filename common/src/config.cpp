@@ -605,7 +605,7 @@ void MissionConfig::validate() const {
           "must be in [1, 1000000]");
 
   const long long cells = static_cast<long long>(g.cells_x) * g.cells_y;
-  require(team.size >= 1 && team.size <= kMaxTeamSize, "team.size", team.size, "must be in [1, 64]");
+  require(team.size >= 1 && team.size <= kMaxTeamSize, "team.size", team.size, "must be in [1, 128]");
   require(team.size <= cells, "team.size", team.size, "must not exceed the number of cells");
   if (team.placement == Placement::Table) {
     if (static_cast<int>(team.uavs.size()) != team.size)

@@ -46,25 +46,55 @@ bool connected(const std::vector<Pose>& poses, const Grid& grid, double range) {
   return is_connected(nodes, communication_edges(nodes, range));
 }
 
+// Two cells apart: no two UAVs within one cell of each other (Chebyshev distance >= 2).
+bool apart(const std::vector<Pose>& poses, const Pose& p) {
+  return std::none_of(poses.begin(), poses.end(), [&](const Pose& o) {
+    return std::max(std::abs(o.cell.m - p.cell.m), std::abs(o.cell.n - p.cell.n)) < 2;
+  });
+}
+
+Pose draw_pose(const MissionConfig& cfg, const Grid& grid, std::uint64_t attempt, int i, std::uint64_t salt) {
+  const int idx = draw_int(cfg.seed, Purpose::UavPlacement, attempt, i, salt, grid.cell_count());
+  const Heading h = draw_int(cfg.seed, Purpose::UavHeading, attempt, i, salt, kHeadings);
+  return {grid.cell_at(idx), h};
+}
+
 std::vector<Pose> random_uavs(const MissionConfig& cfg, const Grid& grid) {
+  const auto usable = [&](const std::vector<Pose>& poses) {
+    return cfg.connectivity.mode == ConnectivityMode::None || connected(poses, grid, cfg.comm.range_m);
+  };
+  // Whole-team draws: each attempt draws every UAV once and is kept if all are viable and
+  // apart. Every published result with random placement comes from this scheme.
   for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
     std::vector<Pose> poses;
     bool ok = true;
     for (int i = 0; i < cfg.team.size && ok; ++i) {
-      const int idx = draw_int(cfg.seed, Purpose::UavPlacement, attempt, i, 0, grid.cell_count());
-      const Heading h = draw_int(cfg.seed, Purpose::UavHeading, attempt, i, 0, kHeadings);
-      const Pose p{grid.cell_at(idx), h};
-      ok = grid.viable(p) && std::none_of(poses.begin(), poses.end(), [&](const Pose& o) {
-             return std::max(std::abs(o.cell.m - p.cell.m), std::abs(o.cell.n - p.cell.n)) < 2;
-           });
+      const Pose p = draw_pose(cfg, grid, attempt, i, 0);
+      ok = grid.viable(p) && apart(poses, p);
       poses.push_back(p);
     }
-    if (!ok) continue;
-    if (cfg.connectivity.mode != ConnectivityMode::None && !connected(poses, grid, cfg.comm.range_m)) continue;
-    return poses;
+    if (ok && usable(poses)) return poses;
+  }
+  // Large teams (about N > 80 on 50x50, where all-apart whole draws have a chance near
+  // e^-29) never pass the whole-team scheme: redraw each UAV on its own until it is viable
+  // and apart from those before it (at most kMaxUavRedraws times), then check the graph.
+  constexpr int kTeamAttempts = 100, kMaxUavRedraws = 10000;
+  for (int attempt = 0; attempt < kTeamAttempts; ++attempt) {
+    std::vector<Pose> poses;
+    for (int i = 0; i < cfg.team.size; ++i) {
+      for (int r = 0; r < kMaxUavRedraws; ++r) {
+        const Pose p = draw_pose(cfg, grid, static_cast<std::uint64_t>(kMaxAttempts) + attempt, i, r);
+        if (grid.viable(p) && apart(poses, p)) {
+          poses.push_back(p);
+          break;
+        }
+      }
+      if (static_cast<int>(poses.size()) != i + 1) break;
+    }
+    if (static_cast<int>(poses.size()) == cfg.team.size && usable(poses)) return poses;
   }
   throw ConfigError("team.placement = random: no placement of " + std::to_string(cfg.team.size) +
-                    " UAVs found in " + std::to_string(kMaxAttempts) +
+                    " UAVs found in " + std::to_string(kMaxAttempts + kTeamAttempts) +
                     " draws that is connected within comm.range_m = " + std::to_string(cfg.comm.range_m) +
                     " with UAVs two cells apart; use fewer UAVs, a larger range or connectivity.mode = none");
 }

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Container test (DESIGN.md sec. 7): build docker/Dockerfile with podman and run
-# docker/compose.yaml with podman-compose (one world and four agent containers on a
-# user-defined bridge network, UDP only); the run folder written to the results
-# volume must equal swarm-sim's for the same seed (trajectories, metrics, events).
+# Container test (DESIGN.md sec. 7): build docker/Dockerfile with podman and run a compose
+# file made by launch/tools/compose.py with podman-compose (one world and
+# $SWARM_TEST_AGENTS agent containers, default 8, on a user-defined bridge network, UDP
+# only); the run folder written to the results volume must equal swarm-sim's for the same
+# seed (trajectories, metrics, events). The committed docker/compose.yaml is the same
+# tool's output for 4 agents (tests/tools/test_compose.py).
 #
 #   compose_test.sh SOURCE_DIR SWARM_SIM DOMAIN WORKDIR
 #
@@ -16,7 +18,8 @@
 #
 # Environment: SWARM_SKIP_CONTAINER_TEST=1 skips it (exit 77);
 #              SWARM_TEST_IMAGE (default localhost/swarmsearch:ctest-<hash of WORKDIR>),
-#              SWARM_TEST_BUILD_JOBS (default 1: the machine's cores are shared).
+#              SWARM_TEST_BUILD_JOBS (default 1: the machine's cores are shared),
+#              SWARM_TEST_AGENTS (default 8).
 set -u
 (($# == 4)) || { echo "usage: $0 SOURCE_DIR SWARM_SIM DOMAIN WORKDIR" >&2; exit 2; }
 src=$1 sim=$2 domain=$3 work=$4
@@ -24,6 +27,7 @@ src=$1 sim=$2 domain=$3 work=$4
 # never re-tag each other's image.
 image=${SWARM_TEST_IMAGE:-localhost/swarmsearch:ctest-$(printf '%s' "$work" | md5sum | cut -c1-8)}
 jobs=${SWARM_TEST_BUILD_JOBS:-1}
+agents=${SWARM_TEST_AGENTS:-8}
 base=localhost/bookworm
 project="swarmct$$"
 SKIP=77
@@ -122,13 +126,15 @@ done
 podman image inspect -f '{{.Id}} {{.Size}}' "$image" | awk '{printf "   image %.12s, %.0f MB\n", $1, $2 / 1e6}'
 
 # 5. The compose file.
-phase "podman-compose -p $project -f docker/compose.yaml up -d (domain $domain)"
+compose_file=$work/compose.yaml
+python3 "$src/launch/tools/compose.py" --agents "$agents" --placement random --context "$src" --out "$compose_file" || fail "compose.py failed"
+phase "podman-compose -p $project -f $compose_file up -d ($agents agents, domain $domain)"
 results=$work/results
 mkdir -p "$results"
 chmod 0777 "$results"  # the image's user is uid 1000
 compose() {
   (cd "$src" && SWARM_IMAGE="$image" SWARM_DOMAIN_ID="$domain" SWARM_RESULTS="$results" SWARM_RUN=run \
-    SWARM_SEED=1 BASE_IMAGE="$base" podman-compose -p "$project" -f docker/compose.yaml "$@")
+    SWARM_SEED=1 BASE_IMAGE="$base" podman-compose -p "$project" -f "$compose_file" "$@")
 }
 cleanup() {
   local rc=$?
@@ -150,7 +156,8 @@ trap cleanup EXIT
 trap 'exit 130' INT
 trap 'exit 143' TERM
 compose up -d >"$work/up.log" 2>&1 || { tail -n 20 "$work/up.log" >&2; fail "podman-compose up failed"; }
-containers=("${project}_world_1" "${project}_agent1_1" "${project}_agent2_1" "${project}_agent3_1" "${project}_agent4_1")
+containers=("${project}_world_1")
+for ((i = 1; i <= agents; i++)); do containers+=("${project}_agent${i}_1"); done
 for c in "${containers[@]}"; do podman container exists "$c" || fail "container $c was not created (see $work/up.log)"; done
 podman network inspect "${project}_swarm" --format '   network {{.Name}} {{range .Subnets}}{{.Subnet}}{{end}}' 2>/dev/null
 
@@ -173,7 +180,7 @@ echo "   world exit code $world_rc; agents: $(for c in "${containers[@]:1}"; do 
 grep -h '"steps_per_s"\|"wall_time_s"' "$results/run/summary.json" 2>/dev/null | sed 's/^ */   /'
 
 phase "swarm-sim, same seed"
-"$sim" "$src/launch/scenarios/scenario1.yaml" --seed 1 --set team.size=4 --out "$work/sim" --quiet
+"$sim" "$src/launch/scenarios/scenario1.yaml" --seed 1 --set team.size="$agents" --set team.placement=random --out "$work/sim" --quiet
 sim_rc=$?
 [[ $world_rc == 0 || $world_rc == 3 ]] || { tail -n 20 "$work/${containers[0]}.log" >&2; fail "swarm-world exited $world_rc"; }
 [[ $world_rc == "$sim_rc" ]] || fail "exit codes differ: containers $world_rc, swarm-sim $sim_rc"

@@ -39,3 +39,8 @@ foreach(_case CliTest StaleBuildTest ExperimentCheckTest)
     LABELS tools
     ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_TEST_DOMAIN=150;SWARM_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/${_case}")
 endforeach()
+
+# launch/tools/compose.py: compose files for any N; the committed ones are its output for N = 4.
+add_test(NAME tools.ComposeTest
+  COMMAND ${_py} -W ignore::ResourceWarning ${CMAKE_CURRENT_SOURCE_DIR}/test_compose.py)
+set_tests_properties(tools.ComposeTest PROPERTIES TIMEOUT 60 LABELS tools)

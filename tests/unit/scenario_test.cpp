@@ -121,6 +121,25 @@ TEST(ResolveMission, RandomPlacementIsViableSpacedAndConnected) {
   }
 }
 
+TEST(ResolveMission, TeamsOf128FitOn50x50) {
+  // Whole-team draws of 128 UAVs two cells apart almost never succeed (about e^-29 each);
+  // the per-UAV redraws place them, viable, apart and connected.
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const MissionConfig cfg = random_team(seed, 128, 4000.0, ConnectivityMode::Mst);
+    const Grid g = make_grid(cfg);
+    const auto r = resolve_mission(cfg, g);
+    ASSERT_EQ(r.uav_start.size(), 128u);
+    EXPECT_TRUE(connected(cfg, g, r.uav_start));
+    for (std::size_t i = 0; i < r.uav_start.size(); ++i) {
+      EXPECT_TRUE(g.viable(r.uav_start[i]));
+      for (std::size_t j = i + 1; j < r.uav_start.size(); ++j) {
+        const Cell a = r.uav_start[i].cell, b = r.uav_start[j].cell;
+        ASSERT_GE(std::max(std::abs(a.m - b.m), std::abs(a.n - b.n)), 2) << "seed " << seed;
+      }
+    }
+  }
+}
+
 TEST(ResolveMission, WithoutConnectivityTheTeamMaySpreadOut) {
   // Range 100 m (2.5 cells) on a 50 x 50 grid: a connected random placement of 4 UAVs two
   // cells apart is rare, but mode none does not ask for one. Over 10 seeds at least one
@@ -138,7 +157,7 @@ TEST(ResolveMission, ImpossibleRandomPlacementIsAConfigError) {
   // UAVs must be two cells (80 m) apart, but connected within 10 m: impossible.
   const MissionConfig cfg = random_team(1, 2, 10.0, ConnectivityMode::Mst);
   EXPECT_EQ(resolve_error(cfg),
-            "team.placement = random: no placement of 2 UAVs found in 100000 draws that is connected within "
+            "team.placement = random: no placement of 2 UAVs found in 100100 draws that is connected within "
             "comm.range_m = 10.000000 with UAVs two cells apart; use fewer UAVs, a larger range or "
             "connectivity.mode = none");
 }

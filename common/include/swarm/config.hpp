@@ -23,7 +23,7 @@ class ConfigError : public std::runtime_error {
 /// Validated limits that also bound every message of a mission (swarm::MessageBounds,
 /// docs/DDS.md "Bad input"): a map is at most kMaxCells floats (4 MiB).
 inline constexpr int kMaxCells = 1 << 20;  ///< grid.cells_x * grid.cells_y (e.g. 1024 x 1024)
-inline constexpr int kMaxTeamSize = 64;    ///< team.size
+inline constexpr int kMaxTeamSize = 128;   ///< team.size
 inline constexpr int kMaxHorizon = 10;     ///< planner.horizon (3^T paths)
 
 struct GridConfig {
