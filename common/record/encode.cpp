@@ -1,0 +1,366 @@
+#include "encode.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <bit>
+#include <cmath>
+#include <map>
+#include <cstring>
+#include <stdexcept>
+
+namespace swarm {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+// The JSON schemas. foxglove.* follow Foxglove's published schemas (field names, types
+// and nesting of @foxglove/schemas' jsonschema), trimmed of descriptions; Foxglove and
+// Lichtblick pick the panel by the schema name, not by this text.
+const char* kTime =
+    R"({"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}}})";
+const char* kVec3 =
+    R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}})";
+const char* kQuat =
+    R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}})";
+const char* kColor =
+    R"({"type":"object","properties":{"r":{"type":"number"},"g":{"type":"number"},"b":{"type":"number"},"a":{"type":"number"}}})";
+
+std::string pose_schema() {
+  return std::string(R"({"type":"object","properties":{"position":)") + kVec3 + R"(,"orientation":)" + kQuat + "}}";
+}
+
+std::string grid_schema() {
+  return std::string(R"({"title":"foxglove.Grid","type":"object","properties":{"timestamp":)") + kTime +
+         R"(,"frame_id":{"type":"string"},"pose":)" + pose_schema() +
+         R"(,"column_count":{"type":"integer","minimum":0},"cell_size":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"}}},)"
+         R"("row_stride":{"type":"integer","minimum":0},"cell_stride":{"type":"integer","minimum":0},)"
+         R"("fields":{"type":"array","items":{"type":"object","properties":{"name":{"type":"string"},"offset":{"type":"integer","minimum":0},"type":{"type":"integer"}}}},)"
+         R"("data":{"type":"string","contentEncoding":"base64"}}})";
+}
+
+std::string scene_update_schema() {
+  const std::string pose = pose_schema();
+  const std::string color = kColor;
+  const std::string vec3 = kVec3;
+  const std::string arr = R"({"type":"array","items":)";
+  const std::string arrow = R"({"type":"object","properties":{"pose":)" + pose +
+                            R"(,"shaft_length":{"type":"number"},"shaft_diameter":{"type":"number"},"head_length":{"type":"number"},"head_diameter":{"type":"number"},"color":)" +
+                            color + "}}";
+  const std::string shape = R"({"type":"object","properties":{"pose":)" + pose + R"(,"size":)" + vec3 +
+                            R"(,"color":)" + color + "}}";
+  const std::string cylinder = R"({"type":"object","properties":{"pose":)" + pose + R"(,"size":)" + vec3 +
+                               R"(,"bottom_scale":{"type":"number"},"top_scale":{"type":"number"},"color":)" + color +
+                               "}}";
+  const std::string line = R"({"type":"object","properties":{"type":{"type":"integer"},"pose":)" + pose +
+                           R"(,"thickness":{"type":"number"},"scale_invariant":{"type":"boolean"},"points":)" + arr +
+                           vec3 + R"(},"color":)" + color + R"(,"colors":)" + arr + color +
+                           R"(},"indices":{"type":"array","items":{"type":"integer"}}}})";
+  const std::string text = R"({"type":"object","properties":{"pose":)" + pose +
+                           R"(,"billboard":{"type":"boolean"},"font_size":{"type":"number"},"scale_invariant":{"type":"boolean"},"color":)" +
+                           color + R"(,"text":{"type":"string"}}})";
+  const std::string entity =
+      std::string(R"({"type":"object","properties":{"timestamp":)") + kTime +
+      R"(,"frame_id":{"type":"string"},"id":{"type":"string"},"lifetime":)" + kTime +
+      R"(,"frame_locked":{"type":"boolean"},"metadata":{"type":"array","items":{"type":"object","properties":{"key":{"type":"string"},"value":{"type":"string"}}}},)"
+      R"("arrows":)" + arr + arrow + R"(},"cubes":)" + arr + shape + R"(},"spheres":)" + arr + shape +
+      R"(},"cylinders":)" + arr + cylinder + R"(},"lines":)" + arr + line +
+      R"(},"triangles":{"type":"array"},"texts":)" + arr + text + R"(},"models":{"type":"array"}}})";
+  return R"({"title":"foxglove.SceneUpdate","type":"object","properties":{"deletions":{"type":"array","items":{"type":"object","properties":{"timestamp":)" +
+         std::string(kTime) + R"(,"type":{"type":"integer"},"id":{"type":"string"}}}},"entities":)" + arr + entity +
+         "}}}";
+}
+
+const char* kMetricsSchema =
+    R"({"title":"swarmsearch.Metrics","description":"One metrics.csv row (docs/CONFIG.md): the same column names, numbers as in the CSV, null for a non-finite value","type":"object","properties":{"step":{"type":"integer"}},"additionalProperties":{"type":["number","null"]}})";
+const char* kLinkStatsSchema =
+    R"({"title":"swarmsearch.LinkStats","description":"The step's per-directed-link statistics (LinkStat, world/world.hpp) by field name","type":"object","properties":{"step":{"type":"integer"},"links":{"type":"array","items":{"type":"object","properties":{"src":{"type":"integer"},"dst":{"type":"integer"}},"additionalProperties":{"type":["number","string","boolean","null"]}}}}})";
+const char* kUavsSchema =
+    R"({"title":"swarmsearch.Uavs","type":"object","properties":{"step":{"type":"integer"},"t":{"type":"number"},)"
+    R"("uavs":{"type":"array","items":{"type":"object","properties":{"id":{"type":"integer"},"m":{"type":"integer"},"n":{"type":"integer"},"heading":{"type":"integer","description":"0..7, 0 = east, counter-clockwise in 45 degree steps"},"x":{"type":"number"},"y":{"type":"number"},"active":{"type":"boolean"},"fov_radius_m":{"type":"number"},)"
+    R"("planned":{"type":"array","items":{"type":"array","items":{"type":"integer"},"minItems":3,"maxItems":3,"description":"[m, n, heading]"}}}}},)"
+    R"("targets":{"type":"array","items":{"type":"object","properties":{"id":{"type":"integer"},"m":{"type":"integer"},"n":{"type":"integer"},"detected":{"type":"boolean"},"confirmed":{"type":"boolean"}}}},)"
+    R"("links":{"type":"array","items":{"type":"array","items":{"type":"integer"}}},"maintained_links":{"type":"array","items":{"type":"array","items":{"type":"integer"}}}}})";
+
+json timestamp(std::uint64_t ns) { return {{"sec", ns / 1000000000ull}, {"nsec", ns % 1000000000ull}}; }
+json vec3(double x, double y, double z) { return {{"x", x}, {"y", y}, {"z", z}}; }
+json color(double r, double g, double b, double a) { return {{"r", r}, {"g", g}, {"b", b}, {"a", a}}; }
+/// A pose at (x, y, z) turned by `yaw` radians about z.
+json pose(double x, double y, double z, double yaw = 0) {
+  return {{"position", vec3(x, y, z)},
+          {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(yaw / 2)}, {"w", std::cos(yaw / 2)}}}};
+}
+
+json entity(const std::string& id, std::uint64_t ns) {
+  return {{"timestamp", timestamp(ns)}, {"frame_id", "map"},         {"id", id},
+          {"lifetime", timestamp(0)},   {"frame_locked", false},     {"metadata", json::array()},
+          {"arrows", json::array()},    {"cubes", json::array()},    {"spheres", json::array()},
+          {"cylinders", json::array()}, {"lines", json::array()},    {"triangles", json::array()},
+          {"texts", json::array()},     {"models", json::array()}};
+}
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// The centre of cell (m, n) in the map frame: the region is centred on the origin.
+std::pair<double, double> cell_centre(const RecordLayout& l, int m, int n) {
+  return {(m - 0.5) * l.cell_size_m - l.cells_x * l.cell_size_m / 2,
+          (n - 0.5) * l.cell_size_m - l.cells_y * l.cell_size_m / 2};
+}
+
+json line(int type, const json& points, const json& c, double thickness) {
+  return {{"type", type},          {"pose", pose(0, 0, 0)},  {"thickness", thickness}, {"scale_invariant", false},
+          {"points", points},      {"color", c},             {"colors", json::array()}, {"indices", json::array()}};
+}
+
+std::string scene_json(const RecordFrame& f, const RecordLayout& l, std::uint64_t ns) {
+  json entities = json::array();
+  const double s = l.cell_size_m;
+  std::map<int, std::pair<double, double>> where;  // uav id -> position, for links
+  for (const auto& u : f.uavs) {
+    where[u.id] = {u.position.x, u.position.y};
+    json e = entity("uav" + std::to_string(u.id), ns);
+    const double yaw = u.pose.heading * kPi / 4;
+    const double a = u.active ? 1.0 : 0.3;
+    e["arrows"].push_back({{"pose", pose(u.position.x, u.position.y, 2, yaw)},
+                           {"shaft_length", 0.8 * s},
+                           {"shaft_diameter", 0.25 * s},
+                           {"head_length", 0.6 * s},
+                           {"head_diameter", 0.6 * s},
+                           {"color", color(0.1, 0.3, 0.9, a)}});
+    if (u.fov_radius_m > 0)
+      e["cylinders"].push_back({{"pose", pose(u.position.x, u.position.y, 0.5)},
+                                {"size", vec3(2 * u.fov_radius_m, 2 * u.fov_radius_m, 0.2)},
+                                {"bottom_scale", 1.0},
+                                {"top_scale", 1.0},
+                                {"color", color(0.2, 0.6, 1.0, 0.2 * a)}});
+    if (!u.planned.empty()) {
+      json pts = json::array();
+      pts.push_back(vec3(u.position.x, u.position.y, 1.5));
+      for (const auto& p : u.planned) {
+        const auto [x, y] = cell_centre(l, p.cell.m, p.cell.n);
+        pts.push_back(vec3(x, y, 1.5));
+      }
+      e["lines"].push_back(line(0, pts, color(0.1, 0.3, 0.9, 0.8 * a), 0.15 * s));
+    }
+    e["texts"].push_back({{"pose", pose(u.position.x, u.position.y, 3)},
+                          {"billboard", true},
+                          {"font_size", 14.0},
+                          {"scale_invariant", true},
+                          {"color", color(1, 1, 1, 1)},
+                          {"text", "UAV " + std::to_string(u.id)}});
+    entities.push_back(std::move(e));
+  }
+  auto link_lines = [&](const std::vector<std::pair<int, int>>& links) {
+    json pts = json::array();
+    for (const auto& [a, b] : links) {
+      const auto ia = where.find(a), ib = where.find(b);
+      if (ia == where.end() || ib == where.end()) continue;
+      pts.push_back(vec3(ia->second.first, ia->second.second, 1));
+      pts.push_back(vec3(ib->second.first, ib->second.second, 1));
+    }
+    return pts;
+  };
+  {
+    json e = entity("links", ns);
+    e["lines"].push_back(line(1, link_lines(f.links), color(0.6, 0.6, 0.6, 0.6), 0.1 * s));
+    e["lines"].push_back(line(1, link_lines(f.maintained_links), color(0.1, 0.8, 0.2, 1.0), 0.2 * s));
+    entities.push_back(std::move(e));
+  }
+  {
+    json e = entity("targets", ns);
+    for (const auto& t : f.targets) {
+      const auto [x, y] = cell_centre(l, t.cell.m, t.cell.n);
+      const json c = t.confirmed ? color(0.1, 0.8, 0.2, 1) : t.detected ? color(1.0, 0.6, 0.0, 1) : color(0.9, 0.1, 0.1, 1);
+      e["cubes"].push_back({{"pose", pose(x, y, 0.5)}, {"size", vec3(0.8 * s, 0.8 * s, 1)}, {"color", c}});
+    }
+    entities.push_back(std::move(e));
+  }
+  return json{{"deletions", json::array()}, {"entities", std::move(entities)}}.dump();
+}
+
+std::string uavs_json(const RecordFrame& f) {
+  json uavs = json::array();
+  for (const auto& u : f.uavs) {
+    json planned = json::array();
+    for (const auto& p : u.planned) planned.push_back({p.cell.m, p.cell.n, p.heading});
+    uavs.push_back({{"id", u.id},
+                    {"m", u.pose.cell.m},
+                    {"n", u.pose.cell.n},
+                    {"heading", u.pose.heading},
+                    {"x", u.position.x},
+                    {"y", u.position.y},
+                    {"active", u.active},
+                    {"fov_radius_m", u.fov_radius_m},
+                    {"planned", std::move(planned)}});
+  }
+  json targets = json::array();
+  for (const auto& t : f.targets)
+    targets.push_back(
+        {{"id", t.id}, {"m", t.cell.m}, {"n", t.cell.n}, {"detected", t.detected}, {"confirmed", t.confirmed}});
+  json links = json::array(), kept = json::array();
+  for (const auto& [a, b] : f.links) links.push_back({a, b});
+  for (const auto& [a, b] : f.maintained_links) kept.push_back({a, b});
+  return json{{"step", f.step},       {"t", f.t},          {"uavs", std::move(uavs)}, {"targets", std::move(targets)},
+              {"links", std::move(links)}, {"maintained_links", std::move(kept)}}
+      .dump();
+}
+
+const std::vector<float>& layer_values(const RecordedMaps& m, MapLayer layer) {
+  switch (layer) {
+    case MapLayer::Probability: return m.probability;
+    case MapLayer::Uncertainty: return m.uncertainty;
+    case MapLayer::Pheromone: return m.pheromone;
+    case MapLayer::Revisit: return m.revisit;
+  }
+  throw std::logic_error("layer_values: unknown layer");
+}
+
+const char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+}  // namespace
+
+const char* to_string(MapLayer layer) {
+  switch (layer) {
+    case MapLayer::Probability: return "probability";
+    case MapLayer::Uncertainty: return "uncertainty";
+    case MapLayer::Pheromone: return "pheromone";
+    case MapLayer::Revisit: return "revisit";
+  }
+  return "?";
+}
+
+const std::vector<MapLayer>& all_map_layers() {
+  static const std::vector<MapLayer> all = {MapLayer::Probability, MapLayer::Uncertainty, MapLayer::Pheromone,
+                                            MapLayer::Revisit};
+  return all;
+}
+
+const std::vector<RecordSchema>& record_schemas() {
+  static const std::vector<RecordSchema> schemas = {
+      {"foxglove.Grid", "jsonschema", grid_schema()},
+      {"foxglove.SceneUpdate", "jsonschema", scene_update_schema()},
+      {"swarmsearch.Metrics", "jsonschema", kMetricsSchema},
+      {"swarmsearch.LinkStats", "jsonschema", kLinkStatsSchema},
+      {"swarmsearch.Uavs", "jsonschema", kUavsSchema},
+  };
+  return schemas;
+}
+
+std::string map_topic(int id, MapLayer layer) { return "/uav" + std::to_string(id) + "/" + to_string(layer); }
+
+std::vector<RecordChannel> record_channels(const RecordLayout& layout) {
+  std::vector<RecordChannel> out = {{"/scene", "foxglove.SceneUpdate"},
+                                    {"/uavs", "swarmsearch.Uavs"},
+                                    {"/metrics", "swarmsearch.Metrics"},
+                                    {"/links", "swarmsearch.LinkStats"}};
+  for (int id = 1; id <= layout.team_size; ++id)
+    for (auto layer : layout.maps) out.push_back({map_topic(id, layer), "foxglove.Grid"});
+  return out;
+}
+
+std::uint64_t log_time_ns(std::uint32_t step, double dt_s) {
+  return static_cast<std::uint64_t>(std::llround(static_cast<double>(step) * dt_s * 1e9));
+}
+
+std::string base64_encode(const void* data, std::size_t size) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((size + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < size; i += 3) {
+    const std::uint32_t v = (p[i] << 16) | (p[i + 1] << 8) | p[i + 2];
+    out += kAlphabet[v >> 18];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  if (i < size) {
+    std::uint32_t v = p[i] << 16;
+    if (i + 1 < size) v |= p[i + 1] << 8;
+    out += kAlphabet[v >> 18];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < size ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::string base64_decode(const std::string& text) {
+  if (text.size() % 4 != 0) throw std::invalid_argument("base64: length " + std::to_string(text.size()) + " is not a multiple of 4");
+  auto value = [](char c) -> int {
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    if (c == '+') return 62;
+    if (c == '/') return 63;
+    throw std::invalid_argument(std::string("base64: bad character '") + c + "'");
+  };
+  std::string out;
+  out.reserve(text.size() / 4 * 3);
+  for (std::size_t i = 0; i < text.size(); i += 4) {
+    const int pad = (text[i + 3] == '=') + (text[i + 2] == '=');
+    if (pad && i + 4 != text.size()) throw std::invalid_argument("base64: padding before the end");
+    const std::uint32_t v = (value(text[i]) << 18) | (value(text[i + 1]) << 12) |
+                            ((pad >= 2 ? 0 : value(text[i + 2])) << 6) | (pad >= 1 ? 0 : value(text[i + 3]));
+    out += static_cast<char>(v >> 16);
+    if (pad < 2) out += static_cast<char>((v >> 8) & 0xFF);
+    if (pad < 1) out += static_cast<char>(v & 0xFF);
+  }
+  return out;
+}
+
+std::string encode_grid(const std::vector<float>& values, std::uint32_t step, const RecordLayout& l) {
+  if (values.size() != static_cast<std::size_t>(l.cells_x) * l.cells_y)
+    throw std::invalid_argument("encode_grid: " + std::to_string(values.size()) + " values for a " +
+                                std::to_string(l.cells_x) + " x " + std::to_string(l.cells_y) + " grid");
+  // Little-endian float32 (the only byte order the project builds for is little-endian,
+  // static_assert below), so the bytes are the vector's.
+  static_assert(std::endian::native == std::endian::little, "foxglove.Grid data is little-endian");
+  json j;
+  j["timestamp"] = timestamp(log_time_ns(step, l.dt_s));
+  j["frame_id"] = "map";
+  j["pose"] = pose(-l.cells_x * l.cell_size_m / 2, -l.cells_y * l.cell_size_m / 2, 0);
+  j["column_count"] = l.cells_x;
+  j["cell_size"] = {{"x", l.cell_size_m}, {"y", l.cell_size_m}};
+  j["row_stride"] = 4 * l.cells_x;
+  j["cell_stride"] = 4;
+  j["fields"] = json::array({{{"name", "value"}, {"offset", 0}, {"type", 7}}});
+  j["data"] = base64_encode(values.data(), values.size() * sizeof(float));
+  return j.dump();
+}
+
+std::vector<float> decode_grid(const std::string& text) {
+  const auto j = json::parse(text);
+  if (j.at("cell_stride").get<int>() != 4 || j.at("fields").size() != 1 || j.at("fields")[0].at("type").get<int>() != 7)
+    throw std::invalid_argument("decode_grid: not a one-field FLOAT32 grid");
+  const auto bytes = base64_decode(j.at("data").get<std::string>());
+  if (bytes.size() % 4 != 0) throw std::invalid_argument("decode_grid: data is not whole float32 values");
+  std::vector<float> out(bytes.size() / 4);
+  std::memcpy(out.data(), bytes.data(), bytes.size());
+  return out;
+}
+
+std::vector<EncodedMessage> encode_frame(const RecordFrame& f, const RecordLayout& l) {
+  const std::uint64_t ns = log_time_ns(f.step, l.dt_s);
+  std::vector<EncodedMessage> out;
+  out.push_back({"/scene", "foxglove.SceneUpdate", scene_json(f, l, ns)});
+  out.push_back({"/uavs", "swarmsearch.Uavs", uavs_json(f)});
+  if (!f.metrics_json.empty()) out.push_back({"/metrics", "swarmsearch.Metrics", f.metrics_json});
+  out.push_back({"/links", "swarmsearch.LinkStats",
+                 "{\"step\":" + std::to_string(f.step) + ",\"links\":" +
+                     (f.link_stats_json.empty() ? std::string("[]") : f.link_stats_json) + "}"});
+  std::vector<const RecordedMaps*> by_id(l.team_size + 1, nullptr);
+  for (const auto& m : f.maps)
+    if (m.id >= 1 && m.id <= l.team_size) by_id[m.id] = &m;
+  for (int id = 1; id <= l.team_size; ++id) {
+    if (!by_id[id]) continue;
+    for (auto layer : l.maps) {
+      const auto& v = layer_values(*by_id[id], layer);
+      if (v.empty()) continue;
+      out.push_back({map_topic(id, layer), "foxglove.Grid", encode_grid(v, f.step, l)});
+    }
+  }
+  return out;
+}
+
+}  // namespace swarm

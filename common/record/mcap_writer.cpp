@@ -1,0 +1,272 @@
+#include "mcap_writer.hpp"
+
+#include <zstd.h>
+
+#include <algorithm>
+#include <array>
+#include <stdexcept>
+
+#include "mcap_bytes.hpp"
+
+namespace swarm::mcap {
+
+namespace {
+
+std::array<std::uint32_t, 256> make_crc_table() {
+  std::array<std::uint32_t, 256> t{};
+  for (std::uint32_t i = 0; i < 256; ++i) {
+    std::uint32_t c = i;
+    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    t[i] = c;
+  }
+  return t;
+}
+
+}  // namespace
+
+std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
+  static const auto table = make_crc_table();
+  const auto* p = static_cast<const std::uint8_t*>(data);
+  crc = ~crc;
+  for (std::size_t i = 0; i < size; ++i) crc = table[(crc ^ p[i]) & 0xFF] ^ (crc >> 8);
+  return ~crc;
+}
+
+Writer::Writer(const std::filesystem::path& path, const WriterOptions& options) : path_(path), options_(options) {
+  out_.open(path, std::ios::binary | std::ios::trunc);
+  if (!out_) throw std::runtime_error("cannot write " + path.string());
+  put(std::string(kMagic));
+  Bytes h;
+  h.str(options_.profile);
+  h.str(options_.library);
+  put(record(Opcode::Header, h.s));
+}
+
+Writer::~Writer() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+void Writer::put(const std::string& bytes) {
+  out_.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out_) throw std::runtime_error("cannot write " + path_.string());
+  data_crc_ = crc32(bytes.data(), bytes.size(), data_crc_);
+  offset_ += bytes.size();
+}
+
+std::uint16_t Writer::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
+  if (closed_) throw std::logic_error("mcap::Writer::add_schema after close");
+  const auto id = static_cast<std::uint16_t>(schema_records_.size() + 1);
+  Bytes b;
+  b.u16(id);
+  b.str(name);
+  b.str(encoding);
+  b.u32(static_cast<std::uint32_t>(data.size()));
+  b.s += data;
+  schema_records_.push_back(record(Opcode::Schema, b.s));
+  put(schema_records_.back());
+  return id;
+}
+
+std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& topic,
+                                  const std::string& message_encoding,
+                                  const std::map<std::string, std::string>& metadata) {
+  if (closed_) throw std::logic_error("mcap::Writer::add_channel after close");
+  if (schema_id > schema_records_.size())
+    throw std::logic_error("mcap::Writer::add_channel: unknown schema id " + std::to_string(schema_id));
+  const auto id = static_cast<std::uint16_t>(channel_records_.size());
+  Bytes b;
+  b.u16(id);
+  b.u16(schema_id);
+  b.str(topic);
+  b.str(message_encoding);
+  b.map(metadata);
+  channel_records_.push_back(record(Opcode::Channel, b.s));
+  channel_schema_[id] = schema_id;
+  put(channel_records_.back());
+  return id;
+}
+
+void Writer::add_metadata(const std::string& name, const std::map<std::string, std::string>& metadata) {
+  if (closed_) throw std::logic_error("mcap::Writer::add_metadata after close");
+  flush_chunk();  // metadata lives outside chunks
+  Bytes b;
+  b.str(name);
+  b.map(metadata);
+  const auto rec = record(Opcode::Metadata, b.s);
+  metadata_index_.push_back({offset_, rec.size(), name});
+  put(rec);
+}
+
+void Writer::write_message(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time,
+                           std::uint64_t publish_time, std::string_view data) {
+  if (closed_) throw std::logic_error("mcap::Writer::write_message after close");
+  if (!channel_schema_.count(channel_id))
+    throw std::logic_error("mcap::Writer::write_message: unknown channel id " + std::to_string(channel_id));
+  if (chunk_.empty()) {
+    chunk_start_ = log_time;
+    chunk_end_ = log_time;
+  }
+  chunk_start_ = std::min(chunk_start_, log_time);
+  chunk_end_ = std::max(chunk_end_, log_time);
+  chunk_messages_[channel_id].emplace_back(log_time, chunk_.size());
+  Bytes b;
+  b.u16(channel_id);
+  b.u32(sequence);
+  b.u64(log_time);
+  b.u64(publish_time);
+  b.s.append(data.data(), data.size());
+  chunk_ += record(Opcode::Message, b.s);
+  if (message_count_ == 0) first_time_ = last_time_ = log_time;
+  first_time_ = std::min(first_time_, log_time);
+  last_time_ = std::max(last_time_, log_time);
+  ++message_count_;
+  ++channel_counts_[channel_id];
+  if (chunk_.size() >= options_.chunk_size) flush_chunk();
+}
+
+void Writer::flush_chunk() {
+  if (chunk_.empty()) return;
+  std::string compressed(ZSTD_compressBound(chunk_.size()), '\0');
+  const std::size_t n =
+      ZSTD_compress(compressed.data(), compressed.size(), chunk_.data(), chunk_.size(), options_.zstd_level);
+  if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(n));
+  compressed.resize(n);
+  Bytes b;
+  b.u64(chunk_start_);
+  b.u64(chunk_end_);
+  b.u64(chunk_.size());
+  b.u32(crc32(chunk_.data(), chunk_.size()));
+  b.str("zstd");
+  b.u64(compressed.size());
+  b.s += compressed;
+  ChunkIndex ix{};
+  ix.start_time = chunk_start_;
+  ix.end_time = chunk_end_;
+  ix.chunk_offset = offset_;
+  const auto rec = record(Opcode::Chunk, b.s);
+  ix.chunk_length = rec.size();
+  ix.compressed_size = compressed.size();
+  ix.uncompressed_size = chunk_.size();
+  put(rec);
+  const std::uint64_t index_start = offset_;
+  for (const auto& [channel, entries] : chunk_messages_) {
+    Bytes m;
+    m.u16(channel);
+    m.u32(static_cast<std::uint32_t>(entries.size() * 16));
+    for (const auto& [t, off] : entries) {
+      m.u64(t);
+      m.u64(off);
+    }
+    ix.message_index_offsets[channel] = offset_;
+    put(record(Opcode::MessageIndex, m.s));
+  }
+  ix.message_index_length = offset_ - index_start;
+  chunk_index_.push_back(std::move(ix));
+  chunk_.clear();
+  chunk_messages_.clear();
+}
+
+void Writer::close() {
+  if (closed_) return;
+  flush_chunk();
+  closed_ = true;
+  {
+    Bytes b;
+    b.u32(data_crc_);
+    put(record(Opcode::DataEnd, b.s));
+  }
+  // The summary section, one group per opcode, each group's place in a summary offset.
+  const std::uint64_t summary_start = offset_;
+  std::string summary;
+  std::vector<std::tuple<Opcode, std::uint64_t, std::uint64_t>> groups;
+  auto group = [&](Opcode op, const std::vector<std::string>& records) {
+    if (records.empty()) return;
+    const std::uint64_t start = summary_start + summary.size();
+    for (const auto& r : records) summary += r;
+    groups.emplace_back(op, start, summary_start + summary.size() - start);
+  };
+  group(Opcode::Schema, schema_records_);
+  group(Opcode::Channel, channel_records_);
+  {
+    Bytes b;
+    b.u64(message_count_);
+    b.u16(static_cast<std::uint16_t>(schema_records_.size()));
+    b.u32(static_cast<std::uint32_t>(channel_records_.size()));
+    b.u32(0);  // attachments
+    b.u32(static_cast<std::uint32_t>(metadata_index_.size()));
+    b.u32(static_cast<std::uint32_t>(chunk_index_.size()));
+    b.u64(first_time_);
+    b.u64(last_time_);
+    Bytes counts;
+    for (const auto& [channel, count] : channel_counts_) {
+      counts.u16(channel);
+      counts.u64(count);
+    }
+    b.u32(static_cast<std::uint32_t>(counts.s.size()));
+    b.s += counts.s;
+    group(Opcode::Statistics, {record(Opcode::Statistics, b.s)});
+  }
+  {
+    std::vector<std::string> recs;
+    for (const auto& m : metadata_index_) {
+      Bytes b;
+      b.u64(m.offset);
+      b.u64(m.length);
+      b.str(m.name);
+      recs.push_back(record(Opcode::MetadataIndex, b.s));
+    }
+    group(Opcode::MetadataIndex, recs);
+  }
+  {
+    std::vector<std::string> recs;
+    for (const auto& c : chunk_index_) {
+      Bytes b;
+      b.u64(c.start_time);
+      b.u64(c.end_time);
+      b.u64(c.chunk_offset);
+      b.u64(c.chunk_length);
+      Bytes offs;
+      for (const auto& [channel, off] : c.message_index_offsets) {
+        offs.u16(channel);
+        offs.u64(off);
+      }
+      b.u32(static_cast<std::uint32_t>(offs.s.size()));
+      b.s += offs.s;
+      b.u64(c.message_index_length);
+      b.str("zstd");
+      b.u64(c.compressed_size);
+      b.u64(c.uncompressed_size);
+      recs.push_back(record(Opcode::ChunkIndex, b.s));
+    }
+    group(Opcode::ChunkIndex, recs);
+  }
+  const std::uint64_t summary_offset_start = summary_start + summary.size();
+  for (const auto& [op, start, length] : groups) {
+    Bytes b;
+    b.u8(static_cast<std::uint8_t>(op));
+    b.u64(start);
+    b.u64(length);
+    summary += record(Opcode::SummaryOffset, b.s);
+  }
+  // Footer: the summary CRC covers the summary, the summary offsets and the footer up to
+  // (not including) the CRC field itself.
+  Bytes f;
+  f.u64(summary_start);
+  f.u64(summary_offset_start);
+  std::string footer = record(Opcode::Footer, f.s + std::string(4, '\0'));
+  footer.resize(footer.size() - 4);
+  summary += footer;
+  Bytes crc;
+  crc.u32(crc32(summary.data(), summary.size()));
+  summary += crc.s;
+  summary += kMagic;
+  put(summary);
+  out_.flush();
+  if (!out_) throw std::runtime_error("cannot write " + path_.string());
+  out_.close();
+}
+
+}  // namespace swarm::mcap

@@ -1,0 +1,306 @@
+// The MCAP writer and reader (common/record/) and the frame encoder: round trips, the
+// file layout of docs/RECORDING.md, hand-computed encodings, and corrupt files refused
+// with the offset and record named.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "encode.hpp"
+#include "mcap_reader.hpp"
+#include "mcap_recorder.hpp"
+#include "mcap_writer.hpp"
+
+namespace swarm {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_file(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / ("swarm_mcap_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void spit(const fs::path& p, const std::string& s) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << s;
+}
+
+/// Two channels, 3 chunks (chunk_size small), messages at t = 10 * i ns.
+fs::path write_sample(const std::string& name, int messages = 30) {
+  const auto path = temp_file(name);
+  mcap::WriterOptions o;
+  o.library = "swarmsearch test";
+  o.chunk_size = 200;
+  mcap::Writer w(path, o);
+  const auto s = w.add_schema("swarmsearch.Test", "jsonschema", R"({"type":"object"})");
+  const auto a = w.add_channel(s, "/a", "json");
+  const auto b = w.add_channel(s, "/b", "json", {{"k", "v"}});
+  w.add_metadata("swarmsearch", {{"cells_x", "50"}, {"dt_s", "2"}});
+  for (int i = 0; i < messages; ++i)
+    w.write_message(i % 2 ? b : a, static_cast<std::uint32_t>(i), 10u * i, 10u * i, "{\"i\":" + std::to_string(i) + "}");
+  w.close();
+  return path;
+}
+
+TEST(Mcap, Crc32OfTheCheckString) {
+  // The standard check value of CRC-32/ISO-HDLC.
+  EXPECT_EQ(mcap::crc32("123456789", 9), 0xCBF43926u);
+  // Continuing a CRC equals the CRC of the concatenation.
+  EXPECT_EQ(mcap::crc32("6789", 4, mcap::crc32("12345", 5)), 0xCBF43926u);
+}
+
+TEST(Mcap, RoundTripKeepsEverythingInLogTimeOrder) {
+  const auto path = write_sample("round.mcap");
+  const auto bytes = slurp(path);
+  ASSERT_EQ(bytes.substr(0, 8), std::string("\x89MCAP0\r\n", 8));
+  ASSERT_EQ(bytes.substr(bytes.size() - 8), std::string("\x89MCAP0\r\n", 8));
+  mcap::Reader r(path);
+  EXPECT_EQ(r.profile(), "");
+  EXPECT_EQ(r.library(), "swarmsearch test");
+  ASSERT_EQ(r.schemas().size(), 1u);
+  EXPECT_EQ(r.schemas().at(1).name, "swarmsearch.Test");
+  EXPECT_EQ(r.schemas().at(1).encoding, "jsonschema");
+  ASSERT_EQ(r.channels().size(), 2u);
+  ASSERT_NE(r.channel("/b"), nullptr);
+  EXPECT_EQ(r.channel("/b")->metadata.at("k"), "v");
+  EXPECT_EQ(r.channel("/b")->message_encoding, "json");
+  EXPECT_GE(r.chunks().size(), 3u);
+  ASSERT_TRUE(r.statistics().has_value());
+  EXPECT_EQ(r.statistics()->message_count, 30u);
+  EXPECT_EQ(r.statistics()->chunk_count, r.chunks().size());
+  EXPECT_EQ(r.statistics()->message_end_time, 290u);
+  EXPECT_EQ(r.statistics()->channel_message_counts.at(r.channel("/a")->id), 15u);
+  EXPECT_EQ(r.metadata("swarmsearch")->at("cells_x"), "50");
+  EXPECT_FALSE(r.metadata("other").has_value());
+  const auto all = r.messages();
+  ASSERT_EQ(all.size(), 30u);
+  for (int i = 0; i < 30; ++i) {
+    EXPECT_EQ(all[i].log_time, 10u * i);
+    EXPECT_EQ(all[i].sequence, static_cast<std::uint32_t>(i));
+    EXPECT_EQ(all[i].data, "{\"i\":" + std::to_string(i) + "}");
+  }
+  EXPECT_NO_THROW(r.validate());
+}
+
+TEST(Mcap, SeeksByTimeAndTopic) {
+  mcap::Reader r(write_sample("seek.mcap"));
+  mcap::ReadOptions o;
+  o.topics = {"/b"};
+  o.start_time = 100;
+  o.end_time = 150;
+  const auto m = r.messages(o);
+  ASSERT_EQ(m.size(), 3u);  // 110, 130, 150
+  EXPECT_EQ(m[0].log_time, 110u);
+  EXPECT_EQ(m[2].log_time, 150u);
+}
+
+TEST(Mcap, FlippedChunkByteIsACrcOrZstdErrorNamingTheChunk) {
+  const auto path = write_sample("flip.mcap");
+  auto bytes = slurp(path);
+  const auto chunk = mcap::Reader(path).chunks().at(1);
+  bytes[chunk.offset + chunk.length - 3] ^= 0x5A;  // inside the compressed records
+  spit(path, bytes);
+  mcap::Reader r(path);  // the summary is intact
+  try {
+    r.messages();
+    FAIL() << "a corrupt chunk was read";
+  } catch (const mcap::FormatError& e) {
+    EXPECT_EQ(e.offset(), chunk.offset);
+    EXPECT_NE(std::string(e.what()).find("(Chunk)"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(r.validate(), mcap::FormatError);
+}
+
+TEST(Mcap, FlippedSummaryByteIsASummaryCrcError) {
+  const auto path = write_sample("summary.mcap");
+  auto bytes = slurp(path);
+  bytes[bytes.size() - 8 - 40] ^= 1;  // in the summary offsets
+  spit(path, bytes);
+  try {
+    mcap::Reader r(path);
+    FAIL() << "a corrupt summary was read";
+  } catch (const mcap::FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("summary CRC mismatch"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Mcap, TruncatedFileNamesTheMissingMagic) {
+  const auto path = write_sample("trunc.mcap");
+  auto bytes = slurp(path);
+  spit(path, bytes.substr(0, bytes.size() / 2));
+  try {
+    mcap::Reader r(path);
+    FAIL() << "a truncated file was read";
+  } catch (const mcap::FormatError& e) {
+    EXPECT_EQ(e.offset(), bytes.size() / 2 - 8);
+    EXPECT_NE(std::string(e.what()).find("trailing magic missing"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Mcap, DataSectionCrcCoversEveryByteBeforeDataEnd) {
+  const auto path = write_sample("data.mcap");
+  auto bytes = slurp(path);
+  bytes[26] ^= 1;  // in the header's library string (magic 8 + record header 9 + two lengths 8): no chunk CRC covers it
+  spit(path, bytes);
+  mcap::Reader r(path);
+  try {
+    r.validate();
+    FAIL() << "a changed header passed validate()";
+  } catch (const mcap::FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("data section CRC mismatch"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RecordEncode, Base64OfHandComputedBytes) {
+  const float one = 1.0f;  // 00 00 80 3f
+  EXPECT_EQ(base64_encode(&one, 4), "AACAPw==");
+  EXPECT_EQ(base64_encode("Man", 3), "TWFu");
+  EXPECT_EQ(base64_encode("Ma", 2), "TWE=");
+  EXPECT_EQ(base64_decode("TWE="), "Ma");
+  EXPECT_EQ(base64_decode("TWFu"), "Man");
+  EXPECT_THROW(base64_decode("TWF"), std::invalid_argument);
+  EXPECT_THROW(base64_decode("TW!u"), std::invalid_argument);
+}
+
+TEST(RecordEncode, LogTimeIsRoundedNanoseconds) {
+  EXPECT_EQ(log_time_ns(0, 2.0), 0u);
+  EXPECT_EQ(log_time_ns(3, 0.1), 300000000u);  // 3 * 0.1 = 0.30000000000000004
+  EXPECT_EQ(log_time_ns(7, 2.5), 17500000000u);
+}
+
+TEST(RecordEncode, GridFollowsTheFoxgloveLayout) {
+  RecordLayout l;
+  l.cells_x = 2;
+  l.cells_y = 3;
+  l.cell_size_m = 40;
+  l.dt_s = 2;
+  l.team_size = 1;
+  const std::vector<float> v = {1, 0, 0, 0, 0, 0.5f};  // (1,1) = 1, (2,3) = 0.5
+  const auto j = nlohmann::json::parse(encode_grid(v, 3, l));
+  EXPECT_EQ(j["timestamp"]["sec"], 6);
+  EXPECT_EQ(j["timestamp"]["nsec"], 0);
+  EXPECT_EQ(j["frame_id"], "map");
+  EXPECT_EQ(j["pose"]["position"]["x"], -40.0);
+  EXPECT_EQ(j["pose"]["position"]["y"], -60.0);
+  EXPECT_EQ(j["pose"]["orientation"]["w"], 1.0);
+  EXPECT_EQ(j["column_count"], 2);
+  EXPECT_EQ(j["cell_size"]["x"], 40.0);
+  EXPECT_EQ(j["row_stride"], 8);
+  EXPECT_EQ(j["cell_stride"], 4);
+  EXPECT_EQ(j["fields"][0]["name"], "value");
+  EXPECT_EQ(j["fields"][0]["type"], 7);
+  // 1.0f, 0 x 4, 0.5f (00 00 00 3f): 24 bytes.
+  EXPECT_EQ(j["data"], "AACAPwAAAAAAAAAAAAAAAAAAAAAAAAA/");
+  EXPECT_EQ(decode_grid(j.dump()), v);
+  EXPECT_THROW(encode_grid({1, 2}, 0, l), std::invalid_argument);
+}
+
+TEST(RecordEncode, FrameGivesTheContractChannelsInOrder) {
+  RecordLayout l;
+  l.cells_x = 2;
+  l.cells_y = 2;
+  l.cell_size_m = 10;
+  l.dt_s = 1;
+  l.team_size = 2;
+  l.maps = {MapLayer::Probability, MapLayer::Revisit};
+  const auto channels = record_channels(l);
+  ASSERT_EQ(channels.size(), 8u);
+  EXPECT_EQ(channels[0].topic, "/scene");
+  EXPECT_EQ(channels[0].schema, "foxglove.SceneUpdate");
+  EXPECT_EQ(channels[3].topic, "/links");
+  EXPECT_EQ(channels[4].topic, "/uav1/probability");
+  EXPECT_EQ(channels[5].topic, "/uav1/revisit");
+  EXPECT_EQ(channels[7].topic, "/uav2/revisit");
+  EXPECT_EQ(channels[7].schema, "foxglove.Grid");
+
+  RecordFrame f;
+  f.step = 4;
+  f.t = 4;
+  RecordedUav u;
+  u.id = 1;
+  u.pose = {{2, 1}, 2};
+  u.position = {5, -5};
+  u.planned = {{{2, 2}, 2}};
+  f.uavs = {u};
+  f.targets = {{1, {1, 2}, true, false}};
+  f.links = {{1, 2}};
+  f.metrics_json = R"({"step":4,"t_s":4})";
+  f.link_stats_json = R"([{"src":1,"dst":2}])";
+  RecordedMaps m;
+  m.id = 1;
+  m.probability = {0.5f, 0.5f, 0.5f, 0.5f};
+  m.pheromone = {1, 1, 1, 1};  // not a chosen layer
+  f.maps = {m};
+  const auto out = encode_frame(f, l);
+  ASSERT_EQ(out.size(), 5u);  // scene, uavs, metrics, links, uav1/probability
+  EXPECT_EQ(out[2].json, f.metrics_json);
+  EXPECT_EQ(out[3].json, R"({"step":4,"links":[{"src":1,"dst":2}]})");
+  EXPECT_EQ(out[4].topic, "/uav1/probability");
+  const auto uavs = nlohmann::json::parse(out[1].json);
+  EXPECT_EQ(uavs["uavs"][0]["m"], 2);
+  EXPECT_EQ(uavs["uavs"][0]["heading"], 2);
+  EXPECT_EQ(uavs["uavs"][0]["planned"][0], nlohmann::json({2, 2, 2}));
+  EXPECT_EQ(uavs["targets"][0]["detected"], true);
+  EXPECT_EQ(uavs["links"][0], nlohmann::json({1, 2}));
+  const auto scene = nlohmann::json::parse(out[0].json);
+  const auto& arrow = scene["entities"][0]["arrows"][0];
+  // Heading 2 = north: yaw 90 degrees, quaternion (0, 0, sin 45, cos 45).
+  EXPECT_NEAR(arrow["pose"]["orientation"]["z"].get<double>(), std::sqrt(0.5), 1e-12);
+  EXPECT_EQ(arrow["pose"]["position"]["x"], 5.0);
+  // The planned cell (2, 2) of a 2 x 2 grid of 10 m cells centred on the origin: (5, 5).
+  EXPECT_EQ(scene["entities"][0]["lines"][0]["points"][1]["y"], 5.0);
+}
+
+TEST(McapRecorder, WritesTheMetadataRecordAndOneMessagePerChannelAndFrame) {
+  RecordLayout l;
+  l.cells_x = 2;
+  l.cells_y = 2;
+  l.cell_size_m = 10;
+  l.dt_s = 0.5;
+  l.team_size = 1;
+  const auto path = temp_file("rec.mcap");
+  {
+    McapRecorder rec(path, l, {"abc123", "0.1.0", 2});
+    for (std::uint32_t k = 0; k < 6; k += 2) {
+      RecordFrame f;
+      f.step = k;
+      f.t = k * 0.5;
+      f.maps = {{1, {0.1f, 0.2f, 0.3f, 0.4f}, {1, 1, 1, 1}, {0, 0, 0, 0}, {0, 1, 0, 1}}};
+      rec.write(f);
+    }
+    rec.close();
+  }
+  mcap::Reader r(path);
+  r.validate();
+  EXPECT_EQ(r.library(), "swarmsearch 0.1.0");
+  const auto meta = *r.metadata("swarmsearch");
+  EXPECT_EQ(meta.at("mission_hash"), "abc123");
+  EXPECT_EQ(meta.at("every_steps"), "2");
+  EXPECT_EQ(meta.at("dt_s"), "0.5");
+  EXPECT_EQ(meta.at("cell_size_m"), "10");
+  EXPECT_EQ(meta.at("team_size"), "1");
+  EXPECT_EQ(meta.size(), 8u);
+  mcap::ReadOptions o;
+  o.topics = {"/uav1/revisit"};
+  const auto m = r.messages(o);
+  ASSERT_EQ(m.size(), 3u);
+  EXPECT_EQ(m[2].sequence, 4u);
+  EXPECT_EQ(m[2].log_time, 2000000000u);
+  EXPECT_EQ(m[2].publish_time, 2000000000u);
+  EXPECT_EQ(decode_grid(m[2].data), (std::vector<float>{0, 1, 0, 1}));
+  // No metrics_json in these frames: no /metrics messages; /links always.
+  EXPECT_EQ(r.statistics()->channel_message_counts.count(r.channel("/metrics")->id), 0u);
+  EXPECT_EQ(r.statistics()->message_count, 3u * (3 + 4));
+}
+
+}  // namespace
+}  // namespace swarm
