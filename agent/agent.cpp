@@ -185,6 +185,11 @@ AgentOutput Agent::make_output(const PlanResult& plan, const AgentStats& stats) 
   out.telemetry.step = step_;
   out.telemetry.agent = static_cast<std::uint32_t>(id_);
   out.telemetry.q.assign(q_.begin(), q_.end());
+  // Instrumentation for the recording only (docs/RECORDING.md): the world has no other way
+  // to see these maps in a distributed run; empty otherwise, so the wire stays as it was.
+  const RecordingConfig& r = cfg_.recording;
+  if (r.records(step_) && r.has(MapLayer::Pheromone)) out.telemetry.pheromone.assign(pheromone_.begin(), pheromone_.end());
+  if (r.records(step_) && r.has(MapLayer::Revisit)) out.telemetry.revisit.assign(release_.begin(), release_.end());
   return out;
 }
 

@@ -76,6 +76,7 @@ parse_run_options() {
       --pace) (($# >= 2)) || cli_die "--pace needs a value"; opt_pace=$2; shift 2 ;;
       --pace=*) opt_pace=${1#*=}; shift ;;
       --realtime) opt_realtime=1; shift ;;
+      --no-recording) opt_sets+=("recording.enabled=false"); shift ;;
       --quiet | -q) opt_quiet=1; shift ;;
       --force) opt_force=1; shift ;;
       -*) cli_die "unknown option '$1' (see $cli_prog --help)" ;;

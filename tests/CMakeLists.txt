@@ -50,6 +50,7 @@ add_subdirectory(integration)
 # End-to-end checks of swarm-sim.
 add_subdirectory(sim)
 add_subdirectory(tools)
+add_subdirectory(record)
 
 # libFuzzer targets (-DSWARM_FUZZ=ON, clang).
 if(SWARM_FUZZ)

@@ -2,7 +2,7 @@
 add_library(swarm_world world.cpp lockstep.cpp recorder.cpp run_options.cpp)
 add_library(swarm::world ALIAS swarm_world)
 target_include_directories(swarm_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarm_world PUBLIC swarm::core PRIVATE swarm::version fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(swarm_world PUBLIC swarm::core swarm::record PRIVATE swarm::version fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # The embedded engine: World + N Agents in one process.
 add_library(swarm_engine engine.cpp)

@@ -98,6 +98,18 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const MissionConfig& 
   summary_.min_lambda2_maintained = std::numeric_limits<double>::infinity();
   for (std::size_t t = 0; t < resolved.targets.size(); ++t)
     summary_.targets.push_back({static_cast<int>(t) + 1, resolved.targets[t], -1, -1, 0, 0, {}});
+  if (cfg.recording.enabled) {
+    RecordLayout layout;
+    layout.cells_x = cfg.grid.cells_x;
+    layout.cells_y = cfg.grid.cells_y;
+    layout.cell_size_m = cfg.grid.cell_size_m;
+    layout.dt_s = cfg.time.dt_s;
+    layout.team_size = cfg.team.size;
+    layout.maps = cfg.recording.maps;
+    mcap_ = std::make_unique<McapRecorder>(dir_ / "recording.mcap", layout,
+                                           RecordingInfo{provenance.config_hash, provenance.swarmsearch_version,
+                                                         cfg.recording.every_steps});
+  }
   finish("running", "", {});
 }
 
@@ -167,6 +179,43 @@ void RunRecorder::record(const StepRecord& rec) {
   summary_.messages_sent += m.messages_sent;
   summary_.messages_dropped += m.messages_dropped;
   have_row_ = true;
+  if (mcap_ && rec.frame) {
+    RecordFrame f = *rec.frame;
+    f.metrics_json = metrics_json(m);
+    f.link_stats_json = link_stats_json(rec.link_stats);
+    mcap_->write(f);
+  }
+}
+
+namespace {
+
+/// A number as JSON: the CSV's text, null where it is not finite.
+std::string json_number(double v) { return std::isfinite(v) ? format_number(v) : "null"; }
+
+}  // namespace
+
+std::string metrics_json(const MetricsRow& m) {
+  return fmt::format(
+      "{{\"step\":{},\"t_s\":{},\"avg_uncertainty\":{},\"deviation\":{},\"deviation_literal\":{},\"coverage\":{},"
+      "\"revisited_rate\":{},\"lambda2\":{},\"lambda2_maintained\":{},\"min_distance_m\":{},\"links\":{},"
+      "\"maintained_links\":{},\"active_agents\":{},\"targets_confirmed\":{},\"messages_sent\":{},"
+      "\"messages_dropped\":{}}}",
+      m.step, json_number(m.t), json_number(m.avg_uncertainty), json_number(m.deviation),
+      json_number(m.deviation_literal), json_number(m.coverage), json_number(m.revisited_rate), json_number(m.lambda2),
+      json_number(m.lambda2_maintained), json_number(m.min_distance), m.links, m.maintained_links, m.active_agents,
+      m.targets_confirmed, m.messages_sent, m.messages_dropped);
+}
+
+std::string link_stats_json(const std::vector<LinkStat>& stats) {
+  std::string out = "[";
+  for (const auto& l : stats) {
+    if (out.size() > 1) out += ',';
+    out += fmt::format(
+        "{{\"src\":{},\"dst\":{},\"attempted\":{},\"delivered\":{},\"lost_range\":{},\"lost_random\":{},"
+        "\"bytes_sent\":{},\"bytes_delivered\":{}}}",
+        l.src, l.dst, l.attempted, l.delivered, l.lost_range, l.lost_random, l.bytes_sent, l.bytes_delivered);
+  }
+  return out + "]";
 }
 
 void RunRecorder::finish(const std::string& status, const std::string& reason,
@@ -183,6 +232,8 @@ void RunRecorder::finish(const std::string& status, const std::string& reason,
     ended_ = true;
   }
   write_summary();
+  // The recording ends with the mission (its summary section is written at close).
+  if (mcap_ && status != "running") mcap_->close();
 }
 
 void RunRecorder::checkpoint() {

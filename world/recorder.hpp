@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "mcap_recorder.hpp"
 #include "world.hpp"
 
 namespace swarm {
@@ -75,6 +77,8 @@ class RunRecorder {
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
 
+  /// Writes the step's rows; a step with a frame also goes into recording.mcap (with
+  /// this row's metrics and link statistics as JSON).
   void record(const StepRecord& rec);
   /// Makes the folder complete up to the last recorded step: flushes the CSVs, then
   /// rewrites summary.json (status "running", `steps` = the steps recorded). A process
@@ -94,6 +98,7 @@ class RunRecorder {
  private:
   void write_summary();
   std::filesystem::path dir_;
+  std::unique_ptr<McapRecorder> mcap_;  ///< recording.mcap when recording.enabled
   double dt_;
   int cells_x_;
   std::ofstream metrics_, trajectories_, events_, links_;
@@ -103,6 +108,11 @@ class RunRecorder {
 };
 
 std::string summary_json(const RunSummary& s);
+/// One metrics.csv row as a JSON object: the CSV's column names and number texts
+/// (format_number), null for a non-finite value (the /metrics channel of the recording).
+std::string metrics_json(const MetricsRow& m);
+/// The step's LinkStat rows as a JSON array of objects, one key per field.
+std::string link_stats_json(const std::vector<LinkStat>& stats);
 /// The human summary table printed at the end of a run.
 std::string summary_table(const RunSummary& s);
 

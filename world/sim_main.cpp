@@ -5,6 +5,8 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <thread>
 
@@ -16,13 +18,56 @@
 namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
+
+/// --dump-maps K:FILE (for the recording test, docs/RECORDING.md): every agent's maps
+/// after step K, read from the Agent objects (not from the world's telemetry, which the
+/// recording is made of), as little-endian float32, per agent 1..N and per layer of
+/// recording.maps, one value per cell in storage-index order. p and eta are taken from
+/// the Q the agent sends (float), as the recording documents.
+void dump_maps(swarm::EmbeddedEngine& engine, const std::string& file) {
+  const auto& cfg = engine.world().config();
+  std::vector<float> out;
+  for (int id = 1; id <= engine.team_size(); ++id) {
+    const auto& a = engine.agent(id);
+    for (auto layer : cfg.recording.maps)
+      for (std::size_t c = 0; c < a.q().size(); ++c) {
+        const float q = static_cast<float>(a.q()[c]);
+        switch (layer) {
+          case swarm::MapLayer::Probability: out.push_back(static_cast<float>(swarm::probability_from_log_odds(q))); break;
+          case swarm::MapLayer::Uncertainty: out.push_back(static_cast<float>(swarm::uncertainty(q, cfg.maps.k_eta))); break;
+          case swarm::MapLayer::Pheromone: out.push_back(static_cast<float>(a.pheromone()[c])); break;
+          case swarm::MapLayer::Revisit: out.push_back(static_cast<float>(a.release()[c])); break;
+        }
+      }
+  }
+  std::ofstream f(file, std::ios::binary | std::ios::trunc);
+  f.write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size() * sizeof(float)));
+  if (!f) throw std::runtime_error("cannot write " + file);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   swarm::RunOptions opt;
   CLI::App app{"swarm-sim: run a cooperative search mission in one process (embedded engine)"};
   swarm::add_run_options(app, opt, "swarm-sim");
+  std::string dump_spec;
+  app.add_option("--dump-maps", dump_spec, "K:FILE: write every agent's maps after step K to FILE (tests)")
+      ->group("");  // test-only: not in --help
   CLI11_PARSE_OR_BAD_INPUT(app, argc, argv);
+  long dump_step = -1;
+  std::string dump_file;
+  if (!dump_spec.empty()) {
+    const auto colon = dump_spec.find(':');
+    try {
+      dump_step = colon == std::string::npos ? -1 : std::stol(dump_spec.substr(0, colon));
+    } catch (const std::exception&) {
+    }
+    if (dump_step < 0 || colon + 1 >= dump_spec.size()) {
+      std::cerr << "swarm-sim: --dump-maps '" << dump_spec << "': expected STEP:FILE\n";
+      return swarm::kExitBadInput;
+    }
+    dump_file = dump_spec.substr(colon + 1);
+  }
 
   swarm::MissionConfig cfg;
   try {
@@ -45,6 +90,7 @@ int main(int argc, char** argv) {
     auto next = t0;
     auto on_step = [&](const swarm::StepRecord& rec) {
       progress.update(rec.metrics);
+      if (static_cast<long>(rec.metrics.step) == dump_step) dump_maps(engine, dump_file);
       if (pace <= 0) return;
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(pace));
       std::this_thread::sleep_until(next);

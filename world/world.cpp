@@ -220,6 +220,7 @@ StepRecord World::finish_step(const std::vector<AgentOutput>& outputs) {
   map_metrics(in, rec);
   const CommGraph g = communication_graph(rec);
   metrics_row(in, g, rec);
+  record_frame(in, rec);
   kinematics(in, rec);
   apply_rejoins(rec);
   end_of_mission(rec);
@@ -393,6 +394,49 @@ void World::metrics_row(const Admitted& in, const CommGraph& g, StepRecord& rec)
 /// physics: a turn into a non-viable state is replaced by the autopilot, so no UAV ever
 /// leaves the region; an agent without a command flies autopilot and, after
 /// runtime.lost_after such steps in a row, is LOST (no more trajectory rows).
+/// The recording's frame of step k (docs/RECORDING.md): poses before the turn (the
+/// trajectory row's), the plans, the targets' states, the links of the metrics, and per
+/// UAV whose telemetry was admitted the maps as the world saw them: p (8) of the sent Q,
+/// the uncertainty (15) the metrics used, the pheromone and revisit maps it carried.
+/// From the world's inputs only, so the embedded and the distributed run record the same.
+void World::record_frame(const Admitted& in, StepRecord& rec) const {
+  const RecordingConfig& r = cfg_.recording;
+  if (!r.records(step_)) return;
+  RecordFrame f;
+  f.step = step_;
+  f.t = step_ * cfg_.time.dt_s;
+  for (int id = 1; id <= cfg_.team.size; ++id) {
+    RecordedUav u;
+    u.id = id;
+    u.active = !lost_[id - 1];
+    u.pose = poses_[id - 1];
+    u.position = grid_.centre(u.pose.cell);
+    u.fov_radius_m = cfg_.sensor.radius_m;
+    if (const Command* c = in.cmd[id - 1]) u.planned = c->planned;
+    f.uavs.push_back(std::move(u));
+  }
+  for (std::size_t t = 0; t < resolved_.targets.size(); ++t)
+    f.targets.push_back({static_cast<int>(t) + 1, resolved_.targets[t], detected_at_[t] >= 0, confirmed_at_[t] >= 0});
+  f.links.assign(rec.edges.begin(), rec.edges.end());
+  f.maintained_links.assign(rec.maintained_edges.begin(), rec.maintained_edges.end());
+  const std::size_t cells = static_cast<std::size_t>(grid_.cell_count());
+  for (int id = 1; id <= cfg_.team.size; ++id) {
+    const MapTelemetry* m = in.tel[id - 1];
+    if (!m) continue;
+    RecordedMaps maps;
+    maps.id = id;
+    if (r.has(MapLayer::Probability)) {
+      maps.probability.resize(cells);
+      for (std::size_t c = 0; c < cells; ++c) maps.probability[c] = static_cast<float>(probability_from_log_odds(m->q[c]));
+    }
+    if (r.has(MapLayer::Uncertainty)) maps.uncertainty.assign(eta_seen_[id - 1].begin(), eta_seen_[id - 1].end());
+    if (r.has(MapLayer::Pheromone)) maps.pheromone = m->pheromone;
+    if (r.has(MapLayer::Revisit)) maps.revisit.assign(m->revisit.begin(), m->revisit.end());
+    f.maps.push_back(std::move(maps));
+  }
+  rec.frame = std::move(f);
+}
+
 void World::kinematics(const Admitted& in, StepRecord& rec) {
   const int n = cfg_.team.size;
   for (int id = 1; id <= n; ++id) {

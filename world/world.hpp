@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "frame.hpp"
 #include "swarm/config.hpp"
 #include "swarm/graph.hpp"
 #include "swarm/grid.hpp"
@@ -95,6 +96,9 @@ struct StepRecord {
   std::vector<Edge> edges;             ///< E(k) of the metrics: active UAVs within R_c (Sec. 2.3)
   std::vector<Edge> maintained_edges;  ///< of those, the links both ends keep (from the shares)
   std::vector<LinkStat> link_stats;    ///< per directed link between active UAVs, (src, dst) order
+  /// What the recording shows of this step (docs/RECORDING.md), when recording.records()
+  /// the step; metrics_json and link_stats_json are the RunRecorder's to fill.
+  std::optional<RecordFrame> frame;
 };
 
 /// A message the world refused (summary.json counts them by rejection_key).
@@ -161,6 +165,7 @@ class World {
   void map_metrics(const Admitted& in, StepRecord& rec);
   CommGraph communication_graph(StepRecord& rec);
   void metrics_row(const Admitted& in, const CommGraph& g, StepRecord& rec);
+  void record_frame(const Admitted& in, StepRecord& rec) const;
   void kinematics(const Admitted& in, StepRecord& rec);
   void apply_rejoins(StepRecord& rec);
   void end_of_mission(StepRecord& rec);

@@ -119,6 +119,8 @@ idl::Command to_idl(AgentOutput&& out) {
   st.rejected(c.stats.rejected);
   o.stats(st);
   o.q(std::move(out.telemetry.q));
+  o.pheromone(std::move(out.telemetry.pheromone));
+  o.revisit(std::move(out.telemetry.revisit));
   return o;
 }
 
@@ -141,6 +143,8 @@ AgentOutput from_idl(idl::Command&& c) {
   o.telemetry.step = c.step();
   o.telemetry.agent = c.agent();
   o.telemetry.q = std::move(c.q());
+  o.telemetry.pheromone = std::move(c.pheromone());
+  o.telemetry.revisit = std::move(c.revisit());
   return o;
 }
 

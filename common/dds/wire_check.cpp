@@ -163,6 +163,8 @@ template <class V> void command(V& v, const MessageBounds& b) {
   v.array(b.horizon, 12, 4);  // planned
   agent_stats(v);
   v.array(b.cells, 4, 4);  // q
+  v.array(b.cells, 4, 4);  // pheromone (recording only; empty otherwise)
+  v.array(b.cells, 1, 1);  // revisit
 }
 
 template <class V> void map_sample(V& v, const MessageBounds& b) {

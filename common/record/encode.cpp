@@ -219,16 +219,6 @@ const char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz01
 
 }  // namespace
 
-const char* to_string(MapLayer layer) {
-  switch (layer) {
-    case MapLayer::Probability: return "probability";
-    case MapLayer::Uncertainty: return "uncertainty";
-    case MapLayer::Pheromone: return "pheromone";
-    case MapLayer::Revisit: return "revisit";
-  }
-  return "?";
-}
-
 const std::vector<MapLayer>& all_map_layers() {
   static const std::vector<MapLayer> all = {MapLayer::Probability, MapLayer::Uncertainty, MapLayer::Pheromone,
                                             MapLayer::Revisit};

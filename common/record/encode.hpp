@@ -8,14 +8,11 @@
 #include <vector>
 
 #include "frame.hpp"
+#include "swarm/config.hpp"
 
 namespace swarm {
 
-/// The map layers of a recording, in channel order (`recording.maps`).
-enum class MapLayer { Probability, Uncertainty, Pheromone, Revisit };
-/// "probability", "uncertainty", "pheromone", "revisit".
-const char* to_string(MapLayer layer);
-/// All four, in channel order.
+/// All four map layers (MapLayer, swarm/config.hpp), in channel order.
 const std::vector<MapLayer>& all_map_layers();
 
 /// What does not change during a run: the grid, the time step, the team, the layers.

@@ -98,6 +98,11 @@ template <class V> void visit(V& v, TargetsConfig& c) {
   v("placement", c.placement);
   v("cells", c.cells);
 }
+template <class V> void visit(V& v, RecordingConfig& c) {
+  v("enabled", c.enabled);
+  v("every_steps", c.every_steps);
+  v("maps", c.maps);
+}
 template <class V> void visit(V& v, MissionConfig& c) {
   v("name", c.name);
   v("seed", c.seed);
@@ -114,6 +119,7 @@ template <class V> void visit(V& v, MissionConfig& c) {
   v("runtime", c.runtime);
   v("team", c.team);
   v("targets", c.targets);
+  v("recording", c.recording);
 }
 
 template <class E> struct EnumNames;
@@ -132,6 +138,13 @@ template <> struct EnumNames<ConnectivityMode> {
 template <> struct EnumNames<Placement> {
   static constexpr std::pair<Placement, const char*> table[] = {{Placement::Table, "table"},
                                                                  {Placement::Random, "random"}};
+};
+
+template <> struct EnumNames<MapLayer> {
+  static constexpr std::pair<MapLayer, const char*> table[] = {{MapLayer::Probability, "probability"},
+                                                                {MapLayer::Uncertainty, "uncertainty"},
+                                                                {MapLayer::Pheromone, "pheromone"},
+                                                                {MapLayer::Revisit, "revisit"}};
 };
 
 template <class E> const char* enum_name(E e) {
@@ -397,7 +410,10 @@ class Reader {
       T items;
       for (std::size_t i = 0; i < n.size(); ++i) {
         typename T::value_type item{};
-        read_struct(n[i], field + "[" + std::to_string(i) + "]", origin_, item);
+        if constexpr (is_struct_v<typename T::value_type>)
+          read_struct(n[i], field + "[" + std::to_string(i) + "]", origin_, item);
+        else
+          read(n[i], field + "[" + std::to_string(i) + "]", item);
         items.push_back(item);
       }
       out = std::move(items);
@@ -523,6 +539,9 @@ const char* to_string(FusionMode m) { return enum_name(m); }
 const char* to_string(Case2Scope s) { return enum_name(s); }
 const char* to_string(ConnectivityMode m) { return enum_name(m); }
 const char* to_string(Placement p) { return enum_name(p); }
+const char* to_string(MapLayer layer) { return enum_name(layer); }
+
+bool RecordingConfig::has(MapLayer layer) const { return std::find(maps.begin(), maps.end(), layer) != maps.end(); }
 
 void MissionConfig::validate() const {
   // name: it names the run folder (runs/<name>-seed<seed>-<time>) and sits in summary.json.
@@ -636,6 +655,13 @@ void MissionConfig::validate() const {
       require(used.insert({t.m, t.n}).second, f + ".m", t.m, "at most one target per cell (Sec. 2.1)");
     }
   }
+  require(recording.every_steps >= 1 && recording.every_steps <= 1'000'000, "recording.every_steps",
+          recording.every_steps, "must be in [1, 1000000]");
+  for (std::size_t i = 0; i < recording.maps.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (recording.maps[i] == recording.maps[j])
+        throw ConfigError("recording.maps[" + std::to_string(i) + "] = '" + to_string(recording.maps[i]) +
+                          "': listed twice; give each layer once");
 }
 
 MissionConfig load_mission_yaml(const std::string& yaml_text, const std::string& origin) {

@@ -149,6 +149,15 @@ RejectReason check_message(const AgentOutput& a, const MissionShape& shape) {
   if (static_cast<int>(c.stats.plan_status) > 2) return RejectReason::BadState;
   if (static_cast<int>(a.telemetry.q.size()) != shape.cells()) return RejectReason::BadSize;
   if (!all_finite(a.telemetry.q)) return RejectReason::NonFinite;
+  // The recording's maps: absent (empty) or one value per cell.
+  const auto& ph = a.telemetry.pheromone;
+  const auto& rv = a.telemetry.revisit;
+  if ((!ph.empty() && static_cast<int>(ph.size()) != shape.cells()) ||
+      (!rv.empty() && static_cast<int>(rv.size()) != shape.cells()))
+    return RejectReason::BadSize;
+  if (!all_finite(ph)) return RejectReason::NonFinite;
+  for (auto v : rv)
+    if (v > 1) return RejectReason::BadState;
   return RejectReason::Ok;
 }
 

@@ -95,7 +95,7 @@ AgentOutput sample_output() {
   out.command.turn = Turn::Right;
   out.command.planned = {{{1, 1}, 0}, {{2, 1}, 0}};
   out.command.stats = {3, 1, PlanStatus::ConstraintsRelaxed, -1.25, 2, 1};
-  out.telemetry = {8, 2, {-1.5f, 0.25f, std::numeric_limits<float>::denorm_min()}};
+  out.telemetry = {8, 2, {-1.5f, 0.25f, std::numeric_limits<float>::denorm_min()}, {0.5f, 0, 2.25f}, {1, 0, 1}};
   return out;
 }
 
@@ -117,6 +117,8 @@ TEST(Convert, ActSampleCarriesTheCommandAndTheFusedMap) {
   EXPECT_EQ(back.telemetry.step, 8u);
   EXPECT_EQ(back.telemetry.agent, 2u);
   EXPECT_TRUE(same_bits(back.telemetry.q, out.telemetry.q));
+  EXPECT_TRUE(same_bits(back.telemetry.pheromone, out.telemetry.pheromone));
+  EXPECT_EQ(back.telemetry.revisit, (std::vector<std::uint8_t>{1, 0, 1}));
 }
 
 TEST(Convert, OutOfRangeTurnIsKeptForTheCheckToRefuse) {

@@ -67,6 +67,8 @@ idl::Command full_command(const MessageBounds& b) {
   idl::Command c;
   c.planned().resize(b.horizon);
   c.q().assign(b.cells, 1.0f);
+  c.pheromone().assign(b.cells, 1.0f);
+  c.revisit().assign(b.cells, 1);
   c.stats().plan_value(3.5);
   return c;
 }
@@ -169,7 +171,8 @@ TEST(WireCheck, EveryTypeAtItsBoundsOverThemTruncatedAndCorrupted) {
        [](idl::Inbox& i) { i.shares()[3].h().push_back(0); }}});
   check_type(Case<idl::Command, idl::CommandPubSubType>{
       full_command,
-      {[](idl::Command& c) { c.planned().emplace_back(); }, [](idl::Command& c) { c.q().push_back(0); }}});
+      {[](idl::Command& c) { c.planned().emplace_back(); }, [](idl::Command& c) { c.q().push_back(0); },
+       [](idl::Command& c) { c.pheromone().push_back(0); }, [](idl::Command& c) { c.revisit().push_back(0); }}});
   check_type(Case<idl::MapSample, idl::MapSamplePubSubType>{full_map, {[](idl::MapSample& m) { m.q().push_back(0); }}});
   check_type(Case<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>{
       full_mission,

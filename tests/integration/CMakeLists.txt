@@ -23,6 +23,12 @@ swarm_equivalence_test(scenario2 ${_scenarios}/scenario1.yaml 102 --set comm.ran
 swarm_equivalence_test(loss_delay ${_scenarios}/scenario1.yaml 115 --set comm.range_m=1000 --set comm.loss_prob=0.2
                        --set comm.delay_steps=2)
 
+# The recording with every map layer, every 3rd step: the world, which gets the
+# pheromone and revisit maps in the telemetry, writes the same recording.mcap as
+# swarm-sim (compare_runs.sh compares it with every equivalence test).
+swarm_equivalence_test(recording ${_scenarios}/scenario1.yaml 184 --set comm.range_m=1000 --set time.max_steps=120
+                       --set recording.every_steps=3)
+
 # 32 agent processes (random placement, R_c = 1000 m so deliveries differ per agent),
 # 150 steps: the same files as the embedded engine.
 swarm_equivalence_test(n32 ${_scenarios}/scenario1.yaml 171 --set team.size=32 --set team.placement=random

@@ -77,6 +77,7 @@ try {
     id: c.id, topic: c.topic, schema: reader.schemasById.get(c.schemaId)?.name, encoding: c.messageEncoding,
   }));
   out.chunks = reader.chunkIndexes.length;
+  out.chunk_spans = reader.chunkIndexes.map((c) => [Number(c.chunkStartOffset), Number(c.chunkLength)]);
   out.compression = [...new Set(reader.chunkIndexes.map((c) => c.compression))];
   const counts = {};
   const byTopicStep = new Map();

@@ -107,6 +107,22 @@ struct RuntimeConfig {
 
 enum class Placement { Table, Random };
 
+/// A map layer of the recording (docs/RECORDING.md), in channel order.
+enum class MapLayer { Probability, Uncertainty, Pheromone, Revisit };
+
+/// recording.mcap of the run folder (docs/RECORDING.md). Not part of the algorithm: no
+/// metric, CSV or event depends on it.
+struct RecordingConfig {
+  bool enabled = true;  ///< write recording.mcap (swarm sim/run --no-recording: false)
+  int every_steps = 1;  ///< record the steps k with k % every_steps == 0
+  /// The map layers recorded per UAV; pheromone and revisit ride in the distributed
+  /// run's telemetry only when listed here.
+  std::vector<MapLayer> maps = {MapLayer::Probability, MapLayer::Uncertainty, MapLayer::Pheromone,
+                                MapLayer::Revisit};
+  bool records(std::uint32_t step) const { return enabled && step % static_cast<std::uint32_t>(every_steps) == 0; }
+  bool has(MapLayer layer) const;
+};
+
 struct UavInit {
   int m = 1;                   ///< 1-based cell (m, n)
   int n = 1;
@@ -146,6 +162,7 @@ struct MissionConfig {
   RuntimeConfig runtime;
   TeamConfig team;
   TargetsConfig targets;
+  RecordingConfig recording;
 
   /// Throws ConfigError naming the first violated rule.
   void validate() const;
@@ -188,5 +205,6 @@ const char* to_string(FusionMode m);
 const char* to_string(Case2Scope s);
 const char* to_string(ConnectivityMode m);
 const char* to_string(Placement p);
+const char* to_string(MapLayer layer);
 
 }  // namespace swarm

@@ -82,11 +82,15 @@ struct Command {
   AgentStats stats;
 };
 
-/// Instrumentation, not radio: the fused map Q_i for metrics (33)(35).
+/// Instrumentation, not radio: the fused map Q_i for metrics (33)(35), and for the
+/// recording (docs/RECORDING.md) the pheromone map (17) and the revisit switch k_i(c, k)
+/// per cell (0 or 1) -- both empty unless recording.maps asks for them at this step.
 struct MapTelemetry {
   std::uint32_t step = 0;
   std::uint32_t agent = 0;
   std::vector<float> q;
+  std::vector<float> pheromone;
+  std::vector<std::uint8_t> revisit;
 };
 
 /// What one agent produces in the act phase.
