@@ -16,6 +16,7 @@ StepRecord EmbeddedEngine::step() {
 
 MissionStatus EmbeddedEngine::run(RunRecorder* recorder, const std::function<void(const StepRecord&)>& on_step,
                                   const std::atomic<bool>* stop) {
+  if (recorder && recorder->records_frames()) world_.record_frames(true);
   while (!world_.done()) {
     if (stop && stop->load()) {
       world_.abort("interrupted");

@@ -91,6 +91,9 @@ class RunRecorder {
   /// timeout), one written here at the last recorded step, detail "<status>: <reason>".
   void finish(const std::string& status, const std::string& reason,
               const std::map<std::string, std::uint64_t>& rejections);
+  /// True when this run writes recording.mcap (recording.enabled): the world must then
+  /// fill StepRecord::frame (World::record_frames).
+  bool records_frames() const { return mcap_ != nullptr; }
   RunSummary& summary() { return summary_; }
   const RunSummary& summary() const { return summary_; }
   const std::filesystem::path& dir() const { return dir_; }

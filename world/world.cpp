@@ -401,7 +401,7 @@ void World::metrics_row(const Admitted& in, const CommGraph& g, StepRecord& rec)
 /// From the world's inputs only, so the embedded and the distributed run record the same.
 void World::record_frame(const Admitted& in, StepRecord& rec) const {
   const RecordingConfig& r = cfg_.recording;
-  if (!r.records(step_)) return;
+  if (!frames_ || !r.records(step_)) return;
   RecordFrame f;
   f.step = step_;
   f.t = step_ * cfg_.time.dt_s;

@@ -134,6 +134,12 @@ class World {
   /// and events from their fused maps, advances to the next step.
   StepRecord finish_step(const std::vector<AgentOutput>& outputs);
 
+  /// Whether finish_step fills StepRecord::frame on the steps recording.records() (off
+  /// by default: only a sink of frames -- the recording file, the live view -- pays for
+  /// them).
+  void record_frames(bool on) { frames_ = on; }
+  bool records_frames() const { return frames_; }
+
   /// An agent process with this id came back (READY again): active from the next sense.
   void rejoin(int id);
   /// Ends the mission early (Ctrl-C, failure); the next record is not produced.
@@ -172,6 +178,7 @@ class World {
   std::vector<int> confirmation_credit(int cell, const std::vector<int>& maps) const;
 
   MissionConfig cfg_;
+  bool frames_ = false;
   Grid grid_;
   MissionShape shape_;
   ResolvedMission resolved_;

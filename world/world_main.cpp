@@ -291,6 +291,7 @@ int main(int argc, char** argv) {
   try {
     swarm::World world(cfg);
     swarm::RunRecorder recorder(opt.out_dir, world.config(), world.resolved(), swarm::make_provenance(world.config()));
+    world.record_frames(recorder.records_frames());
     log = swarm::make_logger("world", recorder.dir() / "world.log", false, opt.quiet);
     log->info("scenario {} seed {}: {} agents, domain {}, {} mode, QoS {}", cfg.name, cfg.seed, cfg.team.size, domain,
               cfg.runtime.realtime ? "realtime" : "lockstep", wire::load_qos_profiles());

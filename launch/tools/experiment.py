@@ -359,6 +359,9 @@ class Runner:
         else:
             # --force: run_dir was emptied above and holds only run.log, which collects this output.
             cmd = [self.sim, group["scenario_path"], "--seed", str(seed), "--out", run_dir, "--force", "-q"]
+        # No recording.mcap per run (15 MB each for Scenario 1, docs/RECORDING.md) unless a
+        # group asks for it with --set recording.enabled=true (its sets come after this).
+        cmd += ["--set", "recording.enabled=false"]
         for s in group["set"]:
             cmd += ["--set", s]
         return (["nice", "-n", str(self.args.nice)] if self.args.nice else []) + cmd

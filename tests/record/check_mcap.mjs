@@ -17,7 +17,7 @@ import path from "node:path";
 
 const npmDir = process.env.SWARM_NPM_DIR;
 if (!npmDir) throw new Error("SWARM_NPM_DIR (the build/npm folder) is not set");
-const require = createRequire(path.join(npmDir, "package.json"));
+const require = createRequire(path.join(path.resolve(npmDir), "package.json"));
 const { McapIndexedReader, McapStreamReader } = await import(require.resolve("@mcap/core"));
 const { loadDecompressHandlers } = await import(require.resolve("@mcap/support"));
 

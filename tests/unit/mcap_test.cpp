@@ -4,11 +4,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <iterator>
 
 #include "encode.hpp"
+#include "engine.hpp"
+#include "swarm/maps.hpp"
 #include "mcap_reader.hpp"
 #include "mcap_recorder.hpp"
 #include "mcap_writer.hpp"
@@ -300,6 +304,127 @@ TEST(McapRecorder, WritesTheMetadataRecordAndOneMessagePerChannelAndFrame) {
   // No metrics_json in these frames: no /metrics messages; /links always.
   EXPECT_EQ(r.statistics()->channel_message_counts.count(r.channel("/metrics")->id), 0u);
   EXPECT_EQ(r.statistics()->message_count, 3u * (3 + 4));
+}
+
+// ---- the frames the World records (docs/RECORDING.md "Where the frames come from") ----
+
+MissionConfig small_mission() {
+  MissionConfig cfg;
+  cfg.grid = {20, 10, 40.0};
+  cfg.team.size = 2;
+  cfg.team.uavs = {{5, 5, 0}, {15, 5, 180}};
+  cfg.targets.count = 1;
+  cfg.targets.cells = {{6, 5}};
+  cfg.time.max_steps = 50;
+  cfg.validate();
+  return cfg;
+}
+
+TEST(RecordFrames, OnlyWhenAskedAndOnTheRecordedSteps) {
+  MissionConfig cfg = small_mission();
+  cfg.recording.every_steps = 3;
+  EmbeddedEngine off(cfg);
+  EXPECT_FALSE(off.step().frame.has_value());  // no sink of frames: none built
+  EmbeddedEngine on(cfg);
+  on.world().record_frames(true);
+  for (std::uint32_t k = 0; k < 7; ++k) EXPECT_EQ(on.step().frame.has_value(), k % 3 == 0) << "step " << k;
+}
+
+TEST(RecordFrames, MapsAreTheAgentsMapsAsTheWorldSeesThem) {
+  MissionConfig cfg = small_mission();
+  EmbeddedEngine e(cfg);
+  e.world().record_frames(true);
+  StepRecord rec;
+  for (int k = 0; k < 12; ++k) rec = e.step();
+  ASSERT_TRUE(rec.frame.has_value());
+  const RecordFrame& f = *rec.frame;
+  EXPECT_EQ(f.step, 11u);
+  EXPECT_DOUBLE_EQ(f.t, 11 * cfg.time.dt_s);
+  ASSERT_EQ(f.uavs.size(), 2u);
+  ASSERT_EQ(f.maps.size(), 2u);
+  ASSERT_EQ(f.targets.size(), 1u);
+  EXPECT_EQ(f.targets[0].cell, (Cell{6, 5}));
+  EXPECT_EQ(f.links, rec.edges);
+  for (int id = 1; id <= 2; ++id) {
+    const Agent& a = e.agent(id);
+    const RecordedMaps& m = f.maps[id - 1];
+    EXPECT_EQ(m.id, id);
+    ASSERT_EQ(m.probability.size(), 200u);
+    ASSERT_EQ(m.revisit.size(), 200u);
+    for (std::size_t c = 0; c < 200; ++c) {
+      const float q = static_cast<float>(a.q()[c]);
+      ASSERT_EQ(m.probability[c], static_cast<float>(probability_from_log_odds(q))) << c;
+      ASSERT_EQ(m.uncertainty[c], static_cast<float>(uncertainty(q, cfg.maps.k_eta))) << c;
+      ASSERT_EQ(m.pheromone[c], static_cast<float>(a.pheromone()[c])) << c;
+      ASSERT_EQ(m.revisit[c], static_cast<float>(a.release()[c])) << c;
+    }
+    // The pose of the step (before its turn) is the trajectory row's.
+    EXPECT_EQ(f.uavs[id - 1].pose, rec.trajectory[id - 1].pose);
+  }
+}
+
+TEST(RecordFrames, TelemetryCarriesOnlyTheListedLayersOnRecordedSteps) {
+  MissionConfig cfg = small_mission();
+  cfg.recording.every_steps = 2;
+  cfg.recording.maps = {MapLayer::Probability, MapLayer::Revisit};
+  World w(cfg);
+  Agent a(w.config(), 1), b(w.config(), 2);
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    std::vector<Share> shares;
+    for (const auto& r : w.sense()) shares.push_back((r.agent == 1 ? a : b).sense(r));
+    std::vector<AgentOutput> outs;
+    for (const auto& box : w.relay(shares)) outs.push_back((box.dst == 1 ? a : b).act(box));
+    EXPECT_TRUE(outs[0].telemetry.pheromone.empty());
+    EXPECT_EQ(outs[0].telemetry.revisit.size(), k % 2 == 0 ? 200u : 0u) << "step " << k;
+    w.finish_step(outs);
+  }
+  cfg.recording.enabled = false;
+  cfg.recording.maps = all_map_layers();
+  World w2(cfg);
+  Agent c(w2.config(), 1);
+  const auto share = c.sense(w2.sense()[0]);
+  (void)share;
+  const auto out = c.act(Inbox{0, 1, {}, {}});
+  EXPECT_TRUE(out.telemetry.pheromone.empty());
+  EXPECT_TRUE(out.telemetry.revisit.empty());
+}
+
+TEST(RecordFrames, MalformedRecordingMapsAreRefused) {
+  MissionConfig cfg = small_mission();
+  const MissionShape shape = shape_of(cfg);
+  AgentOutput o;
+  o.command.agent = o.telemetry.agent = 1;
+  o.telemetry.q.assign(200, 0.0f);
+  EXPECT_EQ(check_message(o, shape), RejectReason::Ok);
+  o.telemetry.pheromone.assign(199, 0.0f);
+  EXPECT_EQ(check_message(o, shape), RejectReason::BadSize);
+  o.telemetry.pheromone.assign(200, std::numeric_limits<float>::infinity());
+  EXPECT_EQ(check_message(o, shape), RejectReason::NonFinite);
+  o.telemetry.pheromone.clear();
+  o.telemetry.revisit.assign(200, 2);
+  EXPECT_EQ(check_message(o, shape), RejectReason::BadState);
+}
+
+TEST(RecordingConfig, KeysAreStrictAndValidated) {
+  const auto err = [](const std::string& yaml) {
+    try {
+      load_mission_yaml(yaml);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  };
+  EXPECT_NE(err("recording: {every_steps: 0}").find("recording.every_steps = 0: must be in [1, 1000000]"), std::string::npos);
+  EXPECT_NE(err("recording: {maps: [probability, probability]}").find("recording.maps[1] = 'probability': listed twice"),
+            std::string::npos);
+  EXPECT_NE(err("recording: {maps: [heat]}").find("'heat' is not one of probability | uncertainty | pheromone | revisit"),
+            std::string::npos);
+  const auto cfg = load_mission_yaml("recording: {enabled: false, every_steps: 5, maps: [revisit]}");
+  EXPECT_FALSE(cfg.recording.enabled);
+  EXPECT_EQ(cfg.recording.maps, std::vector<MapLayer>{MapLayer::Revisit});
+  // config.yaml writes them back.
+  EXPECT_NE(to_yaml(cfg).find("maps: [revisit]"), std::string::npos) << to_yaml(cfg);
+  EXPECT_EQ(load_mission_yaml(to_yaml(cfg)).recording.every_steps, 5);
 }
 
 }  // namespace
