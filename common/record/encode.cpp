@@ -252,26 +252,38 @@ std::uint64_t log_time_ns(std::uint32_t step, double dt_s) {
   return static_cast<std::uint64_t>(std::llround(static_cast<double>(step) * dt_s * 1e9));
 }
 
-std::string base64_encode(const void* data, std::size_t size) {
+namespace {
+
+/// Appends the base64 text of `size` bytes to `out` (written in place: the grids are
+/// most of a recording's bytes).
+void append_base64(std::string& out, const void* data, std::size_t size) {
   const auto* p = static_cast<const unsigned char*>(data);
-  std::string out;
-  out.reserve((size + 2) / 3 * 4);
+  const std::size_t at = out.size();
+  out.resize(at + (size + 2) / 3 * 4);
+  char* o = out.data() + at;
   std::size_t i = 0;
   for (; i + 2 < size; i += 3) {
     const std::uint32_t v = (p[i] << 16) | (p[i + 1] << 8) | p[i + 2];
-    out += kAlphabet[v >> 18];
-    out += kAlphabet[(v >> 12) & 63];
-    out += kAlphabet[(v >> 6) & 63];
-    out += kAlphabet[v & 63];
+    *o++ = kAlphabet[v >> 18];
+    *o++ = kAlphabet[(v >> 12) & 63];
+    *o++ = kAlphabet[(v >> 6) & 63];
+    *o++ = kAlphabet[v & 63];
   }
   if (i < size) {
     std::uint32_t v = p[i] << 16;
     if (i + 1 < size) v |= p[i + 1] << 8;
-    out += kAlphabet[v >> 18];
-    out += kAlphabet[(v >> 12) & 63];
-    out += i + 1 < size ? kAlphabet[(v >> 6) & 63] : '=';
-    out += '=';
+    *o++ = kAlphabet[v >> 18];
+    *o++ = kAlphabet[(v >> 12) & 63];
+    *o++ = i + 1 < size ? kAlphabet[(v >> 6) & 63] : '=';
+    *o++ = '=';
   }
+}
+
+}  // namespace
+
+std::string base64_encode(const void* data, std::size_t size) {
+  std::string out;
+  append_base64(out, data, size);
   return out;
 }
 
@@ -306,6 +318,9 @@ std::string encode_grid(const std::vector<float>& values, std::uint32_t step, co
   // Little-endian float32 (the only byte order the project builds for is little-endian,
   // static_assert below), so the bytes are the vector's.
   static_assert(std::endian::native == std::endian::little, "foxglove.Grid data is little-endian");
+  // Everything but the data through nlohmann (its number texts), the data appended in
+  // place: a json string value would be copied and escape-scanned (the recording's
+  // hottest path).
   json j;
   j["timestamp"] = timestamp(log_time_ns(step, l.dt_s));
   j["frame_id"] = "map";
@@ -315,8 +330,13 @@ std::string encode_grid(const std::vector<float>& values, std::uint32_t step, co
   j["row_stride"] = 4 * l.cells_x;
   j["cell_stride"] = 4;
   j["fields"] = json::array({{{"name", "value"}, {"offset", 0}, {"type", 7}}});
-  j["data"] = base64_encode(values.data(), values.size() * sizeof(float));
-  return j.dump();
+  j["data"] = "";
+  std::string out = j.dump();
+  out.resize(out.size() - 2);  // the closing "" of data and the }
+  out.reserve(out.size() + (values.size() * 4 + 2) / 3 * 4 + 2);
+  append_base64(out, values.data(), values.size() * sizeof(float));
+  out += "\"}";
+  return out;
 }
 
 std::vector<float> decode_grid(const std::string& text) {

@@ -12,23 +12,35 @@ namespace swarm::mcap {
 
 namespace {
 
-std::array<std::uint32_t, 256> make_crc_table() {
-  std::array<std::uint32_t, 256> t{};
+// Slice-by-8 tables: CRC-32 of the uncompressed chunks runs over every recorded byte
+// (~200 MB for Scenario 1), and a byte-at-a-time table was a third of the recording's
+// cost.
+using CrcTables = std::array<std::array<std::uint32_t, 256>, 8>;
+CrcTables make_crc_tables() {
+  CrcTables t{};
   for (std::uint32_t i = 0; i < 256; ++i) {
     std::uint32_t c = i;
     for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    t[i] = c;
+    t[0][i] = c;
   }
+  for (std::uint32_t i = 0; i < 256; ++i)
+    for (int s = 1; s < 8; ++s) t[s][i] = (t[s - 1][i] >> 8) ^ t[0][t[s - 1][i] & 0xFF];
   return t;
 }
 
 }  // namespace
 
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
-  static const auto table = make_crc_table();
+  static const CrcTables t = make_crc_tables();
   const auto* p = static_cast<const std::uint8_t*>(data);
   crc = ~crc;
-  for (std::size_t i = 0; i < size; ++i) crc = table[(crc ^ p[i]) & 0xFF] ^ (crc >> 8);
+  for (; size >= 8; size -= 8, p += 8) {
+    const std::uint32_t lo = crc ^ (p[0] | p[1] << 8 | p[2] << 16 | static_cast<std::uint32_t>(p[3]) << 24);
+    const std::uint32_t hi = p[4] | p[5] << 8 | p[6] << 16 | static_cast<std::uint32_t>(p[7]) << 24;
+    crc = t[7][lo & 0xFF] ^ t[6][(lo >> 8) & 0xFF] ^ t[5][(lo >> 16) & 0xFF] ^ t[4][lo >> 24] ^ t[3][hi & 0xFF] ^
+          t[2][(hi >> 8) & 0xFF] ^ t[1][(hi >> 16) & 0xFF] ^ t[0][hi >> 24];
+  }
+  for (; size > 0; --size, ++p) crc = t[0][(crc ^ *p) & 0xFF] ^ (crc >> 8);
   return ~crc;
 }
 
@@ -112,13 +124,16 @@ void Writer::write_message(std::uint16_t channel_id, std::uint32_t sequence, std
   chunk_start_ = std::min(chunk_start_, log_time);
   chunk_end_ = std::max(chunk_end_, log_time);
   chunk_messages_[channel_id].emplace_back(log_time, chunk_.size());
+  // Written straight into the chunk: a message is most of the bytes, no copy more.
   Bytes b;
+  b.u8(static_cast<std::uint8_t>(Opcode::Message));
+  b.u64(2 + 4 + 8 + 8 + data.size());
   b.u16(channel_id);
   b.u32(sequence);
   b.u64(log_time);
   b.u64(publish_time);
-  b.s.append(data.data(), data.size());
-  chunk_ += record(Opcode::Message, b.s);
+  chunk_ += b.s;
+  chunk_.append(data.data(), data.size());
   if (message_count_ == 0) first_time_ = last_time_ = log_time;
   first_time_ = std::min(first_time_, log_time);
   last_time_ = std::max(last_time_, log_time);

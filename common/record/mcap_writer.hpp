@@ -46,7 +46,7 @@ struct WriterOptions {
   std::string library;  ///< "swarmsearch <version>"
   /// A chunk is closed once its uncompressed records reach this size.
   std::size_t chunk_size = 1 << 20;
-  int zstd_level = 3;
+  int zstd_level = 1;  ///< measured: level 3 cost 1.4x the CPU of level 1 for 5% smaller files (docs/PERFORMANCE.md)
 };
 
 /// Writes one MCAP file. open() ... close(); misuse (a message on an unknown channel,

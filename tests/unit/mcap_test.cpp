@@ -423,7 +423,8 @@ TEST(RecordingConfig, KeysAreStrictAndValidated) {
   EXPECT_FALSE(cfg.recording.enabled);
   EXPECT_EQ(cfg.recording.maps, std::vector<MapLayer>{MapLayer::Revisit});
   // config.yaml writes them back.
-  EXPECT_NE(to_yaml(cfg).find("maps: [revisit]"), std::string::npos) << to_yaml(cfg);
+  EXPECT_NE(to_yaml(cfg).find("recording:\n  enabled: false\n  every_steps: 5\n  maps:\n    - revisit\n"), std::string::npos)
+      << to_yaml(cfg);
   EXPECT_EQ(load_mission_yaml(to_yaml(cfg)).recording.every_steps, 5);
 }
 
