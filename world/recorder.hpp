@@ -7,9 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "mcap_recorder.hpp"
 #include "world.hpp"
 
 namespace swarm {
@@ -75,6 +77,8 @@ class RunRecorder {
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
 
+  /// Writes the step's rows; a step with a frame also goes into recording.mcap (with
+  /// this row's metrics and link statistics as JSON).
   void record(const StepRecord& rec);
   /// Makes the folder complete up to the last recorded step: flushes the CSVs, then
   /// rewrites summary.json (status "running", `steps` = the steps recorded). A process
@@ -87,6 +91,9 @@ class RunRecorder {
   /// timeout), one written here at the last recorded step, detail "<status>: <reason>".
   void finish(const std::string& status, const std::string& reason,
               const std::map<std::string, std::uint64_t>& rejections);
+  /// True when this run writes recording.mcap (recording.enabled): the world must then
+  /// fill StepRecord::frame (World::record_frames).
+  bool records_frames() const { return mcap_ != nullptr; }
   RunSummary& summary() { return summary_; }
   const RunSummary& summary() const { return summary_; }
   const std::filesystem::path& dir() const { return dir_; }
@@ -94,6 +101,7 @@ class RunRecorder {
  private:
   void write_summary();
   std::filesystem::path dir_;
+  std::unique_ptr<McapRecorder> mcap_;  ///< recording.mcap when recording.enabled
   double dt_;
   int cells_x_;
   std::ofstream metrics_, trajectories_, events_, links_;
@@ -103,6 +111,11 @@ class RunRecorder {
 };
 
 std::string summary_json(const RunSummary& s);
+/// One metrics.csv row as a JSON object: the CSV's column names and number texts
+/// (format_number), null for a non-finite value (the /metrics channel of the recording).
+std::string metrics_json(const MetricsRow& m);
+/// The step's LinkStat rows as a JSON array of objects, one key per field.
+std::string link_stats_json(const std::vector<LinkStat>& stats);
 /// The human summary table printed at the end of a run.
 std::string summary_table(const RunSummary& s);
 

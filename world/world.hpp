@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "frame.hpp"
 #include "swarm/config.hpp"
 #include "swarm/graph.hpp"
 #include "swarm/grid.hpp"
@@ -96,6 +97,9 @@ struct StepRecord {
   std::vector<Edge> edges;             ///< E(k) of the metrics: active UAVs within R_c (Sec. 2.3)
   std::vector<Edge> maintained_edges;  ///< of those, the links both ends keep (from the shares)
   std::vector<LinkStat> link_stats;    ///< per directed link between active UAVs, (src, dst) order
+  /// What the recording shows of this step (docs/RECORDING.md), when recording.records()
+  /// the step; metrics_json and link_stats_json are the RunRecorder's to fill.
+  std::optional<RecordFrame> frame;
 };
 
 /// A message the world refused (summary.json counts them by rejection_key).
@@ -131,6 +135,12 @@ class World {
   /// and events from their fused maps, advances to the next step.
   StepRecord finish_step(const std::vector<AgentOutput>& outputs);
 
+  /// Whether finish_step fills StepRecord::frame on the steps recording.records() (off
+  /// by default: only a sink of frames -- the recording file, the live view -- pays for
+  /// them).
+  void record_frames(bool on) { frames_ = on; }
+  bool records_frames() const { return frames_; }
+
   /// An agent process with this id came back (READY again): active from the next sense.
   void rejoin(int id);
   /// Ends the mission early (Ctrl-C, failure); the next record is not produced.
@@ -162,12 +172,14 @@ class World {
   void map_metrics(const Admitted& in, StepRecord& rec);
   CommGraph communication_graph(StepRecord& rec);
   void metrics_row(const Admitted& in, const CommGraph& g, StepRecord& rec);
+  void record_frame(const Admitted& in, StepRecord& rec) const;
   void kinematics(const Admitted& in, StepRecord& rec);
   void apply_rejoins(StepRecord& rec);
   void end_of_mission(StepRecord& rec);
   std::vector<int> confirmation_credit(int cell, const std::vector<int>& maps) const;
 
   MissionConfig cfg_;
+  bool frames_ = false;
   Grid grid_;
   MissionShape shape_;
   ResolvedMission resolved_;
