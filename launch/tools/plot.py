@@ -42,7 +42,8 @@ from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 # Readable in a paper at the default size: no text below 9 pt.
 plt.rcParams.update({"font.size": 10, "axes.titlesize": 10, "axes.labelsize": 10, "legend.fontsize": 9,
-                     "xtick.labelsize": 9, "ytick.labelsize": 9, "figure.titlesize": 11})
+                     "xtick.labelsize": 9, "ytick.labelsize": 9, "figure.titlesize": 11,
+                     "svg.hashsalt": "swarmsearch"})  # SVG ids from a fixed salt: same figure, same bytes
 SMALL = 9  # annotations
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -69,9 +70,19 @@ def figure(*args, **kwargs):
     return plt.subplots(*args, layout="constrained", **kwargs)
 
 
-def save_figure(fig, path, dpi):
-    """Writes and closes a figure (nothing clipped: bbox_inches='tight'); returns the path."""
-    fig.savefig(path, dpi=dpi, bbox_inches="tight", pad_inches=0.05)
+FORMATS = ("png", "pdf", "svg")
+# No creation date in the vector files: the same run gives the same bytes.
+_NO_DATE = {"png": None, "pdf": {"CreationDate": None}, "svg": {"Date": None}}
+
+
+def save_figure(fig, out_dir, name, dpi, fmt="png"):
+    """Writes out_dir/name.fmt (fmt one of FORMATS; dpi sets the PNG resolution and that
+    of any raster inside a PDF or SVG) and closes the figure; nothing clipped
+    (bbox_inches='tight'). Returns the path."""
+    if fmt not in FORMATS:
+        raise ValueError(f"figure format '{fmt}' is not one of {', '.join(FORMATS)}")
+    path = os.path.join(out_dir, f"{name}.{fmt}")
+    fig.savefig(path, dpi=dpi, bbox_inches="tight", pad_inches=0.05, format=fmt, metadata=_NO_DATE[fmt])
     plt.close(fig)
     return path
 
@@ -145,7 +156,7 @@ def mst_edges(points, r_c):
     return tree, in_range
 
 
-def plot_run(run_dir, out_dir, times, dpi, trail_s=20.0):
+def plot_run(run_dir, out_dir, times, dpi, trail_s=20.0, fmt="png"):
     cfg = st.load_yaml(os.path.join(run_dir, "config.yaml"))
     summary = st.read_summary(run_dir)
     traj = read_csv(os.path.join(run_dir, "trajectories.csv"))
@@ -229,7 +240,7 @@ def plot_run(run_dir, out_dir, times, dpi, trail_s=20.0):
     trail = f"last {trail_s:g} s of each path" if trail_s > 0 else "paths"
     source = "links kept (links.csv)" if recorded is not None else f"links within R_c = {r_c:g} m"
     fig.suptitle(f"{summary.get('name')} seed {summary.get('seed')}: {trail}, targets, {source}")
-    files.append(save_figure(fig, os.path.join(out_dir, "snapshots.png"), dpi))
+    files.append(save_figure(fig, out_dir, "snapshots", dpi, fmt))
 
     cols = ["avg_uncertainty", "deviation", "revisited_rate", "coverage", "lambda2", "min_distance_m"]
     fig, axes = figure(3, 2, figsize=(9, 8))
@@ -260,14 +271,14 @@ def plot_run(run_dir, out_dir, times, dpi, trail_s=20.0):
             keep_zero_visible(ax, ys)
     fig.suptitle(f"{summary.get('name')} seed {summary.get('seed')}: {summary.get('status')} at "
                  f"{summary.get('mission_time_s')} s")
-    files.append(save_figure(fig, os.path.join(out_dir, "timeseries.png"), dpi))
+    files.append(save_figure(fig, out_dir, "timeseries", dpi, fmt))
     return files
 
 
 # --------------------------------------------------------------------------- experiment folder
 
 
-def plot_experiment(exp_dir, out_dir, dpi):
+def plot_experiment(exp_dir, out_dir, dpi, fmt="png"):
     with open(os.path.join(exp_dir, "summary.json"), encoding="utf-8") as f:
         doc = json.load(f)
     exp, groups = doc["experiment"], doc["groups"]
@@ -323,7 +334,7 @@ def plot_experiment(exp_dir, out_dir, dpi):
             ax.set_title(metric_label(m).split(" (")[0])
             ax.grid(True, axis="y", lw=0.3)
         fig.suptitle(f"{title}: mean and 95% CI over {groups[0]['runs']} runs per group")
-        files.append(save_figure(fig, os.path.join(out_dir, "bars.png"), dpi))
+        files.append(save_figure(fig, out_dir, "bars", dpi, fmt))
 
     series_path = os.path.join(exp_dir, "series.csv")
     if series_cols and os.path.exists(series_path):
@@ -357,8 +368,106 @@ def plot_experiment(exp_dir, out_dir, dpi):
                 keep_zero_visible(ax, all_mu)  # a zero series stays off the axis line
             ax.grid(True, lw=0.3)
             ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0)
-            files.append(save_figure(fig, os.path.join(out_dir, f"series_{c}.png"), dpi))
+            files.append(save_figure(fig, out_dir, f"series_{c}", dpi, fmt))
     return files
+
+
+# --------------------------------------------------------------------------- video
+
+
+LAYER_LABELS = {"probability": "target probability p (8)", "uncertainty": "uncertainty η (15)",
+                "pheromone": "pheromone (17)-(19)", "revisit": "revisit switch"}
+
+
+def even(n):
+    """libx264 with yuv420p needs even frame sizes."""
+    return int(n) // 2 * 2
+
+
+def plot_video(run_dir, out_path, uav, layer, fps, every, dpi):
+    """An mp4 (matplotlib's FFMpegWriter, Debian ffmpeg, H.264) of UAV uav's map of the
+    layer over time from the run's recording.mcap: one frame per every-th recorded step,
+    the heat map with all UAVs (dot and heading, the chosen one ringed), links in range
+    (dotted) and maintained (green dashed) and the targets (filled once confirmed), as
+    recorded on /uavs. Returns (path, number of frames)."""
+    from matplotlib.animation import FFMpegWriter
+    from matplotlib.collections import LineCollection
+    import swarmrun
+    run = swarmrun.load_run(run_dir)
+    if run.recording is None:
+        raise ValueError(f"no {swarmrun.RECORDING} (recording.enabled=false?): a video needs the recorded maps")
+    if layer not in run.maps.layers:
+        raise ValueError(f"layer '{layer}' not recorded (recorded: {', '.join(run.maps.layers) or 'none'})")
+    if uav not in run.map_uavs:
+        raise ValueError(f"UAV {uav} not recorded (recorded: {', '.join(map(str, run.map_uavs))})")
+    maps = run.maps[layer][:, run.map_uavs.index(uav)]
+    steps = run.map_steps
+    frames = list(range(0, len(steps), every))
+    meta = run.recording_metadata
+    cx, cy = maps.shape[2], maps.shape[1]
+    cs = float(meta.get("cell_size_m", (run.config or {}).get("grid", {}).get("cell_size_m", 1)))
+    dt = float(meta.get("dt_s", (run.config or {}).get("time", {}).get("dt_s", 1)))
+    w, h = cx * cs, cy * cs
+    uavs, targets, links = run.uavs, run.targets, run.recorded_links
+    by_step = {k: g for k, g in uavs.groupby("step")}
+    tg_step = {k: g for k, g in targets.groupby("step")}
+    ln_step = {k: g for k, g in links.groupby("step")}
+    finite = maps[np.isfinite(maps)]
+    vmax = 1.0 if layer != "pheromone" else max(1e-9, float(finite.max()) if finite.size else 1.0)
+    fig, ax = plt.subplots(figsize=(6.4, 5.6), dpi=dpi)
+    fig.set_size_inches(even(6.4 * dpi) / dpi, even(5.6 * dpi) / dpi)
+    fig.subplots_adjust(left=0.1, right=0.9, bottom=0.09, top=0.91)
+    img = ax.imshow(maps[0], origin="lower", extent=(-w / 2, w / 2, -h / 2, h / 2), vmin=0, vmax=vmax,
+                    cmap="viridis", interpolation="nearest")
+    fig.colorbar(img, ax=ax, fraction=0.046, pad=0.03, label=LAYER_LABELS[layer])
+    in_range = LineCollection([], colors="0.85", linestyles=":", linewidths=1.0)
+    kept = LineCollection([], colors="lime", linestyles="--", linewidths=1.2)
+    heads = LineCollection([], colors="white", linewidths=1.2)
+    ax.add_collection(in_range)
+    ax.add_collection(kept)
+    ax.add_collection(heads)
+    dots = ax.scatter([], [], s=28, c="white", edgecolors="black", linewidths=0.6, zorder=4)
+    ring = ax.scatter([], [], s=110, facecolors="none", edgecolors="red", linewidths=1.4, zorder=5)
+    tgts = ax.scatter([], [], s=40, marker="s", facecolors="none", edgecolors="red", linewidths=1.2, zorder=3)
+    ax.set_xlim(-w / 2, w / 2)
+    ax.set_ylim(-h / 2, h / 2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    title = ax.set_title("")
+    name = (run.summary or {}).get("name", os.path.basename(os.path.normpath(run_dir)))
+    writer = FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"],
+                          metadata={"title": f"{name} UAV {uav} {layer}"})
+    with writer.saving(fig, out_path, dpi):
+        for f in frames:
+            k = int(steps[f])
+            img.set_data(maps[f])
+            now = by_step.get(k)
+            pos = {}
+            if now is not None:
+                pos = {int(r.id): (float(r.x), float(r.y), float(r.heading)) for r in now.itertuples()}
+            xy = np.array([p[:2] for p in pos.values()]).reshape(-1, 2)
+            dots.set_offsets(xy)
+            ring.set_offsets(np.array([pos[uav][:2]]) if uav in pos else np.zeros((0, 2)))
+            heads.set_segments([[(x, y), (x + 1.5 * cs * math.cos(math.radians(hd)),
+                                          y + 1.5 * cs * math.sin(math.radians(hd)))] for x, y, hd in pos.values()])
+            segs = {True: [], False: []}
+            for r in (ln_step[k].itertuples() if k in ln_step else ()):
+                if r.a in pos and r.b in pos:
+                    segs[bool(r.maintained)].append([pos[r.a][:2], pos[r.b][:2]])
+            kept.set_segments(segs[True])
+            in_range.set_segments(segs[False])
+            tg = tg_step.get(k)
+            if tg is not None and len(tg):
+                tgts.set_offsets(np.column_stack([-w / 2 + (tg.m.to_numpy() - 0.5) * cs,
+                                                  -h / 2 + (tg.n.to_numpy() - 0.5) * cs]))
+                tgts.set_facecolors(["red" if c else "none" for c in tg.confirmed])
+            else:
+                tgts.set_offsets(np.zeros((0, 2)))
+            title.set_text(f"{name}: UAV {uav}, {layer}, step {k}, t = {k * dt:.1f} s")
+            writer.grab_frame()
+    plt.close(fig)
+    return out_path, len(frames)
 
 
 def main(argv=None):
@@ -369,24 +478,43 @@ def main(argv=None):
     ap.add_argument("--trail", type=float, default=20.0, metavar="S",
                     help="snapshots (run folders): draw the last S seconds of each path (default 20; 0 = all)")
     ap.add_argument("--dpi", type=int, default=90, help="resolution of the PNGs in dots per inch (default 90)")
-    ap.add_argument("--out", metavar="PLOTDIR", help="where the PNGs go (default DIR/plots)")
+    ap.add_argument("--out", metavar="PLOTDIR", help="where the figures go (default DIR/plots)")
+    ap.add_argument("--format", choices=FORMATS, default="png", dest="fmt",
+                    help="file format of every figure: png (default), pdf or svg (vector)")
+    v = ap.add_argument_group("video (run folders with a recording.mcap): instead of the figures")
+    v.add_argument("--video", metavar="OUT.mp4", help="write an H.264 animation of one UAV's map over time")
+    v.add_argument("--uav", type=int, default=1, help="whose map (default 1)")
+    v.add_argument("--layer", choices=("probability", "uncertainty", "pheromone", "revisit"), default="probability",
+                   help="which map (default probability)")
+    v.add_argument("--fps", type=float, default=10.0, help="frames per second (default 10)")
+    v.add_argument("--every", type=int, default=1, metavar="K", help="one frame per K recorded steps (default 1)")
     a = ap.parse_args(argv)
+    if a.every < 1 or a.fps <= 0:
+        ap.error("--every must be >= 1 and --fps > 0")
     d = a.dir
     out = a.out or os.path.join(d, "plots")
     summary_path = os.path.join(d, "summary.json")
     if not os.path.exists(summary_path):
         sys.stderr.write(f"swarm plot: error: {d}: no summary.json (not a run or experiment folder)\n")
         return 2
-    os.makedirs(out, exist_ok=True)
     with open(summary_path, encoding="utf-8") as f:
         doc = json.load(f)
+    if a.video and "experiment" in doc:
+        sys.stderr.write(f"swarm plot: error: {d}: --video needs a run folder, this is an experiment folder\n")
+        return 2
+    import mcapread
     try:
+        if a.video:
+            path, n = plot_video(d, a.video, a.uav, a.layer, a.fps, a.every, a.dpi)
+            print(path)
+            return 0
+        os.makedirs(out, exist_ok=True)
         if "experiment" in doc:
-            files = plot_experiment(d, out, a.dpi)
+            files = plot_experiment(d, out, a.dpi, a.fmt)
         else:
             times = [float(x) for x in a.times.split(",")] if a.times else None
-            files = plot_run(d, out, times, a.dpi, a.trail)
-    except (OSError, KeyError, ValueError) as e:
+            files = plot_run(d, out, times, a.dpi, a.trail, a.fmt)
+    except (OSError, KeyError, ValueError, mcapread.McapError) as e:
         sys.stderr.write(f"swarm plot: error: {d}: {e}\n")
         return 1
     for p in files:
