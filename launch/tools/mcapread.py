@@ -492,7 +492,7 @@ class McapReader:
                 saw_end = True
         if not saw_end:
             raise McapError(f"{self.path}: no DataEnd record")
-        if self.summary_start and chunks and len(self.chunk_indexes) != len(chunks):
+        if self.chunk_indexes and len(self.chunk_indexes) != len(chunks):  # chunk indexes are optional
             raise McapError(f"{self.path}: {len(chunks)} chunks in the data section, "
                             f"{len(self.chunk_indexes)} chunk indexes in the summary")
         for ci in self.chunk_indexes:

@@ -39,3 +39,15 @@ foreach(_case CliTest StaleBuildTest ExperimentCheckTest)
     LABELS tools
     ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_TEST_DOMAIN=150;SWARM_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/${_case}")
 endforeach()
+
+# Issue 11, the Python side (test_pytools.py): mcapread.py against MCAP files written and
+# read back by the official @mcap/core (node, installed into build/npm by the test
+# command), load_run, swarm plot --video (ffprobe counts the frames) and --format svg|pdf.
+foreach(_case McapReaderTest LoadRunTest VideoTest FormatTest)
+  add_test(NAME tools.${_case}
+    COMMAND ${_py} -W ignore::ResourceWarning ${CMAKE_CURRENT_SOURCE_DIR}/test_pytools.py ${_case})
+  set_tests_properties(tools.${_case} PROPERTIES
+    TIMEOUT 300
+    LABELS tools
+    ENVIRONMENT "SWARM_SIM=$<TARGET_FILE:swarm-sim>;SWARM_NPM_DIR=${CMAKE_BINARY_DIR}/npm;SWARM_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/${_case}")
+endforeach()

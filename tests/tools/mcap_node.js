@@ -8,7 +8,7 @@
 //       /uav<i>/{probability,uncertainty,pheromone,revisit} as foxglove.Grid, /uavs,
 //       /metrics, /links, /scene, the "swarmsearch" metadata record. Options (JSON):
 //       cells_x, cells_y, cell_size, dt, uavs, steps, every, compression ("zstd" | ""),
-//       chunk_size (bytes). Map value of layer L (0..3 in the order above), UAV u, step k,
+//       chunk_size (bytes), writer (extra McapWriter options, e.g. {"useChunks": false}). Map value of layer L (0..3 in the order above), UAV u, step k,
 //       storage index i: (L*16 + u)*256 + k%256 + i/1024 (exact in float32 for i < 1024;
 //       test_pytools.py computes the same).
 //   mcap_node.js NPM_DIR dump FILE.mcap [TOPIC...]
@@ -72,6 +72,7 @@ async function write(out, o) {
   await zstd.isLoaded;
   const w = new MemoryWritable();
   const writer = new McapWriter({
+    ...(o.writer || {}),  // McapWriter options as given: useChunks, useChunkIndex, useStatistics, ...
     writable: w, chunkSize: o.chunk_size || 64 * 1024,
     compressChunk: o.compression === "zstd"
       ? (data) => ({ compression: "zstd", compressedData: zstd.compress(data, 3) })
