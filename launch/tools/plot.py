@@ -1,7 +1,9 @@
 #!/usr/bin/python3
-"""swarm plot: figures in the style of the paper's Section 5, as PNGs in DIR/plots/.
+"""swarm plot: figures in the style of the paper's Section 5, in DIR/plots/ (PNG, or PDF or
+SVG with --format), or a video of a run's recorded maps.
 
-    plot.py DIR [--times T1,T2,...] [--trail S] [--dpi 90] [--out PLOTDIR]
+    plot.py DIR [--times T1,T2,...] [--trail S] [--dpi 90] [--out PLOTDIR] [--format png|pdf|svg]
+    plot.py RUN --video OUT.mp4 [--uav I] [--layer L] [--fps 10] [--every K] [--dpi 90]
 
 DIR is either
   - a run folder (swarm sim / swarm run / one run of an experiment):
@@ -23,6 +25,13 @@ DIR is either
       series_<col>.png  the mean time series per group with the 95% CI band
                       (Figures 35-38), one per column of plots.series
 Only summary.json and series.csv of an experiment are read, so committed results plot too.
+Every figure takes --format (the names stay, the extension is the format's).
+
+--video (run folders with a recording.mcap, docs/RECORDING.md): instead of the figures,
+an H.264 mp4 (Debian ffmpeg) of UAV I's map L (probability, uncertainty, pheromone or
+revisit) over time, one frame per K-th recorded step at --fps frames per second, with
+every UAV (dot and heading; UAV I ringed in red), the links in range (dotted) and those
+kept (green dashed) and the targets (squares, filled once confirmed) as recorded on /uavs.
 """
 import argparse
 import csv
@@ -477,7 +486,7 @@ def main(argv=None):
     ap.add_argument("--times", metavar="T1,T2,...", help="snapshot times in s, comma separated (run folders; default: confirmations)")
     ap.add_argument("--trail", type=float, default=20.0, metavar="S",
                     help="snapshots (run folders): draw the last S seconds of each path (default 20; 0 = all)")
-    ap.add_argument("--dpi", type=int, default=90, help="resolution of the PNGs in dots per inch (default 90)")
+    ap.add_argument("--dpi", type=int, default=90, help="resolution of the PNGs, of rasters in PDF/SVG and of the video in dots per inch (default 90)")
     ap.add_argument("--out", metavar="PLOTDIR", help="where the figures go (default DIR/plots)")
     ap.add_argument("--format", choices=FORMATS, default="png", dest="fmt",
                     help="file format of every figure: png (default), pdf or svg (vector)")
