@@ -311,6 +311,14 @@ class LoadRunTest(unittest.TestCase):
         self.assertEqual(run.recording_metadata["every_steps"], "3")
         with self.assertRaises(FileNotFoundError):
             swarmrun.load_run(os.path.join(d, "nothing"))
+        # the example of docs/PYTHON.md runs as printed on this folder
+        doc = open(os.path.join(ROOT, "docs", "PYTHON.md"), encoding="utf-8").read()
+        example = re.search(r"```python\n(.*?)```", doc, re.S).group(1)
+        self.assertIn('RUN = "runs/scenario1-seed1"', example)
+        p = subprocess.run([PY, "-c", example.replace('"runs/scenario1-seed1"', repr(d))], cwd=ROOT,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=120)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("UAV 1's most likely cell at step 27: (12, 12)", p.stdout)
 
     def test_real_recording(self):
         """A run of this build: its recorded maps are the ones its metrics were computed from."""
