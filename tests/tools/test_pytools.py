@@ -444,11 +444,12 @@ class FormatTest(unittest.TestCase):
         self.assertEqual(made[("svg", exp)], made[("pdf", exp)])
         self.assertIn("bars", made[("svg", exp)])
         # same input, same bytes (no dates, fixed SVG ids)
-        again = os.path.join(run, "again")
-        self.assertEqual(plot(run, "--format", "svg", "--out", again, "--times", "1,2").returncode, 0)
-        for name in ("snapshots.svg", "timeseries.svg"):
-            self.assertEqual(open(os.path.join(again, name), "rb").read(),
-                             open(os.path.join(run, "plots_svg", name), "rb").read(), name)
+        for fmt in ("svg", "pdf"):
+            again = os.path.join(run, f"again_{fmt}")
+            self.assertEqual(plot(run, "--format", fmt, "--out", again, "--times", "1,2").returncode, 0)
+            for name in ("snapshots", "timeseries"):
+                self.assertEqual(open(os.path.join(again, f"{name}.{fmt}"), "rb").read(),
+                                 open(os.path.join(run, f"plots_{fmt}", f"{name}.{fmt}"), "rb").read(), name)
         p = plot(run, "--format", "jpg")
         self.assertEqual(p.returncode, 2)
 
