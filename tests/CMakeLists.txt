@@ -17,8 +17,9 @@ add_executable(swarm_unit_tests
   unit/world_credit_test.cpp
   unit/lockstep_test.cpp
   unit/step_driver_test.cpp
+  unit/mcap_test.cpp
 )
-target_link_libraries(swarm_unit_tests PRIVATE swarm::engine GTest::gtest_main GTest::gmock)
+target_link_libraries(swarm_unit_tests PRIVATE swarm::engine swarm::record nlohmann_json::nlohmann_json GTest::gtest_main GTest::gmock)
 target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/launch/scenarios")
 gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
@@ -49,6 +50,7 @@ add_subdirectory(integration)
 # End-to-end checks of swarm-sim.
 add_subdirectory(sim)
 add_subdirectory(tools)
+add_subdirectory(record)
 
 # libFuzzer targets (-DSWARM_FUZZ=ON, clang).
 if(SWARM_FUZZ)
