@@ -454,7 +454,8 @@ def plot_video(run_dir, out_path, uav, layer, fps, every, dpi):
             now = by_step.get(k)
             pos = {}
             if now is not None:
-                pos = {int(r.id): (float(r.x), float(r.y), float(r.heading)) for r in now.itertuples()}
+                # /uavs heading: 0..7, east and counter-clockwise in 45 degree steps (RECORDING.md)
+                pos = {int(r.id): (float(r.x), float(r.y), 45.0 * float(r.heading)) for r in now.itertuples()}
             xy = np.array([p[:2] for p in pos.values()]).reshape(-1, 2)
             dots.set_offsets(xy)
             ring.set_offsets(np.array([pos[uav][:2]]) if uav in pos else np.zeros((0, 2)))

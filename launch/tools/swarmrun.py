@@ -171,14 +171,15 @@ class Run:
                     k, t = d["step"], d["t"]
                     for u in d.get("uavs", []):
                         uavs.append({"step": k, "t": t, **{c: u.get(c) for c in
-                                                          ("id", "m", "n", "x", "y", "heading", "active")}})
+                                                          ("id", "m", "n", "x", "y", "heading", "active", "fov_radius_m")}})
                     for g in d.get("targets", []):
                         targets.append({"step": k, "t": t, **g})
                     kept = {tuple(sorted(p)) for p in d.get("maintained_links", [])}
                     for a, b in d.get("links", []):
                         links.append({"step": k, "a": min(a, b), "b": max(a, b),
                                       "maintained": (min(a, b), max(a, b)) in kept})
-            self._scene = (pd.DataFrame(uavs, columns=["step", "t", "id", "m", "n", "x", "y", "heading", "active"]),
+            self._scene = (pd.DataFrame(uavs, columns=["step", "t", "id", "m", "n", "x", "y", "heading", "active",
+                                                "fov_radius_m"]),
                            pd.DataFrame(targets, columns=["step", "t", "id", "m", "n", "detected", "confirmed"]),
                            pd.DataFrame(links, columns=["step", "a", "b", "maintained"]))
         return self._scene
@@ -186,7 +187,8 @@ class Run:
     @property
     def uavs(self):
         """The /uavs channel's UAVs: one row per recorded step and UAV (step, t, id, m, n,
-        x, y, heading, active)."""
+        x, y in metres, heading 0..7 = east counter-clockwise in 45 degree steps, active,
+        fov_radius_m)."""
         return self._read_scene()[0]
 
     @property

@@ -56,7 +56,7 @@ function uavsMessage(o, k, t) {
   const uavs = [];
   for (let u = 1; u <= o.uavs; u++) {
     const m = 1 + ((k + u) % o.cells_x), n = 1 + (u % o.cells_y);
-    uavs.push({ id: u, m, n, heading: (90 * u) % 360,
+    uavs.push({ id: u, m, n, heading: u % 8, fov_radius_m: o.cell_size,
                 x: -o.cells_x * o.cell_size / 2 + (m - 0.5) * o.cell_size,
                 y: -o.cells_y * o.cell_size / 2 + (n - 0.5) * o.cell_size,
                 active: true, planned: [[m, n, 0]] });

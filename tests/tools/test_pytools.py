@@ -306,13 +306,16 @@ class LoadRunTest(unittest.TestCase):
         with self.assertRaises(KeyError):
             run.maps["fused"]
         self.assertEqual(len(run.uavs), 10 * 2)
-        self.assertEqual(list(run.uavs.columns), ["step", "t", "id", "m", "n", "x", "y", "heading", "active"])
+        self.assertEqual(list(run.uavs.columns), ["step", "t", "id", "m", "n", "x", "y", "heading", "active",
+                                                 "fov_radius_m"])
+        self.assertEqual(run.uavs.query("id == 2").heading.unique().tolist(), [2])
         self.assertEqual(run.recorded_links["maintained"].tolist(), [k % 2 == 0 for k in range(0, 30, 3)])
         self.assertEqual(run.recording_metadata["every_steps"], "3")
         with self.assertRaises(FileNotFoundError):
             swarmrun.load_run(os.path.join(d, "nothing"))
-        # the example of docs/PYTHON.md runs as printed on this folder
-        doc = open(os.path.join(ROOT, "docs", "PYTHON.md"), encoding="utf-8").read()
+        # the example of docs/RECORDING.md runs as printed on this folder
+        doc = open(os.path.join(ROOT, "docs", "RECORDING.md"), encoding="utf-8").read()
+        doc = doc[doc.index("## Reading a run from Python"):]
         example = re.search(r"```python\n(.*?)```", doc, re.S).group(1)
         self.assertIn('RUN = "runs/scenario1-seed1"', example)
         p = subprocess.run([PY, "-c", example.replace('"runs/scenario1-seed1"', repr(d))], cwd=ROOT,
