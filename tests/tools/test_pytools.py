@@ -408,7 +408,8 @@ class VideoTest(unittest.TestCase):
 
 
 class FormatTest(unittest.TestCase):
-    """--format svg|pdf: every figure of a run folder and of an experiment folder."""
+    """--format svg|pdf: every figure of a run folder and of an experiment folder (plot.main
+    in this process: one matplotlib start for all of them)."""
 
     def check_svg(self, path):
         root = ET.parse(path).getroot()
@@ -422,6 +423,19 @@ class FormatTest(unittest.TestCase):
         self.assertEqual(re.findall(rb"/Type /Pages /Kids \[[^\]]*\] /Count (\d+)", data), [b"1"], path)
         self.assertEqual(len(re.findall(rb"/Type /Page\b", data)), 1, path)
 
+    @staticmethod
+    def plot_main(*args):
+        import contextlib
+        import io
+        import plot
+        out, err = io.StringIO(), io.StringIO()
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                rc = plot.main(list(args))
+            except SystemExit as e:  # argparse
+                rc = e.code
+        return rc, out.getvalue().split(), err.getvalue()
+
     def test_formats(self):
         d = fresh("format")
         run = tiny_run(os.path.join(d, "run"), steps=30)
@@ -430,31 +444,31 @@ class FormatTest(unittest.TestCase):
                         ignore=shutil.ignore_patterns("plots"))
         made = {}
         for fmt in ("svg", "pdf"):
-            for folder in (run, exp):
+            for folder, extra in ((run, ["--times", "1,2"]), (exp, [])):
                 out = os.path.join(folder, f"plots_{fmt}")
-                p = plot(folder, "--format", fmt, "--out", out, "--times", "1,2") if folder == run else \
-                    plot(folder, "--format", fmt, "--out", out)
-                self.assertEqual(p.returncode, 0, p.stderr)
-                files = p.stdout.split()
+                rc, files, err = self.plot_main(folder, "--format", fmt, "--out", out, "--dpi", "50", *extra)
+                self.assertEqual(rc, 0, err)
                 self.assertTrue(files)
                 self.assertEqual(sorted(files), sorted(glob.glob(os.path.join(out, "*"))))
                 for f in files:
                     self.assertTrue(f.endswith("." + fmt), f)
                     (self.check_svg if fmt == "svg" else self.check_pdf)(f)
                 made[(fmt, folder)] = sorted(os.path.basename(f).rsplit(".", 1)[0] for f in files)
-        # the same figures in every format
+        # the same figures in every format, the names of the PNGs
         self.assertEqual(made[("svg", run)], ["snapshots", "timeseries"])
         self.assertEqual(made[("svg", exp)], made[("pdf", exp)])
-        self.assertIn("bars", made[("svg", exp)])
+        self.assertEqual(made[("svg", exp)], sorted(os.path.splitext(f)[0] for f in os.listdir(
+            os.path.join(ROOT, "docs", "results", "s51_revisit", "plots")) if f.endswith(".png")))
         # same input, same bytes (no dates, fixed SVG ids)
         for fmt in ("svg", "pdf"):
             again = os.path.join(run, f"again_{fmt}")
-            self.assertEqual(plot(run, "--format", fmt, "--out", again, "--times", "1,2").returncode, 0)
+            self.assertEqual(self.plot_main(run, "--format", fmt, "--out", again, "--times", "1,2", "--dpi", "50")[0], 0)
             for name in ("snapshots", "timeseries"):
                 self.assertEqual(open(os.path.join(again, f"{name}.{fmt}"), "rb").read(),
                                  open(os.path.join(run, f"plots_{fmt}", f"{name}.{fmt}"), "rb").read(), name)
-        p = plot(run, "--format", "jpg")
-        self.assertEqual(p.returncode, 2)
+        rc, _, err = self.plot_main(run, "--format", "jpg")
+        self.assertEqual(rc, 2)
+        self.assertIn("invalid choice: 'jpg'", err)
 
 
 if __name__ == "__main__":
