@@ -353,6 +353,16 @@ class LoadRunTest(unittest.TestCase):
         merged = run.uavs.merge(traj, left_on=["step", "id"], right_on=["step", "agent"])
         self.assertEqual(len(merged), len(traj))
         self.assertTrue(((merged.m_x == merged.m_y) & (merged.n_x == merged.n_y)).all())
+        # the project's writer's CRCs hold, and a damaged recording is refused
+        rec = os.path.join(d, "recording.mcap")
+        ci = run.recording.chunk_indexes[0]
+        bad = flipped(rec, os.path.join(os.path.dirname(d), "flipped.mcap"), ci.chunk_start_offset + ci.chunk_length // 2)
+        with self.assertRaisesRegex(McapError, "zstd|CRC mismatch"):
+            McapReader(bad).verify()
+        half = os.path.join(os.path.dirname(d), "half.mcap")
+        open(half, "wb").write(open(rec, "rb").read()[:os.path.getsize(rec) // 2])
+        with self.assertRaisesRegex(McapError, "truncated"):
+            McapReader(half)
 
 
 def rows_of(d, name):
