@@ -18,12 +18,10 @@ import math
 import os
 import re
 import shutil
-import struct
 import subprocess
 import sys
 import unittest
 import xml.etree.ElementTree as ET
-import zlib
 
 import numpy as np
 
@@ -31,7 +29,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 TOOLS = os.path.join(ROOT, "launch", "tools")
 sys.path.insert(0, TOOLS)
-import mcapread  # noqa: E402
 from mcapread import McapReader, McapError  # noqa: E402
 import swarmrun  # noqa: E402
 
