@@ -448,7 +448,8 @@ class McapReader:
                         m = _parse_message(c)
                         if ids is None or m.channel_id in ids:
                             found.append(m)
-            # messages outside chunks (a file may mix): only an unchunked file has them here
+            # a chunk-indexed file is read through its indexes only: a message outside every
+            # chunk (which no index lists; writers do not mix the two) is not returned
         else:
             found = [rec for op, rec in self._scan() if op == MESSAGE and (ids is None or rec.channel_id in ids)]
         found.sort(key=lambda m: m.log_time)  # stable: file order for ties
