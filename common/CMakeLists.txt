@@ -8,6 +8,7 @@ add_library(swarm_core
   src/metrics.cpp
   src/planner.cpp
   src/protocol.cpp
+  src/radio.cpp
   src/scenario.cpp
 )
 add_library(swarm::core ALIAS swarm_core)

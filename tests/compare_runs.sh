@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # compare_runs.sh RUN_DIR SIM_DIR: exit 0 when trajectories.csv, metrics.csv,
-# events.csv and links.csv of a run folder equal swarm-sim's byte for byte; prints one line per file
+# events.csv, links.csv and radio.csv of a run folder equal swarm-sim's byte for byte; prints one line per file
 # and, for a file that differs, its first differing lines (stderr).
 set -u
 (($# == 2)) || { echo "usage: $0 RUN_DIR SIM_DIR" >&2; exit 2; }
 status=0
-for f in trajectories.csv metrics.csv events.csv links.csv; do
+for f in trajectories.csv metrics.csv events.csv links.csv radio.csv; do
   if cmp -s "$1/$f" "$2/$f"; then
     echo "   $f identical ($(wc -l <"$2/$f") lines)"
   else

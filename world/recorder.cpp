@@ -84,12 +84,16 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const MissionConfig& 
   trajectories_ = open_or_throw(dir_ / "trajectories.csv");
   events_ = open_or_throw(dir_ / "events.csv");
   links_ = open_or_throw(dir_ / "links.csv");
+  radio_ = open_or_throw(dir_ / "radio.csv");
   metrics_ << "step,t_s,avg_uncertainty,deviation,deviation_literal,coverage,revisited_rate,lambda2,"
               "lambda2_maintained,min_distance_m,links,maintained_links,active_agents,targets_confirmed,"
               "messages_sent,messages_dropped\n";
   trajectories_ << "step,t_s,agent,m,n,cell_id,x_m,y_m,heading_deg,turn,plan_status\n";
   events_ << "step,t_s,event,agent,other,m,n,cell_id,detail\n";
   links_ << "step,a,b,maintained\n";
+  radio_ << "step,src,dst,attempted,delivered,lost_range,lost_fragment,lost_burst,lost_random,lost_queue,"
+            "lost_superseded,lost_partition,lost_cut,lost_jamming,bytes_sent,bytes_delivered,queue_shares,"
+            "queue_bytes,snr_db,delay_sum_steps,delay_max_steps\n";
   summary_.name = cfg.name;
   summary_.seed = cfg.seed;
   summary_.provenance = provenance;
@@ -106,6 +110,7 @@ RunRecorder::~RunRecorder() {
   trajectories_.flush();
   events_.flush();
   links_.flush();
+  radio_.flush();
 }
 
 void RunRecorder::record(const StepRecord& rec) {
@@ -122,6 +127,33 @@ void RunRecorder::record(const StepRecord& rec) {
     const bool kept = std::find(rec.maintained_edges.begin(), rec.maintained_edges.end(), Edge{a, b}) !=
                       rec.maintained_edges.end();
     links_ << m.step << ',' << a << ',' << b << ',' << (kept ? 1 : 0) << '\n';
+  }
+  // What each directed radio link carried (World::relay's LinkStat); snr_db is empty for
+  // the disk model.
+  RadioTotals& rt = summary_.radio;
+  for (const LinkStat& l : rec.link_stats) {
+    radio_ << m.step << ',' << l.src << ',' << l.dst << ',' << l.attempted << ',' << l.delivered << ','
+           << l.lost_range << ',' << l.lost_fragment << ',' << l.lost_burst << ',' << l.lost_random << ','
+           << l.lost_queue << ',' << l.lost_superseded << ',' << l.lost_partition << ',' << l.lost_cut << ','
+           << l.lost_jamming << ',' << l.bytes_sent << ',' << l.bytes_delivered << ',' << l.queue_shares << ','
+           << l.queue_bytes << ',' << (std::isfinite(l.snr_db) ? format_number(l.snr_db) : "") << ','
+           << l.delay_sum_steps << ',' << l.delay_max_steps << '\n';
+    rt.attempted += l.attempted;
+    rt.delivered += l.delivered;
+    rt.lost_range += l.lost_range;
+    rt.lost_fragment += l.lost_fragment;
+    rt.lost_burst += l.lost_burst;
+    rt.lost_random += l.lost_random;
+    rt.lost_queue += l.lost_queue;
+    rt.lost_superseded += l.lost_superseded;
+    rt.lost_partition += l.lost_partition;
+    rt.lost_cut += l.lost_cut;
+    rt.lost_jamming += l.lost_jamming;
+    rt.bytes_sent += l.bytes_sent;
+    rt.bytes_delivered += l.bytes_delivered;
+    rt.delay_sum_steps += l.delay_sum_steps;
+    rt.delay_max_steps = std::max(rt.delay_max_steps, l.delay_max_steps);
+    rt.queue_max_shares = std::max(rt.queue_max_shares, l.queue_shares);
   }
   for (const auto& r : rec.trajectory) {
     trajectories_ << r.step << ',' << format_number(r.step * dt_) << ',' << r.agent << ',' << r.pose.cell.m << ','
@@ -196,6 +228,7 @@ void RunRecorder::write_summary() {
   trajectories_.flush();
   events_.flush();
   links_.flush();
+  radio_.flush();
   // Write to a temporary and rename, so a crash never leaves half a summary.
   const auto tmp = dir_ / "summary.json.tmp";
   {
@@ -236,6 +269,26 @@ std::string summary_json(const RunSummary& s) {
   j["rejoin_events"] = s.rejoin_events;
   j["messages_sent"] = s.messages_sent;
   j["messages_dropped"] = s.messages_dropped;
+  {
+    const RadioTotals& r = s.radio;
+    j["radio"] = {{"attempted", r.attempted},
+                  {"delivered", r.delivered},
+                  {"lost_range", r.lost_range},
+                  {"lost_fragment", r.lost_fragment},
+                  {"lost_burst", r.lost_burst},
+                  {"lost_random", r.lost_random},
+                  {"lost_queue", r.lost_queue},
+                  {"lost_superseded", r.lost_superseded},
+                  {"lost_partition", r.lost_partition},
+                  {"lost_cut", r.lost_cut},
+                  {"lost_jamming", r.lost_jamming},
+                  {"bytes_sent", r.bytes_sent},
+                  {"bytes_delivered", r.bytes_delivered},
+                  {"delay_mean_steps", r.delivered ? json_number(static_cast<double>(r.delay_sum_steps) / r.delivered)
+                                                   : json(nullptr)},
+                  {"delay_max_steps", r.delay_max_steps},
+                  {"queue_max_shares", r.queue_max_shares}};
+  }
   j["all_targets_confirmed"] = s.all_confirmed();
   j["targets"] = json::array();
   for (const auto& t : s.targets)

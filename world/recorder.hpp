@@ -1,5 +1,5 @@
 // The run folder of DESIGN.md sec. 6: config.yaml, metrics.csv, trajectories.csv,
-// events.csv and summary.json. Rows are written as steps finish, so a run stopped by
+// events.csv, links.csv, radio.csv and summary.json. Rows are written as steps finish, so a run stopped by
 // Ctrl-C or a failure still leaves every finished step and a summary saying why.
 #pragma once
 
@@ -34,6 +34,17 @@ struct Provenance {
   std::string host;
 };
 
+/// Totals of radio.csv over the mission (summary.json "radio").
+struct RadioTotals {
+  std::uint64_t attempted = 0, delivered = 0;
+  std::uint64_t lost_range = 0, lost_fragment = 0, lost_burst = 0, lost_random = 0, lost_queue = 0,
+                lost_superseded = 0, lost_partition = 0, lost_cut = 0, lost_jamming = 0;
+  std::uint64_t bytes_sent = 0, bytes_delivered = 0;
+  std::uint64_t delay_sum_steps = 0;
+  std::uint32_t delay_max_steps = 0;
+  std::uint32_t queue_max_shares = 0;
+};
+
 struct RunSummary {
   std::string name;
   std::uint64_t seed = 0;
@@ -54,6 +65,7 @@ struct RunSummary {
   int false_confirmations = 0;
   int lost_events = 0, rejoin_events = 0;
   std::uint64_t messages_sent = 0, messages_dropped = 0;
+  RadioTotals radio;
   std::vector<TargetOutcome> targets;
   std::map<std::string, std::uint64_t> rejections;
   std::map<std::string, double> extra;  ///< process-level figures (wall time, ...)
@@ -96,7 +108,7 @@ class RunRecorder {
   std::filesystem::path dir_;
   double dt_;
   int cells_x_;
-  std::ofstream metrics_, trajectories_, events_, links_;
+  std::ofstream metrics_, trajectories_, events_, links_, radio_;
   RunSummary summary_;
   bool have_row_ = false;
   bool ended_ = false;  ///< events.csv has its mission_end row

@@ -8,6 +8,7 @@
 #include "swarm/graph.hpp"
 #include "swarm/maps.hpp"
 #include "swarm/metrics.hpp"
+#include "swarm/radio.hpp"
 #include "swarm/rng.hpp"
 
 namespace swarm {
@@ -75,7 +76,11 @@ std::vector<SensorReading> World::sense() {
   if (done()) throw std::logic_error("World::sense after the mission ended");
   std::vector<SensorReading> out;
   hits_.push_back({step_, {}});
-  while (hits_.size() > static_cast<std::size_t>(cfg_.comm.delay_steps) + 1) hits_.pop_front();
+  // Kept while a share of that step may still be delivered: delay_steps, and the oldest
+  // share in a transmit queue.
+  const std::uint32_t needed = std::min(step_, oldest_queued_);
+  while (hits_.size() > 1 && hits_.front().first + static_cast<std::uint32_t>(cfg_.comm.delay_steps) < needed)
+    hits_.pop_front();
   for (auto& d : delivered_) d.clear();
   for (int id : active_agents()) {
     SensorReading r;
@@ -104,9 +109,101 @@ std::vector<SensorReading> World::sense() {
   return out;
 }
 
+/// The scheduled events of comm.events active at this step (start_s <= t < end_s): the
+/// partitions' groups, the cut links, and per UAV the probability that a jamming region
+/// it is in lets a share through (the product over the regions holding it).
+void World::step_events() {
+  const int n = cfg_.team.size;
+  const double t = step_ * cfg_.time.dt_s;
+  partition_groups_.clear();
+  cut_.assign(static_cast<std::size_t>(n) * n, 0);
+  jam_pass_.assign(n, 1.0);
+  for (const auto& e : cfg_.comm.events) {
+    if (!(t >= e.start_s && t < e.end_s)) continue;
+    switch (e.type) {
+      case CommEventKind::Partition: {
+        std::vector<int> group(n, -1);  // the UAVs no group names form one more group
+        for (std::size_t g = 0; g < e.groups.size(); ++g)
+          for (int id : e.groups[g]) group[id - 1] = static_cast<int>(g);
+        partition_groups_.push_back(std::move(group));
+        break;
+      }
+      case CommEventKind::Cut:
+        for (const auto& l : e.links) {
+          cut_[(l[0] - 1) * n + l[1] - 1] = 1;
+          if (e.both_directions) cut_[(l[1] - 1) * n + l[0] - 1] = 1;
+        }
+        break;
+      case CommEventKind::Jam:
+        for (int id = 1; id <= n; ++id) {
+          const Vec2 p = grid_.centre(poses_[id - 1].cell);
+          const bool inside = e.shape == JamShape::Disk
+                                  ? std::hypot(p.x - e.x_m, p.y - e.y_m) <= e.radius_m
+                                  : p.x >= e.x_min_m && p.x <= e.x_max_m && p.y >= e.y_min_m && p.y <= e.y_max_m;
+          if (inside) jam_pass_[id - 1] *= 1 - e.loss_prob;
+        }
+        break;
+    }
+  }
+}
+
+/// The Gilbert-Elliott state of every directed link, advanced once per step (whether or
+/// not the link carries anything, so the state is a function of seed and step alone): at
+/// step 0 drawn from the steady state p / (p + r), then good -> bad with p, bad -> good
+/// with r.
+void World::advance_bursts() {
+  const LinkConfig& l = cfg_.comm.link;
+  const int n = cfg_.team.size;
+  while (bursts_at_ < static_cast<std::int64_t>(step_)) {
+    const auto k = static_cast<std::uint64_t>(++bursts_at_);
+    for (int src = 1; src <= n; ++src)
+      for (int dst = 1; dst <= n; ++dst) {
+        if (src == dst) continue;
+        LinkState& st = link_state_[(src - 1) * n + dst - 1];
+        const double u = counter_uniform(cfg_.seed, Purpose::LinkBurstState, k, src, dst);
+        st.bad = k == 0 ? u < ge_bad_fraction(l.ge_p, l.ge_r) : st.bad ? !(u < l.ge_r) : u < l.ge_p;
+      }
+  }
+}
+
+/// What happens to share s on the directed link src -> dst when it is transmitted at this
+/// step (its age = step - s.step selects the draws, rng.hpp): the first cause that
+/// applies, in the order of LinkStat, or Delivered. `snr` is the link's SNR of the step
+/// (log_distance).
+World::Fate World::decide(const Share& s, int src, int dst, double snr) const {
+  const int n = cfg_.team.size;
+  const CommConfig& c = cfg_.comm;
+  const LinkConfig& l = c.link;
+  const std::uint64_t cell = static_cast<std::uint64_t>(dst) + 65 * (step_ - s.step);
+  const auto u = [&](Purpose p) { return counter_uniform(cfg_.seed, p, step_, src, cell); };
+  if (cut_[(src - 1) * n + dst - 1]) return Fate::Cut;
+  for (const auto& group : partition_groups_)
+    if (group[src - 1] != group[dst - 1]) return Fate::Partition;
+  if (l.model == LinkModel::Disk) {
+    const Vec2 ps = grid_.centre(poses_[src - 1].cell), pd = grid_.centre(poses_[dst - 1].cell);
+    if (std::hypot(ps.x - pd.x, ps.y - pd.y) > c.range_m) return Fate::Range;
+  } else {
+    const double ber = bit_error_rate(l.modulation, std::pow(10.0, snr / 10));
+    if (u(Purpose::LinkFragment) < share_error_rate(ber, wire_bytes(s), l.mtu_bytes, l.header_bytes))
+      return Fate::Fragment;
+  }
+  const double jam = jam_pass_[src - 1] * jam_pass_[dst - 1];
+  if (jam < 1 && !(u(Purpose::LinkJam) < jam)) return Fate::Jamming;
+  if (l.ge_p > 0) {
+    const double pass = link_state_[(src - 1) * n + dst - 1].bad ? l.ge_h : l.ge_k;
+    if (!(u(Purpose::LinkBurstLoss) < pass)) return Fate::Burst;
+  }
+  if (c.loss_prob > 0 && u(Purpose::LinkLoss) < c.loss_prob) return Fate::Random;
+  for (const auto& p : l.pairs)
+    if (p.src == src && p.dst == dst && p.loss_prob > 0 && u(Purpose::LinkPairLoss) < p.loss_prob) return Fate::Random;
+  return Fate::Delivered;
+}
+
 std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
   const int n = cfg_.team.size;
-  std::vector<const Share*> valid(n, nullptr);
+  const CommConfig& c = cfg_.comm;
+  const LinkConfig& l = c.link;
+  std::vector<std::shared_ptr<const Share>> valid(n);
   for (const auto& s : shares) {
     const int id = static_cast<int>(s.src);
     if (const auto why = check_message(s, shape_); why != RejectReason::Ok) { reject(MessageKind::Share, why, id); continue; }
@@ -114,51 +211,139 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
     if (s.step != step_) { reject(MessageKind::Share, RejectReason::WrongStep, id); continue; }
     if (valid[id - 1]) { reject(MessageKind::Share, RejectReason::Duplicate, id); continue; }
     if (!(s.pose == poses_[id - 1])) { reject(MessageKind::Share, RejectReason::BadPose, id); continue; }
-    valid[id - 1] = &s;
+    valid[id - 1] = std::make_shared<const Share>(s);
     last_links_[id - 1] = s.links;
   }
+  if (link_state_.empty()) link_state_.resize(static_cast<std::size_t>(n) * n);
+  step_events();
+  if (l.ge_p > 0) advance_bursts();
 
   // One LinkStat per directed link between active UAVs, in (src, dst) order.
   const std::vector<int> active = active_agents();
   link_stats_.clear();
   std::vector<int> stat_at(static_cast<std::size_t>(n) * n, -1);  // (src-1)*n + dst-1
+  const bool log_distance = l.model == LinkModel::LogDistance;
   for (int src : active)
     for (int dst : active)
       if (src != dst) {
         stat_at[(src - 1) * n + dst - 1] = static_cast<int>(link_stats_.size());
-        link_stats_.push_back(LinkStat{.src = src, .dst = dst});
+        LinkStat ls{.src = src, .dst = dst};
+        ls.snr_db = std::numeric_limits<double>::quiet_NaN();
+        if (log_distance) {
+          // The SNR of the step: path loss from the world's poses, the pair's extra loss,
+          // and the shadowing draw of (step, src, dst).
+          const Vec2 ps = grid_.centre(poses_[src - 1].cell), pd = grid_.centre(poses_[dst - 1].cell);
+          double loss = path_loss_db(std::hypot(ps.x - pd.x, ps.y - pd.y), l.path_loss_d0_db, l.d0_m, l.exponent);
+          for (const auto& p : l.pairs)
+            if (p.src == src && p.dst == dst) loss += p.extra_path_loss_db;
+          const double x = l.shadowing_sigma_db > 0
+                               ? l.shadowing_sigma_db *
+                                     standard_normal(counter_uniform(cfg_.seed, Purpose::LinkShadowing, step_, src, dst),
+                                                     counter_uniform(cfg_.seed, Purpose::LinkShadowing, step_, src,
+                                                                     dst + 65 * 65))
+                               : 0.0;
+          ls.snr_db = snr_db(l.tx_power_dbm, loss, x, l.noise_floor_dbm, l.processing_gain_db);
+        }
+        link_stats_.push_back(ls);
       }
   const auto stat = [&](int src, int dst) -> LinkStat* {
     const int i = stat_at[(src - 1) * n + dst - 1];
     return i < 0 ? nullptr : &link_stats_[i];
   };
+  const auto count_loss = [&](LinkStat& ls, Fate f) {
+    ++dropped_this_step_;
+    switch (f) {
+      case Fate::Range: ++ls.lost_range; break;
+      case Fate::Fragment: ++ls.lost_fragment; break;
+      case Fate::Burst: ++ls.lost_burst; break;
+      case Fate::Random: ++ls.lost_random; break;
+      case Fate::Partition: ++ls.lost_partition; break;
+      case Fate::Cut: ++ls.lost_cut; break;
+      case Fate::Jamming: ++ls.lost_jamming; break;
+      case Fate::Delivered: break;
+    }
+  };
 
+  // A link whose end is not active does not transmit: its queue is dropped (counted in
+  // messages_dropped; it has no LinkStat row).
+  const bool capped = l.bitrate_bps > 0;
+  if (capped)
+    for (int src = 1; src <= n; ++src)
+      for (int dst = 1; dst <= n; ++dst)
+        if (src != dst && (lost_[src - 1] || lost_[dst - 1])) {
+          LinkState& st = link_state_[(src - 1) * n + dst - 1];
+          dropped_this_step_ += st.queue.size();
+          st.queue.clear();
+          st.queue_bytes = 0;
+        }
+  const double budget = capped ? bytes_per_step(l.bitrate_bps, cfg_.time.dt_s) : 0;
   std::vector<Inbox> now;
   for (int dst : active) {
     Inbox box;
     box.step = step_;
     box.dst = static_cast<std::uint32_t>(dst);
-    const Vec2 pd = grid_.centre(poses_[dst - 1].cell);
     for (int src = 1; src <= n; ++src) {
-      if (src == dst || !valid[src - 1]) continue;
-      ++sent_this_step_;
-      const Vec2 ps = grid_.centre(poses_[src - 1].cell);
-      const bool in_range = std::hypot(ps.x - pd.x, ps.y - pd.y) <= cfg_.comm.range_m;
-      const bool lost = cfg_.comm.loss_prob > 0 &&
-                        counter_uniform(cfg_.seed, Purpose::LinkLoss, step_, src, dst) < cfg_.comm.loss_prob;
-      LinkStat& ls = *stat(src, dst);
-      ++ls.attempted;
-      ls.bytes_sent += wire_bytes(*valid[src - 1]);
-      if (!in_range || lost) {
-        ++dropped_this_step_;
-        ++(in_range ? ls.lost_random : ls.lost_range);
-        continue;
+      if (src == dst) continue;
+      LinkStat* ls = stat(src, dst);
+      if (valid[src - 1]) {
+        ++sent_this_step_;
+        const std::uint64_t wire = wire_bytes(*valid[src - 1]);
+        ++ls->attempted;
+        ls->bytes_sent += wire;
+        if (!capped) {
+          const Fate f = decide(*valid[src - 1], src, dst, ls->snr_db);
+          if (f == Fate::Delivered) box.shares.push_back(*valid[src - 1]);
+          else count_loss(*ls, f);
+          continue;
+        }
+        // Bitrate cap: the share joins the link's transmit queue, or is tail-dropped.
+        LinkState& st = link_state_[(src - 1) * n + dst - 1];
+        if ((l.queue_limit_shares > 0 && st.queue.size() >= static_cast<std::size_t>(l.queue_limit_shares)) ||
+            (l.queue_limit_bytes > 0 && st.queue_bytes + wire > static_cast<std::uint64_t>(l.queue_limit_bytes))) {
+          ++dropped_this_step_;
+          ++ls->lost_queue;
+        } else {
+          st.queue.push_back({valid[src - 1], wire, static_cast<double>(air_bytes(wire, l.mtu_bytes, l.header_bytes))});
+          st.queue_bytes += wire;
+        }
       }
-      box.shares.push_back(*valid[src - 1]);
+      if (!capped || !ls) continue;
+      // Transmit for one step: the head of the queue takes the budget until it is spent;
+      // a share whose last byte leaves now is decided now. Of those that get through, the
+      // newest is delivered (an inbox holds one share per src), the older are superseded.
+      LinkState& st = link_state_[(src - 1) * n + dst - 1];
+      double left = budget;
+      std::shared_ptr<const Share> newest;
+      while (!st.queue.empty() && left > 0) {
+        Queued& q = st.queue.front();
+        const double used = std::min(left, q.air_left);
+        q.air_left -= used;
+        left -= used;
+        if (q.air_left > 0) break;
+        const Fate f = decide(*q.share, src, dst, ls->snr_db);
+        if (f == Fate::Delivered) {
+          if (newest) {
+            ++dropped_this_step_;
+            ++ls->lost_superseded;
+          }
+          newest = q.share;
+        } else {
+          count_loss(*ls, f);
+        }
+        st.queue_bytes -= q.wire;
+        st.queue.pop_front();
+      }
+      if (newest) box.shares.push_back(*newest);
+      ls->queue_shares = static_cast<std::uint32_t>(st.queue.size());
+      ls->queue_bytes = st.queue_bytes;
     }
     now.push_back(std::move(box));
   }
-  // What each agent receives this step, for the confirmation credit.
+  oldest_queued_ = UINT32_MAX;
+  if (capped)
+    for (const auto& st : link_state_)
+      if (!st.queue.empty()) oldest_queued_ = std::min(oldest_queued_, st.queue.front().share->step);
+  // What each agent receives this step, for the confirmation credit and the delay.
   const auto note_delivered = [&](const std::vector<Inbox>& boxes) {
     for (const auto& b : boxes)
       for (const auto& sh : b.shares) {
@@ -166,11 +351,14 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
         if (LinkStat* ls = stat(static_cast<int>(sh.src), static_cast<int>(b.dst))) {
           ++ls->delivered;
           ls->bytes_delivered += wire_bytes(sh);
+          const std::uint32_t delay = step_ - sh.step;
+          ls->delay_sum_steps += delay;
+          ls->delay_max_steps = std::max(ls->delay_max_steps, delay);
         }
       }
     return boxes;
   };
-  if (cfg_.comm.delay_steps == 0) {
+  if (c.delay_steps == 0) {
     note_delivered(now);
     return now;
   }
@@ -183,12 +371,12 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
     Inbox box;
     box.step = step_;
     box.dst = static_cast<std::uint32_t>(dst);
-    if (static_cast<int>(delayed_.size()) > cfg_.comm.delay_steps)
+    if (static_cast<int>(delayed_.size()) > c.delay_steps)
       for (auto& old : delayed_.front())
         if (static_cast<int>(old.dst) == dst) box.shares = std::move(old.shares);
     out.push_back(std::move(box));
   }
-  if (static_cast<int>(delayed_.size()) > cfg_.comm.delay_steps) delayed_.pop_front();
+  if (static_cast<int>(delayed_.size()) > c.delay_steps) delayed_.pop_front();
   note_delivered(out);
   return out;
 }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,17 +76,33 @@ struct TrajectoryRow {
   PlanStatus plan;
 };
 
-/// What one directed radio link src -> dst carried in a step (links.csv, summary.json
-/// "links"). Only links between two active UAVs appear.
+/// What one directed radio link src -> dst carried in a step (radio.csv, summary.json
+/// "radio"; docs/CONFIG.md, "Link statistics"). Only links between two active UAVs appear.
+/// Every share offered is, in the step it is decided, delivered or lost for one cause
+/// (checked in this order: cut, partition, range or fragment, jamming, burst, i.i.d.;
+/// queue at enqueue, superseded when a newer share of the same src completes in the same
+/// step); shares still in the queue are in neither.
 struct LinkStat {
   int src = 0;
   int dst = 0;
   std::uint32_t attempted = 0;   ///< shares src offered to dst this step
   std::uint32_t delivered = 0;   ///< shares handed to dst this step (older ones included)
   std::uint32_t lost_range = 0;  ///< beyond R_c (disk model)
-  std::uint32_t lost_random = 0; ///< comm.loss_prob (i.i.d.)
+  std::uint32_t lost_random = 0; ///< comm.loss_prob and comm.link.pairs[].loss_prob (i.i.d.)
+  std::uint32_t lost_fragment = 0;    ///< a fragment in error (log_distance: SNR -> BER -> PER)
+  std::uint32_t lost_burst = 0;       ///< Gilbert-Elliott overlay
+  std::uint32_t lost_queue = 0;       ///< tail drop: the transmit queue was full
+  std::uint32_t lost_superseded = 0;  ///< transmitted, but a newer share of src completed in the same step
+  std::uint32_t lost_partition = 0;   ///< comm.events partition
+  std::uint32_t lost_cut = 0;         ///< comm.events cut
+  std::uint32_t lost_jamming = 0;     ///< comm.events jam region holding src or dst
   std::uint64_t bytes_sent = 0;       ///< wire_bytes of the attempted shares
   std::uint64_t bytes_delivered = 0;  ///< wire_bytes of the delivered shares
+  std::uint32_t queue_shares = 0;     ///< waiting in the transmit queue after this step
+  std::uint64_t queue_bytes = 0;      ///< their wire_bytes
+  double snr_db = 0;                  ///< log_distance: the SNR of the step (shadowing drawn); disk: NaN
+  std::uint64_t delay_sum_steps = 0;  ///< over the delivered shares: delivery step - share step
+  std::uint32_t delay_max_steps = 0;
 };
 
 struct StepRecord {
@@ -192,6 +209,28 @@ class World {
   std::vector<std::vector<std::pair<int, std::uint32_t>>> delivered_;
   std::vector<std::vector<std::uint32_t>> last_links_;    // maintained links per agent (from shares)
   std::deque<std::vector<Inbox>> delayed_;                // inboxes waiting for delivery
+  // The link model's state per directed link (src-1)*n + dst-1: the Gilbert-Elliott state
+  // and the transmit queue (docs/CONFIG.md, "Link models").
+  struct Queued {
+    std::shared_ptr<const Share> share;
+    std::uint64_t wire = 0;   // wire_bytes(share)
+    double air_left = 0;      // bytes still to transmit, headers included
+  };
+  struct LinkState {
+    bool bad = false;
+    std::deque<Queued> queue;
+    std::uint64_t queue_bytes = 0;
+  };
+  enum class Fate { Delivered, Range, Fragment, Burst, Random, Partition, Cut, Jamming };
+  Fate decide(const Share& s, int src, int dst, double snr) const;
+  void advance_bursts();
+  void step_events();
+  std::vector<LinkState> link_state_;
+  std::int64_t bursts_at_ = -1;       // the step the Gilbert-Elliott states are for
+  std::uint32_t oldest_queued_ = UINT32_MAX;  // step of the oldest share in any queue
+  std::vector<std::uint8_t> cut_;     // this step: (src-1)*n + dst-1 cut
+  std::vector<double> jam_pass_;      // this step: per UAV, P(no jam loss) for its links
+  std::vector<std::vector<int>> partition_groups_;  // this step, per active partition: group per UAV id - 1
   std::vector<LinkStat> link_stats_;                      // of this step's relay()
   std::uint64_t sent_this_step_ = 0, dropped_this_step_ = 0;
   std::uint64_t total_sent_ = 0, total_dropped_ = 0;

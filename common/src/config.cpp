@@ -37,10 +37,61 @@ template <class V> void visit(V& v, SensorConfig& c) {
   v("p_detect", c.p_detect);
   v("p_false", c.p_false);
 }
+template <class V> void visit(V& v, LinkPairConfig& c) {
+  v("src", c.src);
+  v("dst", c.dst);
+  v("extra_path_loss_db", c.extra_path_loss_db);
+  v("loss_prob", c.loss_prob);
+}
+template <class V> void visit(V& v, LinkConfig& c) {
+  v("model", c.model);
+  v("tx_power_dbm", c.tx_power_dbm);
+  v("path_loss_d0_db", c.path_loss_d0_db);
+  v("d0_m", c.d0_m);
+  v("exponent", c.exponent);
+  v("shadowing_sigma_db", c.shadowing_sigma_db);
+  v("noise_floor_dbm", c.noise_floor_dbm);
+  v("processing_gain_db", c.processing_gain_db);
+  v("modulation", c.modulation);
+  v("mtu_bytes", c.mtu_bytes);
+  v("header_bytes", c.header_bytes);
+  v("bitrate_bps", c.bitrate_bps);
+  v("queue_limit_shares", c.queue_limit_shares);
+  v("queue_limit_bytes", c.queue_limit_bytes);
+  v("ge_p", c.ge_p);
+  v("ge_r", c.ge_r);
+  v("ge_h", c.ge_h);
+  v("ge_k", c.ge_k);
+  v("pairs", c.pairs);
+}
+template <class V> void visit(V& v, CommEventConfig& c) {
+  v("type", c.type);
+  v("start_s", c.start_s);
+  v("end_s", c.end_s);
+  v("groups", c.groups);
+  v("links", c.links);
+  v("both_directions", c.both_directions);
+  v("shape", c.shape);
+  v("x_m", c.x_m);
+  v("y_m", c.y_m);
+  v("radius_m", c.radius_m);
+  v("x_min_m", c.x_min_m);
+  v("y_min_m", c.y_min_m);
+  v("x_max_m", c.x_max_m);
+  v("y_max_m", c.y_max_m);
+  v("loss_prob", c.loss_prob);
+}
 template <class V> void visit(V& v, CommConfig& c) {
   v("range_m", c.range_m);
   v("loss_prob", c.loss_prob);
   v("delay_steps", c.delay_steps);
+  // A preset sets every comm.link key when it is read (file or --set); comm.link keys
+  // read after it (below, or in a later --set) override single values.
+  v("radio", c.radio);
+  if constexpr (requires { v.given("radio"); })
+    if (v.given("radio")) c.link = radio_preset(c.radio);
+  v("link", c.link);
+  v("events", c.events);
 }
 template <class V> void visit(V& v, MapConfig& c) {
   v("prior_p", c.prior_p);
@@ -128,6 +179,31 @@ template <> struct EnumNames<Case2Scope> {
 template <> struct EnumNames<ConnectivityMode> {
   static constexpr std::pair<ConnectivityMode, const char*> table[] = {
       {ConnectivityMode::Mst, "mst"}, {ConnectivityMode::Full, "full"}, {ConnectivityMode::None, "none"}};
+};
+template <> struct EnumNames<LinkModel> {
+  static constexpr std::pair<LinkModel, const char*> table[] = {{LinkModel::Disk, "disk"},
+                                                                 {LinkModel::LogDistance, "log_distance"}};
+};
+template <> struct EnumNames<Modulation> {
+  static constexpr std::pair<Modulation, const char*> table[] = {{Modulation::Bpsk, "bpsk"},
+                                                                  {Modulation::Qpsk, "qpsk"},
+                                                                  {Modulation::Qam16, "qam16"},
+                                                                  {Modulation::Qam64, "qam64"},
+                                                                  {Modulation::Fsk, "fsk"}};
+};
+template <> struct EnumNames<RadioPreset> {
+  static constexpr std::pair<RadioPreset, const char*> table[] = {{RadioPreset::None, "none"},
+                                                                   {RadioPreset::SikTelemetry, "sik_telemetry"},
+                                                                   {RadioPreset::EspNow, "esp_now"},
+                                                                   {RadioPreset::LoraSf7, "lora_sf7"},
+                                                                   {RadioPreset::Wifi80211a, "wifi_80211a"}};
+};
+template <> struct EnumNames<CommEventKind> {
+  static constexpr std::pair<CommEventKind, const char*> table[] = {
+      {CommEventKind::Partition, "partition"}, {CommEventKind::Cut, "cut"}, {CommEventKind::Jam, "jam"}};
+};
+template <> struct EnumNames<JamShape> {
+  static constexpr std::pair<JamShape, const char*> table[] = {{JamShape::Disk, "disk"}, {JamShape::Rect, "rect"}};
 };
 template <> struct EnumNames<Placement> {
   static constexpr std::pair<Placement, const char*> table[] = {{Placement::Table, "table"},
@@ -365,6 +441,9 @@ class Reader {
     read(child, join(path_, key), field);
   }
 
+  /// The key is in this mapping (what a preset needs to know: it was read just now).
+  bool given(const char* key) const { return static_cast<bool>(node_[key]); }
+
   void finish() const {
     for (const auto& kv : node_) {
       const std::string key = kv.first.Scalar();  // ShapeCheck: keys are scalars
@@ -397,7 +476,7 @@ class Reader {
       T items;
       for (std::size_t i = 0; i < n.size(); ++i) {
         typename T::value_type item{};
-        read_struct(n[i], field + "[" + std::to_string(i) + "]", origin_, item);
+        read(n[i], field + "[" + std::to_string(i) + "]", item);
         items.push_back(item);
       }
       out = std::move(items);
@@ -473,7 +552,7 @@ class Writer {
     if constexpr (is_vector<T>::value) {
       out_ << YAML::BeginSeq;
       for (auto& item : v) {
-        out_ << YAML::Flow;
+        if constexpr (!std::is_arithmetic_v<typename T::value_type>) out_ << YAML::Flow;
         write(item);
       }
       out_ << YAML::EndSeq;
@@ -511,6 +590,103 @@ void require_range(double v, double lo, double hi, const std::string& field, con
   require(v >= lo && v <= hi, field, v, os.str());
 }
 
+// comm.link and comm.events (docs/CONFIG.md, "Link models" and "Scheduled events").
+void validate_link(const MissionConfig& m) {
+  const LinkConfig& l = m.comm.link;
+  const int n = m.team.size;
+  require_range(l.tx_power_dbm, -100, 100, "comm.link.tx_power_dbm");
+  require_range(l.path_loss_d0_db, -100, 300, "comm.link.path_loss_d0_db");
+  require(l.d0_m > 0 && l.d0_m <= 1e6, "comm.link.d0_m", l.d0_m, "must be in (0, 1e6]");
+  require_range(l.exponent, 0, 10, "comm.link.exponent");
+  require_range(l.shadowing_sigma_db, 0, 50, "comm.link.shadowing_sigma_db");
+  require_range(l.noise_floor_dbm, -250, 100, "comm.link.noise_floor_dbm");
+  require_range(l.processing_gain_db, 0, 60, "comm.link.processing_gain_db");
+  require(l.mtu_bytes >= 1 && l.mtu_bytes <= 65536, "comm.link.mtu_bytes", l.mtu_bytes, "must be in [1, 65536]");
+  require(l.header_bytes >= 0 && l.header_bytes <= 65536, "comm.link.header_bytes", l.header_bytes,
+          "must be in [0, 65536]");
+  require(l.bitrate_bps == 0 || (l.bitrate_bps >= 1 && l.bitrate_bps <= 1e12), "comm.link.bitrate_bps",
+          l.bitrate_bps, "must be 0 (no cap) or in [1, 1e12]");
+  require(l.queue_limit_shares >= 0 && l.queue_limit_shares <= 1'000'000, "comm.link.queue_limit_shares",
+          l.queue_limit_shares, "must be in [0, 1000000] (0: no limit)");
+  require(l.queue_limit_bytes >= 0 && l.queue_limit_bytes <= (std::int64_t{1} << 40), "comm.link.queue_limit_bytes",
+          static_cast<double>(l.queue_limit_bytes), "must be in [0, 2^40] (0: no limit)");
+  require_range(l.ge_p, 0, 1, "comm.link.ge_p", "a probability");
+  require(l.ge_r > 0 && l.ge_r <= 1, "comm.link.ge_r", l.ge_r,
+          "must be in (0, 1] (a probability; 0 would keep a link bad for ever)");
+  require_range(l.ge_h, 0, 1, "comm.link.ge_h", "a probability");
+  require_range(l.ge_k, 0, 1, "comm.link.ge_k", "a probability");
+  std::set<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < l.pairs.size(); ++i) {
+    const auto& p = l.pairs[i];
+    const std::string f = "comm.link.pairs[" + std::to_string(i) + "]";
+    require(p.src >= 1 && p.src <= n, f + ".src", p.src, "must name a UAV: in [1, team.size]");
+    require(p.dst >= 1 && p.dst <= n, f + ".dst", p.dst, "must name a UAV: in [1, team.size]");
+    require(p.src != p.dst, f + ".dst", p.dst, "must differ from src (a directed link between two UAVs)");
+    require(pairs.insert({p.src, p.dst}).second, f + ".dst", p.dst, "one override per directed link (src, dst)");
+    require_range(p.extra_path_loss_db, -100, 300, f + ".extra_path_loss_db");
+    require_range(p.loss_prob, 0, 1, f + ".loss_prob", "a probability");
+  }
+  const double mission_s = m.time.max_steps * m.time.dt_s;
+  const CommEventConfig none;
+  for (std::size_t i = 0; i < m.comm.events.size(); ++i) {
+    const auto& e = m.comm.events[i];
+    const std::string f = "comm.events[" + std::to_string(i) + "]";
+    require(e.start_s >= 0 && e.start_s < mission_s, f + ".start_s", e.start_s,
+            "must be in [0, time.max_steps * time.dt_s) (inside the mission)");
+    require(e.end_s > e.start_s && e.end_s <= mission_s, f + ".end_s", e.end_s,
+            "must be in (start_s, time.max_steps * time.dt_s] (inside the mission)");
+    const bool partition = e.type == CommEventKind::Partition, cut = e.type == CommEventKind::Cut,
+               jam = e.type == CommEventKind::Jam;
+    require(partition || e.groups.empty(), f + ".groups", static_cast<double>(e.groups.size()),
+            "only a partition has groups");
+    require(cut || e.links.empty(), f + ".links", static_cast<double>(e.links.size()), "only a cut has links");
+    if (partition) {
+      require(!e.groups.empty(), f + ".groups", 0, "a partition needs at least one group");
+      std::set<int> seen;
+      for (std::size_t g = 0; g < e.groups.size(); ++g)
+        for (std::size_t k = 0; k < e.groups[g].size(); ++k) {
+          const int id = e.groups[g][k];
+          const std::string fg = f + ".groups[" + std::to_string(g) + "][" + std::to_string(k) + "]";
+          require(id >= 1 && id <= n, fg, id, "must name a UAV: in [1, team.size]");
+          require(seen.insert(id).second, fg, id, "a UAV belongs to one group at most");
+        }
+    }
+    if (cut) {
+      require(!e.links.empty(), f + ".links", 0, "a cut needs at least one [src, dst] link");
+      for (std::size_t k = 0; k < e.links.size(); ++k) {
+        const std::string fl = f + ".links[" + std::to_string(k) + "]";
+        require(e.links[k].size() == 2, fl, static_cast<double>(e.links[k].size()),
+                "a link is two UAV ids [src, dst]");
+        for (int id : e.links[k]) require(id >= 1 && id <= n, fl, id, "must name a UAV: in [1, team.size]");
+        require(e.links[k][0] != e.links[k][1], fl, e.links[k][1], "src and dst must differ");
+      }
+    }
+    if (jam) {
+      require_range(e.loss_prob, 0, 1, f + ".loss_prob", "a probability");
+      if (e.shape == JamShape::Disk) {
+        require(e.radius_m > 0 && e.radius_m <= 1e9, f + ".radius_m", e.radius_m, "must be in (0, 1e9] (a jam disk)");
+        require_range(e.x_m, -1e9, 1e9, f + ".x_m");
+        require_range(e.y_m, -1e9, 1e9, f + ".y_m");
+      } else {
+        require_range(e.x_min_m, -1e9, 1e9, f + ".x_min_m");
+        require_range(e.y_min_m, -1e9, 1e9, f + ".y_min_m");
+        require(e.x_max_m > e.x_min_m && e.x_max_m <= 1e9, f + ".x_max_m", e.x_max_m,
+                "must be in (x_min_m, 1e9] (a jam rectangle)");
+        require(e.y_max_m > e.y_min_m && e.y_max_m <= 1e9, f + ".y_max_m", e.y_max_m,
+                "must be in (y_min_m, 1e9] (a jam rectangle)");
+      }
+    } else {
+      const bool jam_default = e.shape == none.shape && e.x_m == none.x_m && e.y_m == none.y_m &&
+                               e.radius_m == none.radius_m && e.x_min_m == none.x_min_m &&
+                               e.y_min_m == none.y_min_m && e.x_max_m == none.x_max_m &&
+                               e.y_max_m == none.y_max_m && e.loss_prob == none.loss_prob;
+      if (!jam_default)
+        throw ConfigError(f + ".type = '" + enum_name(e.type) +
+                          "': shape, x_m, y_m, radius_m, x/y_min/max_m and loss_prob belong to a jam event only");
+    }
+  }
+}
+
 }  // namespace
 
 std::string format_shortest(double v) {
@@ -523,6 +699,67 @@ const char* to_string(FusionMode m) { return enum_name(m); }
 const char* to_string(Case2Scope s) { return enum_name(s); }
 const char* to_string(ConnectivityMode m) { return enum_name(m); }
 const char* to_string(Placement p) { return enum_name(p); }
+const char* to_string(LinkModel m) { return enum_name(m); }
+const char* to_string(Modulation m) { return enum_name(m); }
+const char* to_string(RadioPreset p) { return enum_name(p); }
+const char* to_string(CommEventKind k) { return enum_name(k); }
+
+// The presets of docs/CONFIG.md ("Radio presets"), which cites every figure; the values
+// marked "ours" there are chosen, not measured.
+LinkConfig radio_preset(RadioPreset preset) {
+  LinkConfig c;
+  if (preset == RadioPreset::None) return c;
+  c.model = LinkModel::LogDistance;
+  c.d0_m = 1;
+  c.shadowing_sigma_db = 4;
+  switch (preset) {
+    case RadioPreset::SikTelemetry:  // 915 MHz GFSK, 64 kbit/s air rate, 20 dBm
+      c.tx_power_dbm = 20;
+      c.path_loss_d0_db = 31.7;
+      c.exponent = 2.5;
+      c.noise_floor_dbm = -117;
+      c.modulation = Modulation::Fsk;
+      c.mtu_bytes = 252;
+      c.header_bytes = 8;
+      c.bitrate_bps = 64000;
+      break;
+    case RadioPreset::EspNow:  // 2.4 GHz 802.11b DSSS 1 Mbit/s, 250 B frames
+      c.tx_power_dbm = 19.5;
+      c.path_loss_d0_db = 40.05;
+      c.exponent = 2.5;
+      c.noise_floor_dbm = -95.6;
+      c.processing_gain_db = 10.4;
+      c.modulation = Modulation::Bpsk;
+      c.mtu_bytes = 250;
+      c.header_bytes = 43;
+      c.bitrate_bps = 1e6;
+      break;
+    case RadioPreset::LoraSf7:  // 868 MHz, SF7, 125 kHz: 5.47 kbit/s, 14 dBm
+      c.tx_power_dbm = 14;
+      c.path_loss_d0_db = 31.2;
+      c.exponent = 2.5;
+      c.noise_floor_dbm = -117;
+      c.processing_gain_db = 21;
+      c.modulation = Modulation::Fsk;
+      c.mtu_bytes = 242;
+      c.header_bytes = 13;
+      c.bitrate_bps = 5470;
+      break;
+    case RadioPreset::Wifi80211a:  // 5.2 GHz OFDM QPSK 1/2: 12 Mbit/s, about 300 m
+      c.tx_power_dbm = 20;
+      c.path_loss_d0_db = 46.7;
+      c.exponent = 2.1;
+      c.noise_floor_dbm = -91;
+      c.modulation = Modulation::Qpsk;
+      c.mtu_bytes = 1500;
+      c.header_bytes = 36;
+      c.bitrate_bps = 12e6;
+      break;
+    case RadioPreset::None: break;
+  }
+  c.queue_limit_shares = 8;
+  return c;
+}
 
 void MissionConfig::validate() const {
   // name: it names the run folder (runs/<name>-seed<seed>-<time>) and sits in summary.json.
@@ -568,6 +805,7 @@ void MissionConfig::validate() const {
   require(comm.loss_prob >= 0 && comm.loss_prob < 1, "comm.loss_prob", comm.loss_prob, "must be in [0, 1)");
   require(comm.delay_steps >= 0 && comm.delay_steps <= 1000, "comm.delay_steps", comm.delay_steps,
           "must be in [0, 1000]");
+  validate_link(*this);
   require(maps.prior_p > 0 && maps.prior_p < 1, "maps.prior_p", maps.prior_p, "must be in (0, 1) (Theorem 1)");
   require(maps.p_max > 0.5 && maps.p_max < 1, "maps.p_max", maps.p_max, "must be in (0.5, 1)");
   require(maps.p_min > 0 && maps.p_min < 0.5, "maps.p_min", maps.p_min, "must be in (0, 0.5)");

@@ -17,7 +17,7 @@ import os
 import signal
 import sys
 
-CSVS = ("metrics.csv", "trajectories.csv", "events.csv", "links.csv")
+CSVS = ("metrics.csv", "trajectories.csv", "events.csv", "links.csv", "radio.csv")
 
 
 def keep_steps(path, steps):

@@ -46,7 +46,7 @@ left=$(pgrep -f -- "swarm-(agent|world|spoof) .*--domain $domain( |\$)" || true)
 [[ -z $left ]] || fail "processes left behind on domain $domain: $(ps -o pid=,args= -p $left | tr '\n' ';')"
 
 "$sim" "$scenario" --out "$work/sim" --quiet || fail "swarm-sim failed"
-for f in trajectories.csv metrics.csv events.csv links.csv; do
+for f in trajectories.csv metrics.csv events.csv links.csv radio.csv; do
   cmp "$work/dds/$f" "$work/sim/$f" || fail "$f differs from swarm-sim"
   echo "$f identical to swarm-sim"
 done

@@ -45,7 +45,7 @@ for w in A B; do
   seed=1
   [[ $w == B ]] && seed=2
   "$sim" "$scenario" --seed "$seed" --out "$work/sim-$w" --quiet || fail "swarm-sim failed"
-  for f in trajectories.csv metrics.csv events.csv links.csv; do
+  for f in trajectories.csv metrics.csv events.csv links.csv radio.csv; do
     cmp "$work/$w/$f" "$work/sim-$w/$f" || fail "world $w: $f differs from swarm-sim"
   done
   echo "world $w: trajectories/metrics/events identical to swarm-sim seed $seed"

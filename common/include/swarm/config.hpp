@@ -47,11 +47,75 @@ struct SensorConfig {
   double p_false = 0.3;        ///< p_f
 };
 
+/// How the world decides a share's delivery from the two poses (docs/CONFIG.md, "Link
+/// models"). Disk: within R_c or not (the paper). LogDistance: path loss with shadowing
+/// -> SNR -> BER of the modulation -> PER of the share's fragments.
+enum class LinkModel { Disk, LogDistance };
+/// Closed-form bit error rates (radio.hpp): coherent BPSK, Gray QPSK, 16-QAM, 64-QAM,
+/// non-coherent binary FSK.
+enum class Modulation { Bpsk, Qpsk, Qam16, Qam64, Fsk };
+/// Named radios (comm.radio): each sets every comm.link key (CONFIG.md cites the figures).
+enum class RadioPreset { None, SikTelemetry, EspNow, LoraSf7, Wifi80211a };
+
+/// An asymmetric override of one directed link src -> dst (comm.link.pairs).
+struct LinkPairConfig {
+  int src = 1;
+  int dst = 2;
+  double extra_path_loss_db = 0;  ///< added to the path loss (log_distance only)
+  double loss_prob = 0;           ///< extra i.i.d. loss on this directed link
+};
+
+/// The radio link model (comm.link.*): propagation, overlays, bitrate cap and queue.
+struct LinkConfig {
+  LinkModel model = LinkModel::Disk;
+  double tx_power_dbm = 20;          ///< P_t
+  double path_loss_d0_db = 40.05;    ///< L_0 at d_0 (free space at 2.4 GHz and 1 m)
+  double d0_m = 1;                   ///< d_0, reference distance
+  double exponent = 2;               ///< n of the log-distance law
+  double shadowing_sigma_db = 0;     ///< sigma of the log-normal shadowing, per link per step
+  double noise_floor_dbm = -95;      ///< N over the receiver bandwidth
+  double processing_gain_db = 0;     ///< spreading gain added to the SNR before the BER
+  Modulation modulation = Modulation::Bpsk;
+  int mtu_bytes = 1500;              ///< payload bytes per fragment
+  int header_bytes = 0;              ///< per fragment on the air (PHY/MAC framing)
+  double bitrate_bps = 0;            ///< per directed link; 0: no cap, no queue
+  int queue_limit_shares = 0;        ///< tail drop beyond this many waiting shares; 0: none
+  std::int64_t queue_limit_bytes = 0;  ///< tail drop beyond this many waiting bytes; 0: none
+  double ge_p = 0;                   ///< Gilbert-Elliott P(good -> bad) per step; 0: no burst overlay
+  double ge_r = 1;                   ///< P(bad -> good) per step
+  double ge_h = 0;                   ///< P(a share gets through | bad)
+  double ge_k = 1;                   ///< P(a share gets through | good)
+  std::vector<LinkPairConfig> pairs = {};
+};
+
+enum class CommEventKind { Partition, Cut, Jam };
+enum class JamShape { Disk, Rect };
+
+/// A scheduled communication event (comm.events), active for start_s <= t < end_s.
+struct CommEventConfig {
+  CommEventKind type = CommEventKind::Partition;
+  double start_s = 0;
+  double end_s = 0;
+  std::vector<std::vector<int>> groups = {};  ///< partition: UAV ids per group; unnamed UAVs form one more group
+  std::vector<std::vector<int>> links = {};   ///< cut: directed [src, dst] pairs
+  bool both_directions = true;                ///< cut: also dst -> src
+  JamShape shape = JamShape::Disk;            ///< jam region
+  double x_m = 0, y_m = 0, radius_m = 0;      ///< jam disk: centre and radius (world frame)
+  double x_min_m = 0, y_min_m = 0, x_max_m = 0, y_max_m = 0;  ///< jam rectangle
+  double loss_prob = 1;                       ///< jam: extra loss while src or dst is inside (1: no link)
+};
+
 struct CommConfig {
   double range_m = 4000.0;     ///< R_c
   double loss_prob = 0.0;      ///< independent loss per relayed share
   int delay_steps = 0;         ///< shares delivered this many steps late (0: same step)
+  RadioPreset radio = RadioPreset::None;  ///< reading it sets every comm.link key
+  LinkConfig link;
+  std::vector<CommEventConfig> events = {};
 };
+
+/// The comm.link values of a preset (None: the defaults, the disk model).
+LinkConfig radio_preset(RadioPreset preset);
 
 enum class FusionMode { Consensus, Evidence, None };
 enum class Case2Scope { Uncertain, All };
@@ -188,5 +252,9 @@ const char* to_string(FusionMode m);
 const char* to_string(Case2Scope s);
 const char* to_string(ConnectivityMode m);
 const char* to_string(Placement p);
+const char* to_string(LinkModel m);
+const char* to_string(Modulation m);
+const char* to_string(RadioPreset p);
+const char* to_string(CommEventKind k);
 
 }  // namespace swarm

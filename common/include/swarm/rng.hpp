@@ -13,6 +13,16 @@ enum class Purpose : std::uint64_t {
   TargetPlacement = 3,
   UavPlacement = 4,
   UavHeading = 5,
+  // The link models (docs/CONFIG.md, "Link models"): agent = src; cell = dst, plus 65 *
+  // the share's age in steps for a share sent from a queue, so a share of step k decided at
+  // k + a draws apart from the share of step k + a (at age 0 cell = dst: LinkLoss is then
+  // the draw the disk model always made).
+  LinkShadowing = 6,   ///< two draws: cell dst and dst + 65 * 65 (Box-Muller)
+  LinkFragment = 7,    ///< share error (fragments) of the log-distance model
+  LinkBurstState = 8,  ///< Gilbert-Elliott transition of (src, dst) at a step
+  LinkBurstLoss = 9,   ///< Gilbert-Elliott loss in the current state
+  LinkJam = 10,        ///< extra loss of a jamming region
+  LinkPairLoss = 11,   ///< extra i.i.d. loss of a comm.link.pairs override
 };
 
 /// SplitMix64 finaliser: a bijective avalanche mix of 64 bits.
