@@ -15,6 +15,7 @@ add_executable(swarm_unit_tests
   unit/scenario_test.cpp
   unit/world_test.cpp
   unit/world_credit_test.cpp
+  unit/radio_test.cpp
   unit/lockstep_test.cpp
   unit/step_driver_test.cpp
 )

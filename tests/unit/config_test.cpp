@@ -544,3 +544,89 @@ TEST(ConfigErrors, GridCellCountIsBounded) {
 }  // namespace
 }  // namespace swarm
 
+
+// ------------------------------------------------------------------ comm.link, comm.radio, comm.events
+
+namespace swarm {
+namespace {
+
+TEST(ConfigRadio, PresetSetsEveryLinkKeyAndLaterKeysOverride) {
+  const MissionConfig a = load_mission_yaml("comm: {radio: lora_sf7}");
+  EXPECT_EQ(a.comm.link.model, LinkModel::LogDistance);
+  EXPECT_EQ(a.comm.link.bitrate_bps, 5470);
+  EXPECT_EQ(a.comm.link.processing_gain_db, 21);
+  const MissionConfig b = load_mission_yaml("comm: {radio: lora_sf7, link: {bitrate_bps: 1000}}");
+  EXPECT_EQ(b.comm.link.bitrate_bps, 1000);
+  EXPECT_EQ(b.comm.link.processing_gain_db, 21);
+  // --set: the preset replaces comm.link of the file; a later --set overrides one key.
+  MissionConfig c = load_mission_yaml("comm: {link: {mtu_bytes: 100}}");
+  apply_overrides(c, {"comm.radio=esp_now", "comm.link.queue_limit_shares=2"});
+  EXPECT_EQ(c.comm.link.mtu_bytes, 250);
+  EXPECT_EQ(c.comm.link.header_bytes, 43);
+  EXPECT_EQ(c.comm.link.queue_limit_shares, 2);
+  // config.yaml reads back as the same mission.
+  EXPECT_EQ(to_yaml(load_mission_yaml(to_yaml(c))), to_yaml(c));
+  EXPECT_EQ(override_error("comm.radio=wifi"),
+            "override: comm.radio: 'wifi' is not one of none | sik_telemetry | esp_now | "
+            "lora_sf7 | wifi_80211a");
+}
+
+TEST(ConfigRadio, EventsRoundTripAndAreValidated) {
+  const std::string yaml =
+      "comm:\n  events:\n"
+      "    - {type: partition, start_s: 10, end_s: 30, groups: [[1, 2], [3]]}\n"
+      "    - {type: cut, start_s: 1, end_s: 2, links: [[1, 4]], both_directions: false}\n"
+      "    - {type: jam, start_s: 0, end_s: 400, shape: rect, x_min_m: -500, y_min_m: -500, x_max_m: 500, "
+      "y_max_m: 500, loss_prob: 0.5}\n";
+  const MissionConfig cfg = load_mission_yaml(yaml);
+  ASSERT_EQ(cfg.comm.events.size(), 3u);
+  EXPECT_EQ(cfg.comm.events[0].groups, (std::vector<std::vector<int>>{{1, 2}, {3}}));
+  EXPECT_EQ(cfg.comm.events[1].links, (std::vector<std::vector<int>>{{1, 4}}));
+  EXPECT_EQ(cfg.comm.events[2].shape, JamShape::Rect);
+  EXPECT_EQ(to_yaml(load_mission_yaml(to_yaml(cfg))), to_yaml(cfg));
+
+  EXPECT_EQ(load_error("comm: {events: [{type: partition, start_s: 10, end_s: 500, groups: [[1]]}]}"),
+            "config: comm.events[0].end_s = 500: must be in (start_s, time.max_steps * time.dt_s] (inside the mission)");
+  EXPECT_EQ(load_error("comm: {events: [{type: partition, start_s: 10, end_s: 5, groups: [[1]]}]}"),
+            "config: comm.events[0].end_s = 5: must be in (start_s, time.max_steps * time.dt_s] (inside the mission)");
+  EXPECT_EQ(load_error("comm: {events: [{type: partition, start_s: 1, end_s: 5, groups: [[1, 9]]}]}"),
+            "config: comm.events[0].groups[0][1] = 9: must name a UAV: in [1, team.size]");
+  EXPECT_EQ(load_error("comm: {events: [{type: partition, start_s: 1, end_s: 5, groups: [[1], [1]]}]}"),
+            "config: comm.events[0].groups[1][0] = 1: a UAV belongs to one group at most");
+  EXPECT_EQ(load_error("comm: {events: [{type: cut, start_s: 1, end_s: 5, links: [[1, 2, 3]]}]}"),
+            "config: comm.events[0].links[0] = 3: a link is two UAV ids [src, dst]");
+  EXPECT_EQ(load_error("comm: {events: [{type: cut, start_s: 1, end_s: 5, groups: [[1]], links: [[1, 2]]}]}"),
+            "config: comm.events[0].groups = 1: only a partition has groups");
+  EXPECT_EQ(load_error("comm: {events: [{type: jam, start_s: 1, end_s: 5, radius_m: 0}]}"),
+            "config: comm.events[0].radius_m = 0: must be in (0, 1e9] (a jam disk)");
+  EXPECT_EQ(load_error("comm: {events: [{type: partition, start_s: 1, end_s: 5, groups: [[1]], radius_m: 9}]}"),
+            "config: comm.events[0].type = 'partition': shape, x_m, y_m, radius_m, x/y_min/max_m and loss_prob "
+            "belong to a jam event only");
+  EXPECT_EQ(load_error("comm: {events: [{type: jam, start_s: 1, end_s: 5, radius_m: 9, loss_prob: 2}]}"),
+            "config: comm.events[0].loss_prob = 2: must be in [0, 1] (a probability)");
+  EXPECT_EQ(load_error("comm: {events: [{type: jamming}]}"),
+            "config: comm.events[0].type: 'jamming' is not one of partition | cut | jam");
+}
+
+TEST(ConfigRadio, LinkKeysAreValidated) {
+  EXPECT_EQ(load_error("comm: {link: {ge_p: 1.5}}"), "config: comm.link.ge_p = 1.5: must be in [0, 1] (a probability)");
+  EXPECT_EQ(load_error("comm: {link: {ge_r: 0}}"),
+            "config: comm.link.ge_r = 0: must be in (0, 1] (a probability; 0 would keep a link bad for ever)");
+  EXPECT_EQ(load_error("comm: {link: {mtu_bytes: 0}}"), "config: comm.link.mtu_bytes = 0: must be in [1, 65536]");
+  EXPECT_EQ(load_error("comm: {link: {bitrate_bps: 0.5}}"),
+            "config: comm.link.bitrate_bps = 0.5: must be 0 (no cap) or in [1, 1e12]");
+  EXPECT_EQ(load_error("comm: {link: {model: rayleigh}}"),
+            "config: comm.link.model: 'rayleigh' is not one of disk | log_distance");
+  EXPECT_EQ(load_error("comm: {link: {pairs: [{src: 1, dst: 1}]}}"),
+            "config: comm.link.pairs[0].dst = 1: must differ from src (a directed link between two UAVs)");
+  EXPECT_EQ(load_error("comm: {link: {pairs: [{src: 1, dst: 5}]}}"),
+            "config: comm.link.pairs[0].dst = 5: must name a UAV: in [1, team.size]");
+  EXPECT_EQ(load_error("comm: {link: {pairs: [{src: 1, dst: 2}, {src: 1, dst: 2}]}}"),
+            "config: comm.link.pairs[1].dst = 2: one override per directed link (src, dst)");
+  EXPECT_EQ(load_error("comm: {link: {exponet: 3}}"),
+            "config:1:15: comm.link.exponet: unknown key; did you mean 'comm.link.exponent'? (see docs/CONFIG.md for "
+            "the keys of 'comm.link')");
+}
+
+}  // namespace
+}  // namespace swarm

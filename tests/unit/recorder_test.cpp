@@ -48,7 +48,7 @@ TEST(SummaryJson, KeysInTheirFixedOrder) {
       "name", "seed", "status", "reason", "steps", "mission_time_s", "final_uncertainty", "final_coverage",
       "final_deviation", "min_distance_m", "min_lambda2", "steps_disconnected", "min_lambda2_maintained",
       "steps_disconnected_maintained", "collisions", "false_confirmations",
-      "lost_events", "rejoin_events", "messages_sent", "messages_dropped", "all_targets_confirmed", "targets",
+      "lost_events", "rejoin_events", "messages_sent", "messages_dropped", "radio", "all_targets_confirmed", "targets",
       "rejections", "process", "provenance"};
   EXPECT_EQ(keys, want);
   EXPECT_TRUE(j["targets"][0]["first_detection_s"].is_null());
