@@ -22,6 +22,12 @@ swarm_equivalence_test(scenario2 ${_scenarios}/scenario1.yaml 102 --set comm.ran
 # generator, so the distributed run still equals the embedded one).
 swarm_equivalence_test(loss_delay ${_scenarios}/scenario1.yaml 115 --set comm.range_m=1000 --set comm.loss_prob=0.2
                        --set comm.delay_steps=2)
+# The link models of issue 10 (docs/CONFIG.md, "Link models"): the world decides every
+# delivery from its own poses and the counter-based generator, so with path loss,
+# shadowing, fragments, bursts, queues and scheduled events the distributed run still
+# writes the embedded engine's files (radio.csv included) byte for byte.
+swarm_equivalence_test(radio_preset ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/radio_preset.yaml 172)
+swarm_equivalence_test(radio_events ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/radio_events.yaml 173)
 
 # 32 agent processes (random placement, R_c = 1000 m so deliveries differ per agent),
 # 150 steps: the same files as the embedded engine.
