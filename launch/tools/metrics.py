@@ -94,6 +94,23 @@ def _eta_auc(r, p):
     return math.fsum(vals) * r.dt
 
 
+def _t_reconverge(r, p):
+    """Seconds from t = b until the deviation (35) is <= x again (parameter 'b_x'); NaN if never."""
+    b, x = (float(v) for v in p.split("_"))
+    start = int(np.searchsorted(r.ts, b - 1e-9))
+    t = _first_le(r.ts, r.dev, x, start)
+    return t - b if not math.isnan(t) else math.nan
+
+
+def _radio(name):
+    return lambda r, _: float((r.s.get("radio") or {}).get(name) or 0.0)
+
+
+def _radio_delivered_pct(r, _):
+    radio = r.s.get("radio") or {}
+    return 100.0 * radio.get("delivered", 0) / radio["attempted"] if radio.get("attempted") else math.nan
+
+
 def _summary_value(name):
     def f(r, _):
         x = r.s.get(name)
@@ -172,6 +189,16 @@ REGISTRY = [
            "collisions", _summary_count("collisions")),
     Metric("false_confirmations", r"false_confirmations", "", "empty cells confirmed as targets",
            "false confirmations", _summary_count("false_confirmations")),
+    Metric("t_reconverge_<b>_<x>_s", rf"t_reconverge_({_POS}_{_NUM})_s", "s",
+           "re-convergence time: seconds from t = b (a partition heals) until the uncertainty deviation (35) "
+           "is <= x again; runs that never get there are left out (see n)",
+           "re-convergence after t = b (b_x = {})", _t_reconverge),
+    Metric("radio_delivered_pct", r"radio_delivered_pct", "%",
+           "shares delivered / shares offered over all directed links (summary.json radio), in %",
+           "shares delivered", _radio_delivered_pct),
+    Metric("radio_delay_mean_steps", r"radio_delay_mean_steps", "",
+           "mean delay of the delivered shares, delivery step - share step (summary.json radio)",
+           "mean share delay (steps)", _radio("delay_mean_steps")),
     Metric("min_distance_m", r"min_distance_m", "m", "smallest pairwise UAV distance over the run, in m",
            "minimum distance between UAVs", _summary_value("min_distance_m")),
 ]
