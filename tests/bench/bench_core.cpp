@@ -31,6 +31,8 @@
 #include "swarm/graph.hpp"
 #include "swarm/maps.hpp"
 #include "swarm/planner.hpp"
+#include "swarm/radio.hpp"
+#include "swarm/rng.hpp"
 
 #ifndef SWARM_SOURCE_DIR
 #error "SWARM_SOURCE_DIR must be defined (tests/bench/CMakeLists.txt)"
@@ -236,6 +238,121 @@ void BM_Scenario1Mission(benchmark::State& state) {
   state.counters["complete"] = complete ? 1 : 0;
 }
 BENCHMARK(BM_Scenario1Mission)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// 4. The link models (issue 10) at N = 16 on 50 x 50, random placement: one engine step
+// (sense, share, relay, act, finish) and World::relay alone. Arg 0: the disk model with
+// R_c = 1e6 m (every share delivered). Arg 1: the same deliveries with every part of the
+// link model evaluated: log-distance path loss and shadowing at a power where no share is
+// lost, Gilbert-Elliott with h = k = 1, a bitrate cap and queue that never binds, a
+// one-group partition and a jamming region of loss 0 (draws, queues and event checks all
+// run, nothing is lost). relay(1) - relay(0) is the link model's cost, compared with
+// step(0) (docs/PERFORMANCE.md, "Link models"). Arg 2: the esp_now preset with bursts,
+// i.i.d. loss, a partition and a jammer, for scale.
+MissionConfig n16_config(int variant) {
+  MissionConfig cfg;
+  cfg.team.size = 16;
+  cfg.team.placement = swarm::Placement::Random;
+  cfg.comm.range_m = variant == 0 ? 1e6 : 1000;
+  cfg.time.max_steps = 100000;
+  swarm::CommEventConfig part, jam;
+  part.type = swarm::CommEventKind::Partition;
+  part.end_s = 10000;
+  jam.type = swarm::CommEventKind::Jam;
+  jam.end_s = 10000;
+  jam.radius_m = 500;
+  if (variant == 1) {
+    auto& l = cfg.comm.link;
+    l.model = swarm::LinkModel::LogDistance;
+    l.tx_power_dbm = 100;
+    l.shadowing_sigma_db = 4;
+    l.mtu_bytes = 250;
+    l.header_bytes = 43;
+    l.bitrate_bps = 1e12;
+    l.ge_p = 0.05;
+    l.ge_r = 0.3;
+    l.ge_h = 1;
+    l.ge_k = 1;
+    part.groups = {{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16}};
+    jam.loss_prob = 0;
+    cfg.comm.events = {part, jam};
+  } else if (variant == 2) {
+    cfg.comm.link = swarm::radio_preset(swarm::RadioPreset::EspNow);
+    cfg.comm.link.ge_p = 0.05;
+    cfg.comm.link.ge_r = 0.3;
+    cfg.comm.loss_prob = 0.05;
+    part.groups = {{1, 2, 3, 4, 5, 6, 7, 8}};
+    jam.loss_prob = 0.5;
+    cfg.comm.events = {part, jam};
+  }
+  cfg.validate();
+  return cfg;
+}
+
+void BM_EngineStepN16(benchmark::State& state) {
+  EmbeddedEngine engine(n16_config(static_cast<int>(state.range(0))));
+  for (int k = 0; k < 50; ++k) engine.step();
+  std::uint64_t delivered = 0;
+  for (auto _ : state)
+    for (const auto& l : engine.step().link_stats) delivered += l.delivered;
+  state.counters["delivered_per_step"] = benchmark::Counter(static_cast<double>(delivered) / state.iterations());
+}
+BENCHMARK(BM_EngineStepN16)->ArgNames({"radio"})->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+void BM_RelayN16(benchmark::State& state) {
+  EmbeddedEngine engine(n16_config(static_cast<int>(state.range(0))));
+  for (int k = 0; k < 50; ++k) engine.step();
+  std::vector<Share> shares;
+  for (const auto& r : engine.world().sense()) {
+    Agent copy = engine.agent(static_cast<int>(r.agent));
+    shares.push_back(copy.sense(r));
+  }
+  const swarm::World at_step = engine.world();  // relay() is repeated on this step, from a fresh copy
+  for (auto _ : state) {
+    state.PauseTiming();
+    swarm::World world = at_step;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(world.relay(shares));
+  }
+}
+BENCHMARK(BM_RelayN16)->ArgNames({"radio"})->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// The link model's arithmetic of one step at N = 16 alone, without the share copies that
+// dominate relay() and make its A/B difference noise: for each of the 240 directed links
+// the path loss (L1) from two cell centres, the shadowing draw (Box-Muller of two counter
+// draws), the SNR (L2), the BER (L3), the share error rate (L7) of a 10,032-byte share in
+// 250 B fragments, and the fragment, Gilbert-Elliott transition, burst-loss and jam draws:
+// what World::relay adds per link over the disk model.
+void BM_LinkModelArithmeticN16(benchmark::State& state) {
+  const swarm::LinkConfig l = swarm::radio_preset(swarm::RadioPreset::EspNow);
+  std::vector<swarm::Vec2> pos;
+  for (int i = 0; i < 16; ++i)
+    pos.push_back({-1000 + 2000 * swarm::counter_uniform(1, swarm::Purpose::UavPlacement, 0, i, 0),
+                   -1000 + 2000 * swarm::counter_uniform(1, swarm::Purpose::UavPlacement, 0, i, 1)});
+  std::uint64_t step = 0;
+  for (auto _ : state) {
+    double lost = 0;
+    ++step;
+    for (int src = 1; src <= 16; ++src)
+      for (int dst = 1; dst <= 16; ++dst) {
+        if (src == dst) continue;
+        const double d = std::hypot(pos[src - 1].x - pos[dst - 1].x, pos[src - 1].y - pos[dst - 1].y);
+        const double x = l.shadowing_sigma_db *
+                         swarm::standard_normal(swarm::counter_uniform(1, swarm::Purpose::LinkShadowing, step, src, dst),
+                                                swarm::counter_uniform(1, swarm::Purpose::LinkShadowing, step, src,
+                                                                       dst + 65 * 65));
+        const double snr = swarm::snr_db(l.tx_power_dbm, swarm::path_loss_db(d, l.path_loss_d0_db, l.d0_m, l.exponent),
+                                         x, l.noise_floor_dbm, l.processing_gain_db);
+        const double ber = swarm::bit_error_rate(l.modulation, std::pow(10.0, snr / 10));
+        const double per = swarm::share_error_rate(ber, 10032, l.mtu_bytes, l.header_bytes);
+        lost += swarm::counter_uniform(1, swarm::Purpose::LinkFragment, step, src, dst) < per;
+        lost += swarm::counter_uniform(1, swarm::Purpose::LinkBurstState, step, src, dst) < 0.05;
+        lost += swarm::counter_uniform(1, swarm::Purpose::LinkBurstLoss, step, src, dst) < 0.1;
+        lost += swarm::counter_uniform(1, swarm::Purpose::LinkJam, step, src, dst) < 0.1;
+      }
+    benchmark::DoNotOptimize(lost);
+  }
+}
+BENCHMARK(BM_LinkModelArithmeticN16)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
