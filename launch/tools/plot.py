@@ -17,6 +17,9 @@ DIR is either
       timeseries.png  global average uncertainty (33), uncertainty deviation (35),
                       revisited rate (32), aggregated coverage (34), lambda_2 and the
                       minimum pairwise distance (Figures 14, 18-20, 24, 28-30).
+      links_quality.png  from radio.csv when the run has one: shares delivered / offered,
+                      losses by cause, mean SNR (log_distance) and the delay and queue
+                      length, over all directed links in 1 s bins (docs/CONFIG.md).
   - an experiment folder (swarm experiment; also docs/results/<experiment>/):
       bars.png        mean of each metric of plots.bars per group with its 95% CI
                       (the AMCT figures 31-34); step-limited runs are marked
@@ -261,7 +264,73 @@ def plot_run(run_dir, out_dir, times, dpi, trail_s=20.0):
     fig.suptitle(f"{summary.get('name')} seed {summary.get('seed')}: {summary.get('status')} at "
                  f"{summary.get('mission_time_s')} s")
     files.append(save_figure(fig, os.path.join(out_dir, "timeseries.png"), dpi))
+    radio_path = os.path.join(run_dir, "radio.csv")
+    if os.path.exists(radio_path):
+        files.append(plot_link_quality(radio_path, summary, float(cfg["time"]["dt_s"]),
+                                       os.path.join(out_dir, "links_quality.png"), dpi))
     return files
+
+
+LOSS_CAUSES = ["range", "fragment", "burst", "random", "queue", "superseded", "partition", "cut", "jamming"]
+
+
+def plot_link_quality(path, summary, dt, out_path, dpi, bin_s=1.0):
+    """links_quality.png from radio.csv (docs/CONFIG.md, "Link statistics"), over all
+    directed links in bins of bin_s: shares delivered / offered, losses by cause, the mean
+    SNR (log_distance only), and the mean delay of the delivered shares with the mean
+    queue length."""
+    bins = {}
+    for r in csv.DictReader(open(path, newline="")):
+        b = bins.setdefault(int(int(r["step"]) * dt // bin_s), {
+            "attempted": 0, "delivered": 0, "delay": 0, "queue": 0.0, "rows": 0, "snr": [],
+            **{c: 0 for c in LOSS_CAUSES}})
+        b["attempted"] += int(r["attempted"])
+        b["delivered"] += int(r["delivered"])
+        b["delay"] += int(r["delay_sum_steps"])
+        b["queue"] += int(r["queue_shares"])
+        b["rows"] += 1
+        for c in LOSS_CAUSES:
+            b[c] += int(r["lost_" + c])
+        if r["snr_db"]:
+            b["snr"].append(float(r["snr_db"]))
+    keys = sorted(bins)
+    ts = [k * bin_s for k in keys]
+    fig, axes = figure(2, 2, figsize=(10, 7))
+    ax = axes[0][0]
+    ax.plot(ts, [100 * bins[k]["delivered"] / bins[k]["attempted"] if bins[k]["attempted"] else math.nan
+                 for k in keys], lw=1.2)
+    ax.set_title("shares delivered / offered (all directed links)")
+    ax.set_ylabel("%")
+    ax.set_ylim(0, 105)
+    ax = axes[0][1]
+    bottom = [0] * len(keys)
+    for c in LOSS_CAUSES:
+        ys = [bins[k][c] for k in keys]
+        if any(ys):
+            ax.bar(ts, ys, width=bin_s, bottom=bottom, align="edge", label=c)
+            bottom = [a + b for a, b in zip(bottom, ys)]
+    ax.set_title(f"shares lost per {bin_s:g} s, by cause")
+    ax.set_ylabel("shares")
+    if any(bottom):
+        ax.legend(fontsize=7)
+    ax = axes[1][0]
+    if any(bins[k]["snr"] for k in keys):
+        ax.plot(ts, [sum(bins[k]["snr"]) / len(bins[k]["snr"]) if bins[k]["snr"] else math.nan for k in keys], lw=1.2)
+        ax.set_title("mean SNR over the links (dB)")
+    else:
+        ax.set_title("SNR: none (disk model)")
+    ax.set_ylabel("dB")
+    ax = axes[1][1]
+    ax.plot(ts, [bins[k]["delay"] / bins[k]["delivered"] if bins[k]["delivered"] else math.nan for k in keys],
+            lw=1.2, label="mean delay of delivered shares (steps)")
+    ax.plot(ts, [bins[k]["queue"] / bins[k]["rows"] for k in keys], lw=1.0, label="mean queue length (shares)")
+    ax.set_title("delay and queue")
+    ax.legend(fontsize=7)
+    for ax in axes.flat:
+        ax.set_xlabel("t (s)")
+        ax.grid(True, lw=0.3)
+    fig.suptitle(f"{summary.get('name')} seed {summary.get('seed')}: link quality (radio.csv)")
+    return save_figure(fig, out_path, dpi)
 
 
 # --------------------------------------------------------------------------- experiment folder
