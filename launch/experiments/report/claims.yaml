@@ -219,6 +219,43 @@ claims:
     check: {metric: final_deviation, group: B_cooperative, below: 0.01, text: "final deviation ≈ 0"}
     measured: "mean deviation coop − uncoop = {diff}; at mission end: coop {mci:B_cooperative:final_deviation},
       uncoop {mci:A_uncooperative:final_deviation}"
+  - section: "10.1"
+    experiment: s60_burst_loss
+    claim: "Ours (issue 10): bursty loss costs more mission time than i.i.d. loss at the same mean loss (20 %), Scenario 2"
+    difference: {metric: mission_time_s, groups: [C_bursts_0.5_s, B_iid_20], direction: higher}
+    measured: "bursts of 0.5 s − i.i.d. = {diff}; no loss {mci:A_no_loss:mission_time_s}, i.i.d.
+      {mci:B_iid_20:mission_time_s}, bursts 0.5 s {mci:C_bursts_0.5_s:mission_time_s}, bursts 2 s
+      {mci:D_bursts_2_s:mission_time_s}; shares delivered {mci:B_iid_20:radio_delivered_pct} (i.i.d.) vs
+      {mci:C_bursts_0.5_s:radio_delivered_pct} (bursts 0.5 s)"
+  - section: "10.1"
+    experiment: s60_burst_loss
+    claim: "Ours (issue 10): longer bursts (2 s against 0.5 s, same mean loss) cost more still"
+    difference: {metric: mission_time_s, groups: [D_bursts_2_s, C_bursts_0.5_s], direction: higher}
+    measured: "2 s − 0.5 s = {diff}; collisions per run: i.i.d. {mci:B_iid_20:collisions}, 0.5 s
+      {mci:C_bursts_0.5_s:collisions}, 2 s {mci:D_bursts_2_s:collisions}, no loss {mci:A_no_loss:collisions}"
+  - section: "10.2"
+    experiment: s61_partition
+    claim: "Ours (issue 10): a 20 s partition (UAVs 1, 2 apart from 3, 4) opens a deviation (35) that closes within the first step after it heals, Scenario 1"
+    difference: {metric: deviation_max, groups: [B_partition_20-40_s, A_no_partition], direction: higher}
+    measured: "largest deviation {mci:B_partition_20-40_s:deviation_max} (none without the partition); at
+      39 s {mci:B_partition_20-40_s:deviation_at_39s}; re-convergence to ≤ 0.001 after 40 s
+      {mci:B_partition_20-40_s:t_reconverge_40_0.001_s}; mission time {mci:B_partition_20-40_s:mission_time_s}
+      against {mci:A_no_partition:mission_time_s}"
+  - section: "10.2"
+    experiment: s61b_partition_range
+    claim: "Ours (issue 10): the same partition with R_c = 1000 m (Scenario 2) raises the largest deviation (35)"
+    difference: {metric: deviation_max, groups: [B_partition_20-40_s, A_no_partition], direction: higher}
+    measured: "partition − none = {diff}; re-convergence to ≤ 0.001 after 40 s
+      {mci:B_partition_20-40_s:t_reconverge_40_0.001_s} (without the partition
+      {mci:A_no_partition:t_reconverge_40_0.001_s}); mission time {mci:B_partition_20-40_s:mission_time_s}
+      against {mci:A_no_partition:mission_time_s}"
+  - section: "10.3"
+    experiment: s62_jamming
+    claim: "Ours (issue 10): a jammer at the centre (r = 800 m, no link inside) lowers the coverage (34) at 30 s, Scenario 2"
+    difference: {metric: coverage_at_30s, groups: [C_jam_r=800_m, A_no_jammer], direction: lower}
+    measured: "r = 800 m − none = {diff}; none {mci:A_no_jammer:coverage_at_30s}, r = 400 m
+      {mci:B_jam_r=400_m:coverage_at_30s}, r = 800 m {mci:C_jam_r=800_m:coverage_at_30s}; mission time
+      {mci:A_no_jammer:mission_time_s}, {mci:B_jam_r=400_m:mission_time_s}, {mci:C_jam_r=800_m:mission_time_s}"
 
 # The paper's target confirmation times (Sec. 5.1.1, 5.1.2, 5.2.1, 5.2.2), in s, against ours;
 # parameters: default (our defaults, docs/CONFIG.md) or calibrated (the calibration study).
@@ -253,3 +290,8 @@ tables:
   s55_sensor: [mission_time_s, last_confirmation_s, t_eta_0.1_s, false_confirmations]
   s56_range: [mission_time_s, deviation_mean, final_deviation, t_dev_0.01_s, steps_disconnected]
   s57_cooperation: [mission_time_s, uncertainty_at_60s, deviation_mean, final_deviation, t_dev_0.01_s]
+  s60_burst_loss: [mission_time_s, last_confirmation_s, deviation_mean, deviation_max, radio_delivered_pct,
+                   steps_disconnected_maintained, collisions]
+  s61_partition: [mission_time_s, deviation_at_39s, deviation_max, t_reconverge_40_0.001_s]
+  s61b_partition_range: [mission_time_s, deviation_at_39s, deviation_max, t_reconverge_40_0.001_s]
+  s62_jamming: [mission_time_s, coverage_at_30s, coverage_at_60s, final_coverage, deviation_mean, radio_delivered_pct]
