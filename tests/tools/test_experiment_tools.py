@@ -234,9 +234,9 @@ class PlotTest(unittest.TestCase):
         finally:
             matplotlib.figure.Figure.savefig = orig
         self.assertEqual(axes, {"bars.png": 3, "series_avg_uncertainty.png": 1, "series_coverage.png": 1,
-                                "snapshots.png": 2, "timeseries.png": 6})
+                                "snapshots.png": 2, "timeseries.png": 6, "links_quality.png": 4})
         for folder, names in ((out, ["bars.png", "series_avg_uncertainty.png", "series_coverage.png"]),
-                              (run, ["snapshots.png", "timeseries.png"])):
+                              (run, ["snapshots.png", "timeseries.png", "links_quality.png"])):
             for n in names:
                 data = open(os.path.join(folder, "plots", n), "rb").read()
                 self.assertTrue(data.startswith(b"\x89PNG"), n)
