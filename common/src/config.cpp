@@ -489,10 +489,7 @@ class Reader {
       T items;
       for (std::size_t i = 0; i < n.size(); ++i) {
         typename T::value_type item{};
-        if constexpr (is_struct_v<typename T::value_type>)
-          read_struct(n[i], field + "[" + std::to_string(i) + "]", origin_, item);
-        else
-          read(n[i], field + "[" + std::to_string(i) + "]", item);
+        read(n[i], field + "[" + std::to_string(i) + "]", item);  // a struct item through read_struct
         items.push_back(item);
       }
       out = std::move(items);
