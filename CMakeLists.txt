@@ -29,6 +29,7 @@ add_subdirectory(common/dds)
 add_subdirectory(agent)
 add_subdirectory(world)
 add_subdirectory(common/process)
+add_subdirectory(view)
 add_subdirectory(launch)
 
 if(BUILD_TESTING)

@@ -14,7 +14,7 @@ FROM ${BASE_IMAGE} AS build
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       ca-certificates cmake ninja-build g++ \
-      libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev \
+      libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev libcpp-httplib-dev \
       libfastrtps-dev libfastcdr-dev fastddsgen \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
@@ -24,6 +24,7 @@ COPY idl idl
 COPY common common
 COPY agent agent
 COPY world world
+COPY view view
 COPY launch launch
 ARG BUILD_JOBS=
 RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
@@ -31,7 +32,7 @@ RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=
 # The layout the executables search: <prefix>/bin/swarm-*, and the QoS file in
 # <prefix>/share/swarmsearch/ (docs/DDS.md).
 RUN set -e; p=/opt/swarmsearch; mkdir -p $p/bin $p/share/swarmsearch; \
-    install -m 0755 /build/world/swarm-world /build/agent/swarm-agent /build/world/swarm-sim $p/bin/; \
+    install -m 0755 /build/world/swarm-world /build/agent/swarm-agent /build/world/swarm-sim /build/view/swarm-view $p/bin/; \
     strip $p/bin/*; \
     cp common/dds/swarm_qos.xml $p/share/swarmsearch/; \
     cp -r common/dds/profiles launch/scenarios $p/share/swarmsearch/
@@ -40,7 +41,7 @@ LABEL swarmsearch.stage=build
 FROM ${BASE_IMAGE} AS runtime
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libfastrtps2.9 libfastcdr1 libyaml-cpp0.7 libspdlog1.10 libfmt9 \
+      libfastrtps2.9 libfastcdr1 libyaml-cpp0.7 libspdlog1.10 libfmt9 libcpp-httplib0.11 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --create-home --uid 1000 --user-group --shell /usr/sbin/nologin swarm \
  && mkdir -p /results && chown swarm:swarm /results

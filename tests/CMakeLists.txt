@@ -45,6 +45,7 @@ if(benchmark_FOUND)
 endif()
 
 add_subdirectory(integration)
+add_subdirectory(view)
 
 # End-to-end checks of swarm-sim.
 add_subdirectory(sim)
