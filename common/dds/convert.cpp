@@ -204,6 +204,12 @@ idl::GroundTruth to_idl(const StepRecord& rec, const std::vector<TargetState>& t
     l.b(static_cast<std::uint32_t>(b));
     gt.links().push_back(l);
   }
+  for (const auto& [a, b] : rec.maintained_edges) {
+    idl::Link l;
+    l.a(static_cast<std::uint32_t>(a));
+    l.b(static_cast<std::uint32_t>(b));
+    gt.maintained_links().push_back(l);
+  }
   const auto& m = rec.metrics;
   gt.lambda2(m.lambda2);
   idl::StepMetrics sm;
@@ -224,6 +230,37 @@ idl::GroundTruth to_idl(const StepRecord& rec, const std::vector<TargetState>& t
   sm.messages_dropped(m.messages_dropped);
   gt.metrics(sm);
   return gt;
+}
+
+TruthSample from_idl(const idl::GroundTruth& gt) {
+  TruthSample out;
+  StepRecord& rec = out.record;
+  rec.metrics.step = gt.step();
+  for (const auto& u : gt.poses())
+    rec.trajectory.push_back({gt.step(), static_cast<int>(u.agent()), from_idl(u.pose()), {u.x(), u.y()}, 'a', PlanStatus::Ok});
+  for (const auto& t : gt.targets())
+    out.targets.push_back({static_cast<int>(t.target()), {t.m(), t.n()}, t.detected(), t.confirmed()});
+  for (const auto& l : gt.links()) rec.edges.push_back({static_cast<int>(l.a()), static_cast<int>(l.b())});
+  for (const auto& l : gt.maintained_links())
+    rec.maintained_edges.push_back({static_cast<int>(l.a()), static_cast<int>(l.b())});
+  const auto& sm = gt.metrics();
+  MetricsRow& m = rec.metrics;
+  m.t = sm.t();
+  m.avg_uncertainty = sm.avg_uncertainty();
+  m.deviation = sm.deviation();
+  m.deviation_literal = sm.deviation_literal();
+  m.coverage = sm.coverage();
+  m.revisited_rate = sm.revisited_rate();
+  m.lambda2 = sm.lambda2();
+  m.lambda2_maintained = sm.lambda2_maintained();
+  m.min_distance = sm.min_distance();
+  m.links = sm.links();
+  m.maintained_links = sm.maintained_links();
+  m.active_agents = sm.active_agents();
+  m.targets_confirmed = sm.targets_confirmed();
+  m.messages_sent = sm.messages_sent();
+  m.messages_dropped = sm.messages_dropped();
+  return out;
 }
 
 }  // namespace swarm::dds

@@ -40,6 +40,14 @@ MissionAnnouncement from_idl(const idl::MissionAnnouncement& m);
 /// The ground truth of a finished step: poses from its trajectory rows, the edges of its
 /// communication graph, its metrics, and the targets' states.
 idl::GroundTruth to_idl(const StepRecord& rec, const std::vector<TargetState>& targets);
+/// What an observer (swarm-view) gets back from a ground truth: the step's metrics,
+/// poses (trajectory rows without turn and plan status: turn 'a', PlanStatus::Ok),
+/// links and maintained links, and the targets' states.
+struct TruthSample {
+  StepRecord record;
+  std::vector<TargetState> targets;
+};
+TruthSample from_idl(const idl::GroundTruth& gt);
 
 /// Copies for callers that keep the original (tests, the spoofing tool).
 template <class T>

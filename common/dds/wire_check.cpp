@@ -211,6 +211,7 @@ template <class V> void ground_truth(V& v, const MessageBounds& b) {
   v.array(b.team * (b.team - (b.team > 0 ? 1 : 0)) / 2, 8, 4);  // links: edges of the graph
   v.fixed(8, 8);  // lambda2
   step_metrics(v);
+  v.array(b.team * (b.team - (b.team > 0 ? 1 : 0)) / 2, 8, 4);  // maintained_links: a subset of links
 }
 
 template <class F>

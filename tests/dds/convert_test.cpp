@@ -161,7 +161,8 @@ TEST(Convert, GroundTruthTakesPosesEdgesMetricsAndTargetsFromTheStep) {
   rec.metrics.deviation_literal = 0.125;
   rec.metrics.links = 1;
   rec.metrics.messages_sent = 6;
-  rec.edges = {{1, 2}};
+  rec.edges = {{1, 2}, {2, 3}};
+  rec.maintained_edges = {{2, 3}};
   rec.trajectory = {{12, 1, {{3, 4}, 2}, {250, 350}, 's', PlanStatus::Ok},
                     {12, 2, {{5, 4}, 0}, {450, 350}, 'l', PlanStatus::Ok}};
   const idl::GroundTruth gt = to_idl(rec, {{1, {9, 9}, true, false}});
@@ -170,9 +171,12 @@ TEST(Convert, GroundTruthTakesPosesEdgesMetricsAndTargetsFromTheStep) {
   EXPECT_EQ(gt.poses()[1].agent(), 2u);
   EXPECT_EQ(gt.poses()[1].pose().m(), 5);
   EXPECT_EQ(gt.poses()[1].x(), 450);
-  ASSERT_EQ(gt.links().size(), 1u);
+  ASSERT_EQ(gt.links().size(), 2u);
   EXPECT_EQ(gt.links()[0].a(), 1u);
   EXPECT_EQ(gt.links()[0].b(), 2u);
+  ASSERT_EQ(gt.maintained_links().size(), 1u);
+  EXPECT_EQ(gt.maintained_links()[0].a(), 2u);
+  EXPECT_EQ(gt.maintained_links()[0].b(), 3u);
   ASSERT_EQ(gt.targets().size(), 1u);
   EXPECT_TRUE(gt.targets()[0].detected());
   EXPECT_FALSE(gt.targets()[0].confirmed());
@@ -182,6 +186,20 @@ TEST(Convert, GroundTruthTakesPosesEdgesMetricsAndTargetsFromTheStep) {
   EXPECT_EQ(gt.metrics().lambda2_maintained(), 0.25);
   EXPECT_EQ(gt.metrics().deviation(), 0.0625);
   EXPECT_EQ(gt.metrics().deviation_literal(), 0.125);
+  // And back, as swarm-view reads it.
+  const TruthSample back = from_idl(gt);
+  EXPECT_EQ(back.record.metrics.step, 12u);
+  EXPECT_EQ(back.record.metrics.deviation_literal, 0.125);
+  EXPECT_EQ(back.record.metrics.messages_sent, 6u);
+  ASSERT_EQ(back.record.trajectory.size(), 2u);
+  EXPECT_EQ(back.record.trajectory[1].agent, 2);
+  EXPECT_EQ(back.record.trajectory[1].pose.cell.m, 5);
+  EXPECT_EQ(back.record.trajectory[1].pos.x, 450);
+  EXPECT_EQ(back.record.edges, rec.edges);
+  EXPECT_EQ(back.record.maintained_edges, rec.maintained_edges);
+  ASSERT_EQ(back.targets.size(), 1u);
+  EXPECT_EQ(back.targets[0].cell.m, 9);
+  EXPECT_TRUE(back.targets[0].detected);
 }
 
 }  // namespace

@@ -96,6 +96,7 @@ idl::GroundTruth full_truth(const MessageBounds& b) {
   for (auto& p : g.poses()) p.active(true);
   g.targets().resize(b.targets);
   g.links().resize(b.team * (b.team - 1) / 2);
+  g.maintained_links().resize(b.team * (b.team - 1) / 2);
   g.lambda2(0.5);
   return g;
 }
@@ -183,7 +184,8 @@ TEST(WireCheck, EveryTypeAtItsBoundsOverThemTruncatedAndCorrupted) {
   check_type(Case<idl::GroundTruth, idl::GroundTruthPubSubType>{
       full_truth,
       {[](idl::GroundTruth& g) { g.poses().emplace_back(); }, [](idl::GroundTruth& g) { g.targets().emplace_back(); },
-       [](idl::GroundTruth& g) { g.links().emplace_back(); }}});
+       [](idl::GroundTruth& g) { g.links().emplace_back(); },
+       [](idl::GroundTruth& g) { g.maintained_links().emplace_back(); }}});
 }
 
 /// The sample of the independent test: a few bytes claiming 10^7 shares.
