@@ -7,14 +7,10 @@
 
 namespace swarm::view {
 
-namespace {
-constexpr const char* kLayers[] = {"probability", "uncertainty", "pheromone", "revisit"};
-}
-
-std::string grid_topic(int uav, const std::string& layer) { return "/uav" + std::to_string(uav) + "/" + layer; }
-
-bool is_layer(const std::string& layer) {
-  return std::find(std::begin(kLayers), std::end(kLayers), layer) != std::end(kLayers);
+std::optional<MapLayer> layer_named(const std::string& name) {
+  for (const MapLayer l : all_map_layers())
+    if (name == to_string(l)) return l;
+  return std::nullopt;
 }
 
 ViewFeed::ViewFeed(ViewInfo info, std::size_t map_steps_kept) : info_(std::move(info)), map_steps_kept_(map_steps_kept) {}
@@ -28,7 +24,12 @@ void ViewFeed::reset(ViewInfo info) {
   playback_ = {};
 }
 
-void ViewFeed::push(std::uint32_t step, std::vector<ViewMessage> messages) {
+void ViewFeed::set_grid_source(GridSource source) {
+  std::lock_guard<std::mutex> lock(m_);
+  grid_source_ = std::move(source);
+}
+
+void ViewFeed::push(std::uint32_t step, std::vector<EncodedMessage> messages) {
   Held h;
   h.step = step;
   for (auto& msg : messages) {
@@ -88,11 +89,14 @@ std::string ViewFeed::info_json() const {
   j["dt_s"] = info_.dt_s;
   j["fov_radius_m"] = info_.fov_radius_m;
   j["team_size"] = info_.team_size;
-  j["layers"] = kLayers;
+  j["layers"] = nlohmann::json::array();
+  for (const MapLayer l : all_map_layers()) j["layers"].push_back(to_string(l));
   j["first"] = held_.empty() ? -1 : static_cast<std::int64_t>(held_.front().step);
   j["last"] = held_.empty() ? -1 : static_cast<std::int64_t>(held_.back().step);
   j["steps"] = held_.size();
-  j["maps_from"] = held_.empty() || with_maps_ == 0 ? -1 : static_cast<std::int64_t>(held_[held_.size() - with_maps_].step);
+  if (held_.empty() || (with_maps_ == 0 && !grid_source_)) j["maps_from"] = -1;
+  else if (grid_source_) j["maps_from"] = static_cast<std::int64_t>(held_.front().step);
+  else j["maps_from"] = static_cast<std::int64_t>(held_[held_.size() - with_maps_].step);
   j["done"] = done_;
   j["playing"] = playback_.playing;
   j["speed"] = playback_.speed;
@@ -100,7 +104,7 @@ std::string ViewFeed::info_json() const {
   return j.dump();
 }
 
-std::optional<std::string> ViewFeed::step_json(std::int64_t step, int uav, const std::string& layer, int trail) const {
+std::optional<std::string> ViewFeed::step_json(std::int64_t step, int uav, MapLayer layer, int trail) const {
   std::lock_guard<std::mutex> lock(m_);
   if (held_.empty()) return std::nullopt;
   if (step < 0) step = info_.mode == "replay" ? playback_.cursor : static_cast<std::int64_t>(held_.back().step);
@@ -109,8 +113,14 @@ std::optional<std::string> ViewFeed::step_json(std::int64_t step, int uav, const
   // The messages are spliced in as they are: the page reads the recording's own JSON.
   std::string out = "{\"step\":" + std::to_string(h.step) + ",\"uavs\":" + h.uavs +
                     ",\"metrics\":" + (h.metrics.empty() ? "null" : h.metrics) + ",\"grid\":";
-  const auto g = h.grids.find(grid_topic(uav, layer));
-  out += g == h.grids.end() ? "null" : g->second;
+  const auto g = h.grids.find(map_topic(uav, layer));
+  if (g != h.grids.end()) {
+    out += g->second;
+  } else if (auto read = grid_source_ ? grid_source_(h.step, map_topic(uav, layer)) : std::nullopt) {
+    out += *read;
+  } else {
+    out += "null";
+  }
   nlohmann::json tr = nlohmann::json::object();
   const std::size_t from = i + 1 >= static_cast<std::size_t>(trail) ? i + 1 - trail : 0;
   for (std::size_t k = from; k <= i; ++k)
@@ -180,14 +190,14 @@ std::int64_t ViewFeed::last_step() const {
   return held_.empty() ? -1 : static_cast<std::int64_t>(held_.back().step);
 }
 
-std::vector<ViewMessage> ViewFeed::messages_at_cursor() const {
+std::vector<EncodedMessage> ViewFeed::messages_at_cursor() const {
   std::lock_guard<std::mutex> lock(m_);
-  std::vector<ViewMessage> out;
+  std::vector<EncodedMessage> out;
   if (held_.empty() || playback_.cursor < 0) return out;
   const Held& h = held_[index_at_or_below(playback_.cursor)];
-  out.push_back({"/uavs", h.uavs});
-  if (!h.metrics.empty()) out.push_back({"/metrics", h.metrics});
-  for (const auto& [topic, json] : h.grids) out.push_back({topic, json});
+  out.push_back({"/uavs", "swarmsearch.Uavs", h.uavs});
+  if (!h.metrics.empty()) out.push_back({"/metrics", "swarmsearch.Metrics", h.metrics});
+  for (const auto& [topic, json] : h.grids) out.push_back({topic, "foxglove.Grid", json});
   return out;
 }
 

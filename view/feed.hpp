@@ -7,19 +7,16 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace swarm::view {
+#include "encode.hpp"
 
-/// One message of a step: topic (contract channel name) and its JSON text.
-struct ViewMessage {
-  std::string topic;
-  std::string json;
-};
+namespace swarm::view {
 
 /// The mission's shape, for drawing (from config.yaml or the MCAP metadata).
 struct ViewInfo {
@@ -44,9 +41,13 @@ class ViewFeed {
   ViewFeed(ViewInfo info, std::size_t map_steps_kept);
 
   /// Appends a step (steps arrive in increasing order; a step already held is replaced).
-  void push(std::uint32_t step, std::vector<ViewMessage> messages);
+  void push(std::uint32_t step, std::vector<EncodedMessage> messages);
   /// The mission ended (no more steps).
   void finish();
+  /// Replay: where a grid not held comes from (the recording, read on demand); returns
+  /// the foxglove.Grid JSON of `topic` at `step`, or nullopt.
+  using GridSource = std::function<std::optional<std::string>(std::uint32_t step, const std::string& topic)>;
+  void set_grid_source(GridSource source);
   /// Forgets every step (a new mission on the observed domain), with its shape.
   void reset(ViewInfo info);
 
@@ -56,7 +57,7 @@ class ViewFeed {
   /// replay, the last step live): {"step", "uavs", "metrics", "grid" (the uav's layer,
   /// null when not held), "trail" {id: [[m, n], ...] the last `trail` steps}}.
   /// nullopt when no step is held.
-  std::optional<std::string> step_json(std::int64_t step, int uav, const std::string& layer, int trail = 30) const;
+  std::optional<std::string> step_json(std::int64_t step, int uav, MapLayer layer, int trail = 30) const;
   /// /api/metrics: {"rows": [the metrics messages of steps >= from]}.
   std::string metrics_json(std::int64_t from) const;
 
@@ -73,7 +74,7 @@ class ViewFeed {
   std::int64_t first_step() const;
   std::int64_t last_step() const;
   /// The messages of the cursor's step (for --dds publication); empty before any.
-  std::vector<ViewMessage> messages_at_cursor() const;
+  std::vector<EncodedMessage> messages_at_cursor() const;
   const ViewInfo& info() const { return info_; }
 
  private:
@@ -92,11 +93,10 @@ class ViewFeed {
   std::size_t with_maps_ = 0;  // held_ entries from the back that still have their grids
   bool done_ = false;
   Playback playback_;
+  GridSource grid_source_;
 };
 
-/// The grid topic of a UAV's layer: /uav<i>/<layer> (contract channel names).
-std::string grid_topic(int uav, const std::string& layer);
-/// The layers a grid topic may name.
-bool is_layer(const std::string& layer);
+/// The layer named `name` (to_string(MapLayer) of it), or nullopt.
+std::optional<MapLayer> layer_named(const std::string& name);
 
 }  // namespace swarm::view

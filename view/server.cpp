@@ -44,11 +44,12 @@ ViewServer::ViewServer(ViewFeed& feed) : feed_(feed), http_(std::make_unique<htt
     try {
       const auto k = int_param(req, "k", -1);
       const auto uav = static_cast<int>(int_param(req, "uav", 1));
-      const std::string layer = req.has_param("layer") ? req.get_param_value("layer") : "probability";
-      if (!is_layer(layer)) return bad_request(res, "layer '" + layer + "': one of probability, uncertainty, pheromone, revisit");
+      const std::string name = req.has_param("layer") ? req.get_param_value("layer") : "probability";
+      const auto layer = layer_named(name);
+      if (!layer) return bad_request(res, "layer '" + name + "': one of probability, uncertainty, pheromone, revisit");
       if (uav < 1 || uav > feed_.info().team_size)
         return bad_request(res, "uav " + std::to_string(uav) + ": ids are 1.." + std::to_string(feed_.info().team_size));
-      auto out = feed_.step_json(k, uav, layer);
+      auto out = feed_.step_json(k, uav, *layer);
       if (!out) {
         res.status = 404;
         res.set_content("{\"error\":\"no step yet\"}", kJson);

@@ -28,40 +28,40 @@ sv::ViewInfo info(const std::string& mode = "live") {
 }
 
 // One step as the recording has it: /uavs (two UAVs at (k+1, 1) and (1, 2)), /metrics, a grid per UAV.
-std::vector<sv::ViewMessage> step_messages(std::uint32_t k) {
+std::vector<swarm::EncodedMessage> step_messages(std::uint32_t k) {
   json u = {{"step", k}, {"t", k * 0.5},
             {"uavs", {{{"id", 1}, {"m", k + 1}, {"n", 1}, {"heading", 0}, {"active", true}},
                       {{"id", 2}, {"m", 1}, {"n", 2}, {"heading", 2}, {"active", k != 2}}}},
             {"targets", json::array()}, {"links", {{1, 2}}}, {"maintained_links", json::array()}};
-  return {{"/scene", "{}"},
-          {"/uavs", u.dump()},
-          {"/metrics", json{{"step", k}, {"coverage", 0.1 * k}}.dump()},
-          {"/uav1/probability", "{\"g\":\"1-" + std::to_string(k) + "\"}"},
-          {"/uav2/probability", "{\"g\":\"2-" + std::to_string(k) + "\"}"}};
+  return {{"/scene", "foxglove.SceneUpdate", "{}"},
+          {"/uavs", "swarmsearch.Uavs", u.dump()},
+          {"/metrics", "swarmsearch.Metrics", json{{"step", k}, {"coverage", 0.1 * k}}.dump()},
+          {"/uav1/probability", "foxglove.Grid", "{\"g\":\"1-" + std::to_string(k) + "\"}"},
+          {"/uav2/probability", "foxglove.Grid", "{\"g\":\"2-" + std::to_string(k) + "\"}"}};
 }
 
 }  // namespace
 
 TEST(ViewFeed, StepsTrailAndGrids) {
   sv::ViewFeed feed(info(), 2);  // grids of the last two steps only
-  EXPECT_FALSE(feed.step_json(-1, 1, "probability"));
+  EXPECT_FALSE(feed.step_json(-1, 1, swarm::MapLayer::Probability));
   for (std::uint32_t k = 0; k < 4; ++k) feed.push(k, step_messages(k));
   auto i = json::parse(feed.info_json());
   EXPECT_EQ(i["first"], 0);
   EXPECT_EQ(i["last"], 3);
   EXPECT_EQ(i["maps_from"], 2);
-  auto s = json::parse(*feed.step_json(-1, 2, "probability"));  // live: the last step
+  auto s = json::parse(*feed.step_json(-1, 2, swarm::MapLayer::Probability));  // live: the last step
   EXPECT_EQ(s["step"], 3);
   EXPECT_EQ(s["grid"]["g"], "2-3");
   EXPECT_EQ(s["metrics"]["coverage"], json(0.1 * 3));
   // Trail: UAV 1 at (1,1) (2,1) (3,1) (4,1); UAV 2 is inactive at step 2, so not in it.
   EXPECT_EQ(s["trail"]["1"], json::parse("[[1,1],[2,1],[3,1],[4,1]]"));
   EXPECT_EQ(s["trail"]["2"], json::parse("[[1,2],[1,2],[1,2]]"));
-  auto old = json::parse(*feed.step_json(1, 1, "probability", 1));
+  auto old = json::parse(*feed.step_json(1, 1, swarm::MapLayer::Probability, 1));
   EXPECT_EQ(old["step"], 1);
   EXPECT_TRUE(old["grid"].is_null());  // dropped: only the last two steps keep grids
   EXPECT_EQ(old["trail"]["1"], json::parse("[[2,1]]"));
-  EXPECT_TRUE(json::parse(*feed.step_json(3, 1, "uncertainty"))["grid"].is_null());
+  EXPECT_TRUE(json::parse(*feed.step_json(3, 1, swarm::MapLayer::Uncertainty))["grid"].is_null());
   auto rows = json::parse(feed.metrics_json(2))["rows"];
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0]["step"], 2);
@@ -70,7 +70,7 @@ TEST(ViewFeed, StepsTrailAndGrids) {
 TEST(ViewFeed, EveryKStepsSeeksToTheHeldStepAtOrBelow) {
   sv::ViewFeed feed(info("replay"), 0);
   for (std::uint32_t k : {0u, 5u, 10u}) feed.push(k, step_messages(k));
-  EXPECT_EQ(json::parse(*feed.step_json(7, 1, "probability"))["step"], 5);
+  EXPECT_EQ(json::parse(*feed.step_json(7, 1, swarm::MapLayer::Probability))["step"], 5);
   feed.seek(9);
   EXPECT_EQ(feed.playback().cursor, 5);
   feed.step_by(1);
@@ -79,12 +79,12 @@ TEST(ViewFeed, EveryKStepsSeeksToTheHeldStepAtOrBelow) {
   EXPECT_EQ(feed.playback().cursor, 10);  // clamped
   feed.seek(-3);
   EXPECT_EQ(feed.playback().cursor, 0);
-  EXPECT_EQ(json::parse(*feed.step_json(-1, 1, "probability"))["step"], 0);  // replay: the cursor
+  EXPECT_EQ(json::parse(*feed.step_json(-1, 1, swarm::MapLayer::Probability))["step"], 0);  // replay: the cursor
   EXPECT_TRUE(feed.advance_to_time(2.6));  // step 5.2 -> held step 5, more follow
   EXPECT_EQ(feed.playback().cursor, 5);
   EXPECT_FALSE(feed.advance_to_time(5.0));  // step 10, the last
   EXPECT_THROW(feed.set_speed(0), std::invalid_argument);
-  EXPECT_THROW(feed.push(11, {{"/metrics", "{}"}}), std::invalid_argument);  // no /uavs
+  EXPECT_THROW(feed.push(11, {{"/metrics", "swarmsearch.Metrics", "{}"}}), std::invalid_argument);  // no /uavs
 }
 
 TEST(ViewFeed, RepeatedStepReplacesInPlace) {
@@ -95,7 +95,7 @@ TEST(ViewFeed, RepeatedStepReplacesInPlace) {
   again[2].json = json{{"step", 0}, {"coverage", 42}}.dump();
   feed.push(0, again);
   EXPECT_EQ(json::parse(feed.info_json())["steps"], 2);
-  EXPECT_EQ(json::parse(*feed.step_json(0, 1, "probability"))["metrics"]["coverage"], 42);
+  EXPECT_EQ(json::parse(*feed.step_json(0, 1, swarm::MapLayer::Probability))["metrics"]["coverage"], 42);
 }
 
 TEST(ViewServer, ServesPageAndApiAndRefusesABoundPort) {

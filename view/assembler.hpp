@@ -1,0 +1,44 @@
+// The view's DDS observer, transport-free part: the ground truth of a step plus the
+// commands of that step (the fused map Q_i as instrumentation, the plan, and the
+// pheromone and revisit maps when the recording carries them) make the step's
+// RecordFrame, built as World::record_frame builds it, so the live view of a distributed
+// run shows what the file records. The DDS shell (view_main.cpp) feeds samples in.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "frame.hpp"
+#include "lockstep.hpp"
+#include "swarm/config.hpp"
+#include "world.hpp"
+
+namespace swarm::view {
+
+class FrameAssembler {
+ public:
+  explicit FrameAssembler(const MissionConfig& cfg);
+
+  /// A command of the mission (any agent, any step; late ones are dropped).
+  void on_command(AgentOutput&& out);
+  /// The ground truth of a step (its StepRecord as the world published it: metrics,
+  /// trajectory rows, links, maintained links) and the targets' states.
+  void on_truth(StepRecord&& rec, std::vector<TargetState>&& targets);
+  /// The frames complete by now, in step order: a step's frame is complete when every
+  /// UAV of its trajectory sent its command, or once the truth of a step two later
+  /// arrived (a command that never came: the frame goes without that UAV's maps).
+  /// `flush`: everything pending (the mission ended).
+  std::vector<RecordFrame> take_frames(bool flush = false);
+
+ private:
+  RecordFrame frame(const StepRecord& rec, const std::vector<TargetState>& targets);
+
+  MissionConfig cfg_;
+  Grid grid_;
+  std::int64_t emitted_ = -1;  // the last step whose frame was taken
+  std::map<std::uint32_t, std::map<int, AgentOutput>> commands_;  // step -> agent -> output
+  std::map<std::uint32_t, std::pair<StepRecord, std::vector<TargetState>>> truths_;
+};
+
+}  // namespace swarm::view
