@@ -48,11 +48,12 @@ resolve_scenario() {
 
 # parse_run_options ARGS...: sets
 #   opt_scenario (resolved file), opt_agents, opt_domain, opt_secure, opt_wait_observers, opt_out, opt_seed, opt_pace,
-#   opt_realtime (0/1), opt_quiet (0/1), opt_force (0/1), opt_help (0/1), opt_sets (array of KEY=VALUE)
+#   opt_realtime (0/1), opt_quiet (0/1), opt_force (0/1), opt_help (0/1), opt_sets (array of KEY=VALUE),
+#   opt_view (0/1), opt_view_port (--view, --view-port: swarm run / swarm sim, docs/VIEW.md)
 # Bad input: "PROG: error: ..." and exit 2.
 parse_run_options() {
   opt_scenario="" opt_agents="" opt_domain="" opt_secure="" opt_wait_observers="" opt_out="" opt_seed="" opt_pace=""
-  opt_realtime=0 opt_quiet=0 opt_force=0 opt_help=0
+  opt_realtime=0 opt_quiet=0 opt_force=0 opt_help=0 opt_view=0 opt_view_port=""
   opt_sets=()
   local scenario_arg=""
   while (($#)); do
@@ -78,6 +79,9 @@ parse_run_options() {
       --realtime) opt_realtime=1; shift ;;
       --quiet | -q) opt_quiet=1; shift ;;
       --force) opt_force=1; shift ;;
+      --view) opt_view=1; shift ;;
+      --view-port) (($# >= 2)) || cli_die "--view-port needs a value"; opt_view_port=$2; opt_view=1; shift 2 ;;
+      --view-port=*) opt_view_port=${1#*=}; opt_view=1; shift ;;
       -*) cli_die "unknown option '$1' (see $cli_prog --help)" ;;
       *)
         [[ -z $scenario_arg ]] || cli_die "more than one scenario given: '$scenario_arg', '$1'"
@@ -104,6 +108,9 @@ parse_run_options() {
   fi
   if [[ -n $opt_secure ]]; then
     [[ -d $opt_secure ]] || cli_die "--secure '$opt_secure': not a folder (make one with: swarm keys DIR --agents N)"
+  fi
+  if [[ -n $opt_view_port ]]; then
+    [[ $opt_view_port =~ ^[0-9]+$ ]] && ((10#$opt_view_port <= 65535)) || cli_die "--view-port '$opt_view_port': expected a TCP port 0..65535"
   fi
   if [[ -n $opt_wait_observers ]]; then
     [[ $opt_wait_observers =~ ^[0-9]+$ ]] || cli_die "--wait-observers '$opt_wait_observers': expected a number of observers >= 0"

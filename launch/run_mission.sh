@@ -24,6 +24,8 @@
 #   --force         write into a non-empty --out folder (refused otherwise)
 #   --help, -h      this help
 #
+# Environment: SWARM_WORLD_ID names the world (default: a fresh id per run; swarm run
+# --view sets it so that its swarm-view follows this mission and no other).
 # Binaries: $SWARM_BIN_DIR (default: build/ of this checkout), at DIR/swarm-world or
 # DIR/world/swarm-world, and DIR/swarm-agent or DIR/agent/swarm-agent.
 #
@@ -60,6 +62,7 @@ find_bin() {  # name subdir
 }
 
 parse_run_options "$@"
+((opt_view == 0)) || cli_die "--view is an option of swarm run (launch/swarm starts swarm-view beside this script)"
 if ((opt_help)); then
   usage
   exit 0
@@ -101,7 +104,8 @@ mkdir -p "$out" || exit 1
 # The agents accept only this world's mission, and the world only their step messages,
 # so another mission on the same domain (a parallel test run) cannot interfere.
 # A world id is 1..64 of [A-Za-z0-9._-] (it names the mission's DDS partition).
-world_id="run-$(hostname | tr -c 'A-Za-z0-9._\n-' _ | cut -c1-24)-$$-$(date +%s%N)"
+world_id="${SWARM_WORLD_ID:-}"
+[[ -n $world_id ]] || world_id="run-$(hostname | tr -c 'A-Za-z0-9._\n-' _ | cut -c1-24)-$$-$(date +%s%N)"
 
 set -m  # every background job in its own process group
 # -q: the world's log lines (also in DIR/world.log) go to DIR/world.stderr, shown on failure
