@@ -77,6 +77,7 @@ parse_run_options() {
       --pace) (($# >= 2)) || cli_die "--pace needs a value"; opt_pace=$2; shift 2 ;;
       --pace=*) opt_pace=${1#*=}; shift ;;
       --realtime) opt_realtime=1; shift ;;
+      --no-recording) opt_sets+=("recording.enabled=false"); shift ;;
       --quiet | -q) opt_quiet=1; shift ;;
       --force) opt_force=1; shift ;;
       --view) opt_view=1; shift ;;
