@@ -2,10 +2,11 @@
 
 #include "recorder.hpp"
 #include "swarm/maps.hpp"
+#include "swarm/scenario.hpp"
 
 namespace swarm::view {
 
-FrameAssembler::FrameAssembler(const MissionConfig& cfg) : cfg_(cfg), grid_(cfg.grid) {}
+FrameAssembler::FrameAssembler(const MissionConfig& cfg) : cfg_(cfg), grid_(make_grid(cfg)) {}
 
 void FrameAssembler::on_command(AgentOutput&& out) {
   const std::uint32_t step = out.command.step;
