@@ -3,3 +3,20 @@
 add_executable(swarm_view_tests feed_test.cpp)
 target_link_libraries(swarm_view_tests PRIVATE swarm::view GTest::gtest_main nlohmann_json::nlohmann_json)
 gtest_discover_tests(swarm_view_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS view)
+
+# Over DDS (domain 188): starting and stopping swarm-view during a distributed run leaves
+# its run folder byte-identical to swarm-sim's. Domain 189: the same with headless
+# Chromium opening the live view and then the replay (browser_check.py), screenshots in
+# the build tree (tests/view/browser/browser-*.png).
+set(_view_env "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_QOS_FILE=${PROJECT_SOURCE_DIR}/common/dds/swarm_qos.xml")
+add_test(NAME integration.view.start_stop
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_dds_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/launch/run_mission.sh
+          $<TARGET_FILE:swarm-sim> ${PROJECT_SOURCE_DIR}/launch/scenarios/scenario1.yaml 188 ${CMAKE_CURRENT_BINARY_DIR}/start_stop)
+add_test(NAME integration.view.browser
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_dds_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/launch/run_mission.sh
+          $<TARGET_FILE:swarm-sim> ${PROJECT_SOURCE_DIR}/launch/scenarios/scenario1.yaml 189 ${CMAKE_CURRENT_BINARY_DIR}/browser
+          browser)
+set_tests_properties(integration.view.start_stop integration.view.browser PROPERTIES
+  TIMEOUT 90
+  LABELS "integration;view"
+  ENVIRONMENT "${_view_env}")

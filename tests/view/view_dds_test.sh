@@ -21,7 +21,7 @@ source "$here/../integration/lib.sh"
 
 # R_c = 1000 m: the team splits now and then, so the UAVs' maps differ (the browser
 # check switches UAV and expects another heat map).
-sets=(--set comm.range_m=1000 --set time.max_steps=300)
+sets=(--set comm.range_m=1000 --set time.max_steps=400)
 wid="view-test-$$-$(date +%s%N)"
 
 # start_view NAME: a view on the domain, its address in $work/NAME.url.json.
@@ -46,7 +46,7 @@ stop_view() {
 
 echo "== view 1 started before the mission (the world waits for it: --wait-observers 1)"
 start_view view1
-SWARM_WORLD_ID=$wid "$run_mission" "$scenario" --domain "$domain" --out "$work/dds" --quiet --pace 0.02 \
+SWARM_WORLD_ID=$wid "$run_mission" "$scenario" --domain "$domain" --out "$work/dds" --quiet --pace 0.04 \
   --wait-observers 1 "${sets[@]}" &
 mission=$!
 pids+=("$mission")
@@ -57,10 +57,12 @@ else
   sleep 2
 fi
 echo "== view 1 stopped mid-mission, view 2 started and stopped"
+kill -0 "$mission" 2>/dev/null || fail "the mission ended before the view was stopped (not a mid-mission stop)"
 stop_view
 start_view view2
 sleep 1
 stop_view
+kill -0 "$mission" 2>/dev/null || echo "   (the mission ended while view 2 ran)"
 wait "$mission"
 rc=$?
 ((rc == 0 || rc == 3)) || fail "the mission exited with $rc (see $work/dds/world.log)"
@@ -74,7 +76,10 @@ if [[ $browser == browser ]]; then
   "$view" --replay "$work/dds" --paused --port 0 --url-file "$work/replay.url.json" --quiet >"$work/replay.out" 2>&1 &
   view_pid=$!
   pids+=("$view_pid")
-  for ((t = 0; t < 100 && ! -f $work/replay.url.json; t++)); do sleep 0.1; done
+  for ((t = 0; t < 100; t++)); do
+    [[ -f $work/replay.url.json ]] && break
+    sleep 0.1
+  done
   [[ -f $work/replay.url.json ]] || fail "the replay did not start serving (see $work/replay.out)"
   /usr/bin/python3 "$here/browser_check.py" replay "$(url_of replay)" "$work/browser" "$work/dds" 123 ||
     fail "the replay in the browser"
