@@ -16,7 +16,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(Threads REQUIRED)
 
-add_library(swarm_view feed.cpp server.cpp assembler.cpp ${_page_cpp})
+add_library(swarm_view feed.cpp server.cpp assembler.cpp view_recorder.cpp ${_page_cpp})
 add_library(swarm::view ALIAS swarm_view)
 target_include_directories(swarm_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_view PUBLIC swarm::record swarm::world Threads::Threads PkgConfig::HTTPLIB PRIVATE nlohmann_json::nlohmann_json)

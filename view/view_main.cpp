@@ -23,6 +23,7 @@
 #include "process.hpp"
 #include "run_options.hpp"
 #include "server.hpp"
+#include "view_recorder.hpp"
 #include "swarm/exit_codes.hpp"
 #include "swarm_idl/swarmPubSubTypes.h"
 #include "version.hpp"
@@ -59,30 +60,6 @@ struct Stopper {
     cv.notify_all();
   }
 };
-
-sv::ViewInfo info_of(const swarm::MissionConfig& cfg, const std::string& mode, const std::string& source) {
-  sv::ViewInfo i;
-  i.mode = mode;
-  i.source = source;
-  i.cells_x = cfg.grid.cells_x;
-  i.cells_y = cfg.grid.cells_y;
-  i.cell_size_m = cfg.grid.cell_size_m;
-  i.dt_s = cfg.time.dt_s;
-  i.fov_radius_m = cfg.sensor.radius_m;
-  i.team_size = cfg.team.size;
-  return i;
-}
-
-swarm::RecordLayout layout_of(const swarm::MissionConfig& cfg) {
-  swarm::RecordLayout l;
-  l.cells_x = cfg.grid.cells_x;
-  l.cells_y = cfg.grid.cells_y;
-  l.cell_size_m = cfg.grid.cell_size_m;
-  l.dt_s = cfg.time.dt_s;
-  l.team_size = cfg.team.size;
-  l.maps = cfg.recording.maps;
-  return l;
-}
 
 /// Serves until a signal; prints the address (and writes --url-file).
 int serve(sv::ViewFeed& feed, const Options& opt, Stopper& stopper, const std::function<void()>& while_serving = {}) {
@@ -232,9 +209,9 @@ class Observer {
     swarm::MissionConfig cfg = swarm::load_mission_yaml(m.config_yaml(), "mission of world " + m.world_id());
     following_ = true;
     world_id_ = m.world_id();
-    layout_ = layout_of(cfg);
+    layout_ = sv::record_layout(cfg);
     assembler_.emplace(cfg);
-    feed_.reset(info_of(cfg, "live", "domain " + std::to_string(node_.domain()) + ", world " + world_id_));
+    feed_.reset(sv::view_info(cfg, "live", "domain " + std::to_string(node_.domain()) + ", world " + world_id_));
     if (!opt_.quiet) std::cerr << "swarm-view: following world " << world_id_ << " (mission " << m.mission_hash() << ")\n";
     node_.set_bounds(swarm::bounds_of(cfg));
     const std::string part = wire::mission_partition(world_id_);

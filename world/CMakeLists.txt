@@ -11,7 +11,7 @@ target_include_directories(swarm_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_engine PUBLIC swarm::world swarm::agent)
 
 add_executable(swarm-sim sim_main.cpp)
-target_link_libraries(swarm-sim PRIVATE swarm::engine swarm::process CLI11::CLI11 spdlog::spdlog fmt::fmt)
+target_link_libraries(swarm-sim PRIVATE swarm::engine swarm::view swarm::process CLI11::CLI11 spdlog::spdlog fmt::fmt)
 
 # swarm-world: the world process of the distributed system (DDS shell around World).
 add_executable(swarm-world world_main.cpp)

@@ -13,6 +13,8 @@
 #include "engine.hpp"
 #include "process.hpp"
 #include "recorder.hpp"
+#include "server.hpp"
+#include "view_recorder.hpp"
 #include "run_options.hpp"
 
 namespace {
@@ -51,6 +53,11 @@ int main(int argc, char** argv) {
   CLI::App app{"swarm-sim: run a cooperative search mission in one process (embedded engine)"};
   swarm::add_run_options(app, opt, "swarm-sim");
   std::string dump_spec;
+  int view_port = -1;
+  app.add_option("--view-port", view_port,
+                 "serve the live view of the run on http://127.0.0.1:PORT/ (0: any free port), and keep serving "
+                 "after the mission until Ctrl-C (docs/VIEW.md)")
+      ->check(CLI::Range(0, 65535));
   app.add_option("--dump-maps", dump_spec, "K:FILE: write every agent's maps after step K to FILE (tests)")
       ->group("");  // test-only: not in --help
   CLI11_PARSE_OR_BAD_INPUT(app, argc, argv);
@@ -88,8 +95,35 @@ int main(int argc, char** argv) {
     const double pace = cfg.runtime.realtime ? std::max(cfg.time.dt_s, opt.pace_s) : opt.pace_s;
     const auto t0 = std::chrono::steady_clock::now();
     auto next = t0;
+    // --view-port: the engine's frames, encoded as recording.mcap has them, feed the page.
+    std::unique_ptr<swarm::view::ViewFeed> feed;
+    std::unique_ptr<swarm::view::ViewRecorder> view_rec;
+    std::unique_ptr<swarm::view::ViewServer> server;
+    if (view_port >= 0) {
+      if (!cfg.recording.enabled) {
+        std::cerr << "swarm-sim: --view-port needs recording.enabled=true (the view shows the recorded frames)\n";
+        return swarm::kExitBadInput;
+      }
+      feed = std::make_unique<swarm::view::ViewFeed>(
+          swarm::view::view_info(engine.world().config(), "live", "swarm-sim " + opt.out_dir), 300);
+      view_rec = std::make_unique<swarm::view::ViewRecorder>(*feed, swarm::view::record_layout(engine.world().config()));
+      server = std::make_unique<swarm::view::ViewServer>(*feed);
+      try {
+        server->start("127.0.0.1", view_port);
+      } catch (const swarm::view::BindError& e) {
+        std::cerr << "swarm-sim: error: " << e.what() << "\n";
+        return swarm::kExitFailure;
+      }
+      std::cerr << "swarm-sim: live view at " << server->url() << "\n";
+    }
     auto on_step = [&](const swarm::StepRecord& rec) {
       progress.update(rec.metrics);
+      if (view_rec && rec.frame) {
+        swarm::RecordFrame f = *rec.frame;
+        f.metrics_json = swarm::metrics_json(rec.metrics);
+        f.link_stats_json = swarm::link_stats_json(rec.link_stats);
+        view_rec->write(f);
+      }
       if (static_cast<long>(rec.metrics.step) == dump_step) dump_maps(engine, dump_file);
       if (pace <= 0) return;
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(pace));
@@ -101,6 +135,11 @@ int main(int argc, char** argv) {
     recorder.summary().extra["wall_time_s"] = wall;
     recorder.finish(swarm::to_string(status), engine.world().abort_reason(), engine.world().rejection_counts());
     if (!opt.quiet) swarm::print_summary(recorder.summary(), wall, opt.out_dir);
+    if (server) {  // the finished run stays on the page until Ctrl-C
+      view_rec->close();
+      std::cerr << "swarm-sim: the run is finished; the view stays at " << server->url() << " until Ctrl-C\n";
+      while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
     return swarm::exit_code_for(status);
   } catch (const swarm::ConfigError& e) {
     std::cerr << "swarm-sim: " << e.what() << "\n";
