@@ -107,6 +107,7 @@ int main(int argc, char** argv) {
       feed = std::make_unique<swarm::view::ViewFeed>(
           swarm::view::view_info(engine.world().config(), "live", "swarm-sim " + opt.out_dir), 300);
       view_rec = std::make_unique<swarm::view::ViewRecorder>(*feed, swarm::view::record_layout(engine.world().config()));
+      engine.world().record_frames(true);  // frames for the view even when no file sink asks
       server = std::make_unique<swarm::view::ViewServer>(*feed);
       try {
         server->start("127.0.0.1", view_port);
