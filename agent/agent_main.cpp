@@ -250,6 +250,7 @@ int main(int argc, char** argv) {
     });
     const int rc = shell.run();
     signals.set_handler(nullptr);
+    wire::flush_oversize_drops();  // the counts of write_stats complete
     log->info("exit {}: peak resident memory {} kB", rc, swarm::peak_rss_kb());
     if (!log_dir.empty()) write_stats(std::filesystem::path(log_dir) / (name + ".stats.json"), shell.driver(), rc);
     return rc;

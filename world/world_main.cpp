@@ -144,6 +144,9 @@ class WorldShell {
       ++steps_;
     }
     const double wall = swarm::now_s() - t_start;
+    lock.unlock();  // oversize drops still in Fast DDS's log queue reach the coordinator, under m_
+    wire::flush_oversize_drops();
+    lock.lock();
     auto done = coord_.done_status();
     coord_.summarize_rejections(swarm::now_s());
     auto notices = coord_.take_notices();

@@ -1,5 +1,6 @@
 #include "participant.hpp"
 
+#include "oversize.hpp"
 #include "security.hpp"
 
 #include <algorithm>
@@ -191,6 +192,8 @@ fdds::Topic* Participant::topic(const std::string& name, std::unique_ptr<fdds::T
   if (auto it = topics_.find(name); it != topics_.end()) return it->second;
   const std::string type_name = type->getName();
   if (participant_->find_type(type_name).empty()) {
+    // A payload size of its own in this process: an oversize drop names only that (oversize.hpp).
+    type->m_typeSize = unique_payload_size(type->m_typeSize);
     fdds::TypeSupport ts(type.release());
     if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK)
       throw DdsError("cannot register type " + type_name);

@@ -27,6 +27,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "oversize.hpp"
 #include "type_support.hpp"
 #include "swarm/messages.hpp"
 #include "swarm/protocol.hpp"
@@ -215,7 +216,9 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
 
 /// Typed reader: every valid sample is handed to `on_sample` from a DDS thread; every
 /// sample its BoundedType refused to decode is counted by reason and reported to
-/// `on_refused` (same thread, after the take: no middleware lock is held).
+/// `on_refused` (same thread, after the take: no middleware lock is held), and so is every
+/// sample Fast DDS dropped for being larger than the payload size (TooLarge, from Fast
+/// DDS's logging thread: oversize.hpp; flush_oversize_drops() before reading the counts).
 template <class T, class PST>
 class Reader : public eprosima::fastdds::dds::DataReaderListener {
  public:
@@ -225,6 +228,10 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
          Handler on_sample, std::function<void()> on_change = {}, RefusalHandler on_refused = {})
       : on_sample_(std::move(on_sample)), on_change_(std::move(on_change)), on_refused_(std::move(on_refused)) {
     reader_ = p.create_reader(p.template topic<T, PST>(topic_name), profile_name, partition, this);
+    oversize_ = std::make_unique<OversizeWatch>(reader_->type()->m_typeSize, [this] {
+      ++refused_;
+      if (on_refused_) on_refused_(RejectReason::TooLarge, 1);
+    });
   }
   int matched() const { return matches_.current(); }
   int matched_total() const { return matches_.total(); }
@@ -263,6 +270,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   std::function<void()> on_change_;
   RefusalHandler on_refused_;
   std::atomic<std::uint64_t> refused_{0};
+  std::unique_ptr<OversizeWatch> oversize_;  // last: gone before what its callback uses
 };
 
 }  // namespace swarm::dds

@@ -14,7 +14,9 @@
 #   abuse_test.sh bounded  ...   the same pair with single samples of 10^7 elements on every
 #       topic (and a 10^7-byte mission text) plus raw CDR with false length fields, a
 #       boolean 7 and a foreign encapsulation: completes, equals swarm-sim, exact counts of
-#       what the transport refused before decoding, RSS under twice the normal figure,
+#       what the transport refused before decoding (the CDR walk's refusals and the samples
+#       Fast DDS dropped for their size), RSS under twice the normal figure, no Fast DDS
+#       drop line in any output (they are counted instead),
 #       steps/s printed (checked as in flood).
 #   abuse_test.sh observer ...   swarm-world --wait-observers 1; an observer started after
 #       every agent is READY still receives every step of swarm/ground_truth.
@@ -93,6 +95,10 @@ else
 fi
 cat "$work/abused.spoof.out"
 check_same_as_sim abused
+# Fast DDS's own line per oversize drop is replaced by the count (and the bounded refusal log).
+if [[ $mode == bounded ]] && grep -q "larger than the history payload size" "$work/abused.world.out"; then
+  fail "swarm-world printed Fast DDS's oversize drop line instead of counting it"
+fi
 
 # The steps/s ratio is printed for the record; enforced is only "no stall" (the old world
 # fell to 0.7 steps/s under a share flood): one short run's ratio swings 0.4-1.0 on a
@@ -142,16 +148,28 @@ if mode == "flood":
     for p, n in lines.items():
         if n > 200: print(f"  {p}: {n} log lines"); ok = False
 else:
-    # Raw CDR: a length over the bound (too_large), a length past the end, a boolean 7
-    # (sharing, reading), a foreign encapsulation (bad_encoding). The 10^7-element samples
-    # and the 10 MB raw ones are larger than the readers' payload size: the middleware
-    # drops them before reassembly, so they are in no count.
-    want = {"share.too_large": 1, "share.bad_encoding": 3, "command.too_large": 1, "command.bad_encoding": 2,
-            "status.too_large": 1, "status.bad_encoding": 2}
-    want_victim = {"reading.too_large": 1, "reading.bad_encoding": 3, "inbox.too_large": 1,
-                   "inbox.bad_encoding": 2, "status.too_large": 1, "status.bad_encoding": 2}
-    if rej != want: print(f"  world: expected {want}"); ok = False
-    if victim != want_victim: print(f"  agent 1: expected {want_victim}"); ok = False
+    # Raw CDR: a length over the bound (too_large, refused by the CDR walk), a length past
+    # the end, a boolean 7 (sharing, reading), a foreign encapsulation (bad_encoding): exact.
+    # The 10^7-element samples (and the 10 MB raw ones) larger than a reader's payload size
+    # are dropped by Fast DDS before reassembly and counted too_large from its log
+    # (common/dds/oversize.hpp): at least once each, more when the writer resends fragments
+    # of a dropped sample (each drop is reported) -- so too_large is 1 (walk) + 1..8.
+    # An agent may also see the 10^7-byte mission (mission.too_large, 0..8: it may match
+    # the spoof's mission writer after the sample was written).
+    def check(who, got, exact, at_least_two, optional=()):
+        global ok
+        for k, v in exact.items():
+            if got.get(k) != v: print(f"  {who} {k}: {got.get(k)}, expected {v}"); ok = False
+        for k in at_least_two:
+            if not 2 <= got.get(k, 0) <= 9: print(f"  {who} {k}: {got.get(k)}, expected 2..9"); ok = False
+        for k in optional:
+            if not got.get(k, 0) <= 8: print(f"  {who} {k}: {got.get(k)}, expected 0..8"); ok = False
+        extra = set(got) - set(exact) - set(at_least_two) - set(optional)
+        if extra: print(f"  {who}: unexpected {sorted(extra)}"); ok = False
+    check("world", rej, {"share.bad_encoding": 3, "command.bad_encoding": 2, "status.bad_encoding": 2},
+          ["share.too_large", "command.too_large", "status.too_large"])
+    check("agent 1", victim, {"reading.bad_encoding": 3, "inbox.bad_encoding": 2, "status.bad_encoding": 2},
+          ["reading.too_large", "inbox.too_large", "status.too_large"], ["mission.too_large"])
 sys.exit(0 if ok else 1)
 EOF
 echo "PASS"
