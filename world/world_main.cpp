@@ -159,6 +159,10 @@ class WorldShell {
     extra["wall_time_s"] = swarm::now_s() - t0_wall;
     extra["handshake_s"] = handshake_s_;
     extra["peak_rss_kb"] = static_cast<double>(swarm::peak_rss_kb());
+    // Remote writers matched at once by the world's readers (capped in swarm_qos.xml).
+    extra["peak_matched_writers.share"] = share_r_->matched_peak();
+    extra["peak_matched_writers.command"] = command_r_->matched_peak();
+    extra["peak_matched_writers.status"] = status_r_->matched_peak();
     // The run folder is final before DONE: whatever happens while the agents leave
     // (a transport fault at teardown), the mission's results are on disk.
     recorder.finish(swarm::to_string(world_.status()), world_.abort_reason(), coord_.rejections());

@@ -104,6 +104,8 @@ class MatchCount {
  public:
   int current() const { return current_.load(); }
   int total() const { return total_.load(); }
+  /// The most endpoints matched at once (bounded by the QoS allocation limits, swarm_qos.xml).
+  int peak() const { return peak_.load(); }
   /// True while an endpoint of that participant is matched.
   bool with(const ParticipantKey& p) const {
     std::lock_guard<std::mutex> lock(m_);
@@ -119,6 +121,8 @@ class MatchCount {
     }
     current_.store(current);
     total_.store(total_count);
+    for (int p = peak_.load(); current > p && !peak_.compare_exchange_weak(p, current);) {
+    }
   }
 
  private:
@@ -126,6 +130,7 @@ class MatchCount {
   std::map<ParticipantKey, int> peers_;
   std::atomic<int> current_{0};
   std::atomic<int> total_{0};
+  std::atomic<int> peak_{0};
 };
 
 /// A DomainParticipant with one publisher and one subscriber per partition ("" is the
@@ -235,6 +240,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   }
   int matched() const { return matches_.current(); }
   int matched_total() const { return matches_.total(); }
+  int matched_peak() const { return matches_.peak(); }
   bool matched_with(const ParticipantKey& p) const { return matches_.with(p); }
   /// Samples refused before decoding, all reasons (tests).
   std::uint64_t refused() const { return refused_.load(); }

@@ -107,13 +107,15 @@ foreach(_case equivalence intruder agent2 credentials)
   math(EXPR _secure_domain "${_secure_domain} + 1")
 endforeach()
 # Resource bounds under abuse (docs/DDS.md, "Bad input"): a flood of 10^5 samples on every
-# step topic; single samples of 10^7 elements and raw CDR with false length fields; an
-# observer started late with --wait-observers. Each compares with an unabused mission.
-foreach(_case flood bounded observer)
+# step topic; single samples of 10^7 elements and raw CDR with false length fields; 400
+# fake writers (allocation limits); an observer started late with --wait-observers. Each compares with an unabused mission.
+foreach(_case flood bounded observer writers)
   if(_case STREQUAL flood)
     set(_domain 128)
   elseif(_case STREQUAL bounded)
     set(_domain 129)
+  elseif(_case STREQUAL writers)
+    set(_domain 131)
   else()
     set(_domain 130)
   endif()

@@ -18,12 +18,16 @@
 #       Fast DDS dropped for their size), RSS under twice the normal figure, no Fast DDS
 #       drop line in any output (they are counted instead),
 #       steps/s printed (checked as in flood).
+#   abuse_test.sh writers  ...   the same pair with one participant creating 200 writers of
+#       swarm/share and 200 of swarm/status mid-mission: the readers' and participants'
+#       allocation limits (swarm_qos.xml) cap what the world matches (summary.json
+#       peak_matched_writers.* <= 160), the mission completes, equals swarm-sim, RSS < 2x.
 #   abuse_test.sh observer ...   swarm-world --wait-observers 1; an observer started after
 #       every agent is READY still receives every step of swarm/ground_truth.
 #
 # Prints the figures (steps/s, peak RSS of every process, normal and abused) for the record.
 set -u
-(($# == 6)) || { echo "usage: $0 flood|bounded|observer BIN_DIR SWARM_SIM SCENARIO DOMAIN WORKDIR" >&2; exit 2; }
+(($# == 6)) || { echo "usage: $0 flood|bounded|writers|observer BIN_DIR SWARM_SIM SCENARIO DOMAIN WORKDIR" >&2; exit 2; }
 mode=$1 bin=$2 sim=$3 scenario=$4 domain=$5 work=$6
 rm -rf "$work"
 mkdir -p "$work"
@@ -88,6 +92,8 @@ check_same_as_sim normal
 if [[ $mode == flood ]]; then
   mission abused --flood share --flood command --flood status --flood sensor --flood inbox --distinct-ids \
     --count 100000 --victim 1 --flood-at 20
+elif [[ $mode == writers ]]; then
+  mission abused --writers 200 --flood-at 20
 else
   mission abused --oversize share --oversize command --oversize status --oversize sensor --oversize inbox \
     --oversize mission --elements 10000000 --raw share --raw command --raw status --raw sensor --raw inbox \
@@ -147,6 +153,13 @@ if mode == "flood":
     # One line per kind.reason, then one summary a second: a few dozen, not 10^5.
     for p, n in lines.items():
         if n > 200: print(f"  {p}: {n} log lines"); ok = False
+elif mode == "writers":
+    # Every agent's writers matched, the fake ones only up to the cap; nothing refused.
+    for k in ["share", "command", "status"]:
+        n = s1["process"].get(f"peak_matched_writers.{k}", -1)
+        print(f"peak matched writers {k}: {n} (normal {s0['process'].get(f'peak_matched_writers.{k}')})")
+        if not 4 <= n <= 160: print(f"  {k}: expected 4..160"); ok = False
+    if rej: print("  unexpected world rejections"); ok = False
 else:
     # Raw CDR: a length over the bound (too_large, refused by the CDR walk), a length past
     # the end, a boolean 7 (sharing, reading), a foreign encapsulation (bad_encoding): exact.

@@ -623,6 +623,29 @@ void run_flood(int domain, const std::string& wid, const AbuseOptions& o, double
   out.wait_acked(5.0);
 }
 
+/// --writers K: one participant with K writers of swarm/share and K of swarm/status (what a
+/// flood of fake writers costs the world); held until DONE or the timeout.
+void run_writers(int domain, const std::string& wid, int count, std::uint32_t at, double timeout) {
+  Shared sh;
+  dds::Participant node(domain, "swarm-spoof-writers");
+  Observer obs(node, sh, wid);
+  Closer closer{node};
+  if (!obs.await_mission(timeout)) return;
+  obs.follow_truth();
+  if (!wait_for(sh, timeout, [&] { return sh.done || (sh.running && sh.truth_step >= at); }) || sh.done) return;
+  const auto part = dds::mission_partition(wid);
+  std::vector<std::unique_ptr<W<idl::Share, idl::SharePubSubType>>> shares;
+  std::vector<std::unique_ptr<W<idl::Status, idl::StatusPubSubType>>> statuses;
+  for (int i = 0; i < count; ++i) {
+    shares.push_back(std::make_unique<W<idl::Share, idl::SharePubSubType>>(node, dds::topic::kShare,
+                                                                           dds::profile::kStepWriter, part));
+    statuses.push_back(std::make_unique<W<idl::Status, idl::StatusPubSubType>>(node, dds::topic::kStatus,
+                                                                             dds::profile::kStateWriter, part));
+  }
+  std::cerr << "swarm-spoof: writers: " << count << " share and " << count << " status writers created\n";
+  wait_for(sh, timeout, [&] { return sh.done; });
+}
+
 /// --oversize: one sample per kind with `elements` elements.
 void run_oversize(int domain, const std::string& wid, const AbuseOptions& o, double timeout) {
   Shared sh;
@@ -893,6 +916,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"share", "command", "status", "sensor", "inbox", "mission"}));
   app.add_option("--elements", abuse.elements, "elements of an oversized sample (default 10^7)");
   app.add_option("--raw", raw, "malformed raw CDR of this kind (repeatable)")->check(CLI::IsMember(kinds));
+  int writers = 0;
+  app.add_option("--writers", writers, "create this many writers of swarm/share and of swarm/status at --flood-at");
   bool observe = false;
   app.add_flag("--observe", observe, "print the ground-truth steps received, as JSON, after DONE");
   CLI11_PARSE(app, argc, argv);
@@ -917,6 +942,7 @@ int main(int argc, char** argv) {
     if (!abuse.flood.empty()) others.emplace_back([&] { run_flood(domain, wid, abuse, timeout); });
     if (!abuse.oversize.empty()) others.emplace_back([&] { run_oversize(domain, wid, abuse, timeout); });
     if (!abuse.raw.empty()) others.emplace_back([&] { run_raw(domain, wid, abuse, timeout); });
+    if (writers > 0) others.emplace_back([&] { run_writers(domain, wid, writers, abuse.at_step, timeout); });
     int rc = 0;
     if (id > 0) rc = run_agent(domain, wid, id, inject, timeout);
     for (auto& t : others) t.join();
