@@ -26,12 +26,8 @@ namespace idl = swarm::idl;
 
 enum Kind : std::uint8_t { kMission = 0, kStatus = 1, kReading = 2, kInbox = 3, kTick = 4, kKinds = 5 };
 
-PeerKey peer(std::uint8_t b) {
-  PeerKey k{};
-  k[0] = 0xA0;
-  k[11] = b;
-  return k;
-}
+using fuzz::mission;
+using fuzz::peer;
 // from % 4: the world, another world, this agent's own process, another agent.
 const PeerKey kWorld = peer(0x10), kSelf = peer(1);
 PeerKey sender(std::uint8_t from) {
@@ -43,21 +39,6 @@ PeerKey sender(std::uint8_t from) {
   }
 }
 
-MissionConfig mission() {
-  MissionConfig cfg;
-  cfg.name = "fuzz";
-  cfg.grid = {8, 6, 40.0};
-  cfg.team.size = 2;
-  cfg.team.uavs = {{2, 2, 0}, {6, 5, 180}};
-  cfg.targets.count = 1;
-  cfg.targets.cells = {{2, 2}};
-  cfg.time.max_steps = 50;
-  cfg.runtime.step_timeout_s = 0.5;
-  cfg.runtime.lost_after = 2;
-  cfg.validate();
-  return cfg;
-}
-
 bool within_budget(const MissionConfig& c) {
   return c.grid.cells_x * c.grid.cells_y <= 64 * 64 && c.planner.horizon <= 4 && c.planner.safety_depth <= 3;
 }
@@ -67,10 +48,7 @@ void write_seeds(const std::string& dir);
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  if (const char* dir = std::getenv("SWARM_FUZZ_WRITE_SEEDS")) {
-    write_seeds(dir);
-    std::exit(0);
-  }
+  fuzz::write_seeds_if_asked(write_seeds);
   return 0;
 }
 
@@ -121,35 +99,21 @@ namespace {
 // A real mission as the world announces it, then the world's readings and inboxes for
 // agent 1 over three steps, with the DONE that ends it.
 void write_seeds(const std::string& dir) {
-  const MissionConfig cfg = mission();
-  World world(cfg);
-  LockstepCoordinator co(world, "w1", {10.0, 0.0}, [](int, const PeerKey&) { return true; });
-  Agent a1(world.config(), 1), a2(world.config(), 2);
-  const std::string hash = co.announcement().mission_hash;
-  co.on_status(kSelf, {1, ProcessState::Ready, 0, hash, "w1", ""}, 0);
-  co.on_status(peer(2), {2, ProcessState::Ready, 0, hash, "w1", ""}, 0);
+  const auto m = fuzz::run_seed_mission(3);
   std::vector<std::uint8_t> all, mission_only;
   fuzz::append_sample<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>(all, kMission, 0,
-                                                                                    dds::to_idl(co.announcement()));
+                                                                                    dds::to_idl(m.announcement));
   mission_only = all;
-  fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(co.waiting_status()));
-  fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(co.start(0)));
-  for (int k = 0; k < 3; ++k) {
-    for (auto& rd : co.begin_step(k).readings) {
-      Agent& a = rd.agent == 1 ? a1 : a2;
+  fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(m.waiting));
+  fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(m.running));
+  for (const auto& st : m.steps) {
+    for (const auto& rd : st.readings)
       if (rd.agent == 1) fuzz::append_sample<idl::SensorReading, idl::SensorReadingPubSubType>(all, kReading, 0, dds::to_idl_copy(rd));
-      co.on_share(rd.recipient, a.sense(rd), 0);
-    }
-    for (auto& b : co.relay(k + 0.1)) {
-      Agent& a = b.dst == 1 ? a1 : a2;
+    for (const auto& b : st.inboxes)
       if (b.dst == 1) fuzz::append_sample<idl::Inbox, idl::InboxPubSubType>(all, kInbox, 0, dds::to_idl_copy(b));
-      co.on_command(b.recipient, a.act(b), 0);
-    }
-    co.finish(k + 0.2);
     fuzz::append_action(all, kTick);
   }
-  co.abort("seed corpus");
-  fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(co.done_status()));
+  fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(m.done));
   fuzz::write_seed(dir, "mission_only", mission_only);
   fuzz::write_seed(dir, "three_steps_done", all);
 }

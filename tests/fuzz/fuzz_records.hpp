@@ -1,5 +1,6 @@
 // The input format of the CDR fuzz targets: a sequence of records, each one DDS sample as
-// it arrives off the wire, and helpers to write the seed corpus from real samples.
+// it arrives off the wire, and what every CDR target's seed corpus is written from: one
+// small real mission (run_seed_mission) and the record writers.
 //
 //   record = kind:u8  from:u8  length:u16 (little endian)  payload[length]
 //
@@ -10,11 +11,15 @@
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include "agent.hpp"
 #include "dds/type_support.hpp"
+#include "lockstep.hpp"
+#include "world.hpp"
 
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -51,20 +56,96 @@ inline std::vector<Record> split_records(const std::uint8_t* data, std::size_t s
 }
 
 /// Deserializes one sample the way a DataReader of ours does (the type support every
-/// topic registers, BoundedType<T, PST> under the default MessageBounds, on a SerializedPayload_t). Returns nothing when it
-/// refuses the bytes.
+/// topic registers, BoundedType<T, PST> under `bounds`, by default the config limits, on a
+/// SerializedPayload_t). Returns nothing when it refuses the bytes.
 template <class T, class PST>
-std::optional<T> deserialize(const Record& r) {
+std::optional<T> deserialize(const Record& r, const MessageBounds& bounds = {}) {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(r.size));
   if (r.size) std::copy(r.data, r.data + r.size, payload.data);
   payload.length = static_cast<std::uint32_t>(r.size);
   T sample;
-  swarm::dds::BoundedType<T, PST> type{swarm::MessageBounds{}};
+  swarm::dds::BoundedType<T, PST> type{bounds};
   if (!type.deserialize(&payload, &sample)) return std::nullopt;
   return sample;
 }
 
-// ---- seed corpus writing (SWARM_FUZZ_WRITE_SEEDS=DIR, see LLVMFuzzerInitialize) ----
+/// A fake participant: agent i's process is peer(i) in every target and in the seeds.
+inline PeerKey peer(std::uint8_t b) {
+  PeerKey k{};
+  k[0] = 0xA0;
+  k[11] = b;
+  return k;
+}
+
+/// The mission of the CDR targets: 2 agents on an 8x6 grid, one target, 50 steps.
+inline MissionConfig mission() {
+  MissionConfig cfg;
+  cfg.name = "fuzz";
+  cfg.grid = {8, 6, 40.0};
+  cfg.team.size = 2;
+  cfg.team.uavs = {{2, 2, 0}, {6, 5, 180}};
+  cfg.targets.count = 1;
+  cfg.targets.cells = {{2, 2}};
+  cfg.time.max_steps = 50;
+  cfg.runtime.step_timeout_s = 0.5;
+  cfg.runtime.lost_after = 2;
+  cfg.validate();
+  return cfg;
+}
+
+// ---- seed corpus writing (SWARM_FUZZ_WRITE_SEEDS=DIR, see write_seeds_if_asked) ----
+
+/// Everything the processes of a real mission() wrote, step by step, as plain structs:
+/// world "w1", agent i's process peer(i), run through LockstepCoordinator and two Agents
+/// exactly as the DDS shells do (the seed of each CDR target is cut from it).
+struct SeedMission {
+  struct Step {
+    std::vector<SensorReading> readings;  // the world's, in the order it wrote them
+    std::vector<Share> shares;            // shares[i] answers readings[i]
+    std::vector<Inbox> inboxes;
+    std::vector<AgentOutput> commands;    // commands[i] answers inboxes[i]
+    StepRecord record;                    // the finished step (ground truth)
+    std::vector<TargetState> targets;
+  };
+  MissionAnnouncement announcement;
+  StatusMessage ready1, ready2, waiting, running, done;
+  std::vector<Step> steps;
+};
+
+inline SeedMission run_seed_mission(int steps) {
+  SeedMission m;
+  World world(mission());
+  LockstepCoordinator co(world, "w1", {10.0, 0.0}, [](int, const PeerKey&) { return true; });
+  Agent a1(world.config(), 1), a2(world.config(), 2);
+  m.announcement = co.announcement();
+  m.ready1 = {1, ProcessState::Ready, 0, m.announcement.mission_hash, "w1", ""};
+  m.ready2 = {2, ProcessState::Ready, 0, m.announcement.mission_hash, "w1", ""};
+  co.on_status(peer(1), m.ready1, 0);
+  co.on_status(peer(2), m.ready2, 0);
+  m.waiting = co.waiting_status();
+  m.running = co.start(0);
+  for (int k = 0; k < steps; ++k) {
+    SeedMission::Step st;
+    for (auto& rd : co.begin_step(k).readings) {
+      Agent& a = rd.agent == 1 ? a1 : a2;
+      st.readings.push_back(rd);
+      st.shares.push_back(a.sense(rd));
+      co.on_share(rd.recipient, Share(st.shares.back()), 0);
+    }
+    for (auto& b : co.relay(k + 0.1)) {
+      Agent& a = b.dst == 1 ? a1 : a2;
+      st.inboxes.push_back(b);
+      st.commands.push_back(a.act(b));
+      co.on_command(b.recipient, AgentOutput(st.commands.back()), 0);
+    }
+    st.record = co.finish(k + 0.2);
+    st.targets = co.target_states();
+    m.steps.push_back(std::move(st));
+  }
+  co.abort("seed corpus");
+  m.done = co.done_status();
+  return m;
+}
 
 template <class T, class PST>
 void append_sample(std::vector<std::uint8_t>& out, std::uint8_t kind, std::uint8_t from, T sample) {
@@ -86,6 +167,15 @@ inline void write_seed(const std::string& dir, const std::string& name, const st
   std::ofstream f(dir + "/" + name, std::ios::binary);
   f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   if (!f) throw std::runtime_error("cannot write " + dir + "/" + name);
+}
+
+/// For LLVMFuzzerInitialize: with SWARM_FUZZ_WRITE_SEEDS=DIR, writes the target's seed
+/// corpus into DIR and exits; otherwise nothing.
+inline void write_seeds_if_asked(void (*write_seeds)(const std::string& dir)) {
+  if (const char* dir = std::getenv("SWARM_FUZZ_WRITE_SEEDS")) {
+    write_seeds(dir);
+    std::exit(0);
+  }
 }
 
 }  // namespace swarm::fuzz

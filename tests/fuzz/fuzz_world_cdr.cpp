@@ -21,29 +21,10 @@ namespace idl = swarm::idl;
 
 enum Kind : std::uint8_t { kShare = 0, kCommand = 1, kStatus = 2, kAdvance = 3, kKinds = 4 };
 
-PeerKey peer(std::uint8_t b) {
-  PeerKey k{};
-  k[0] = 0xA0;
-  k[11] = b;
-  return k;
-}
+using fuzz::mission;
+using fuzz::peer;
 // from % 4: agent 1's process, agent 2's, a stranger, our own world (the shell's self key).
 PeerKey sender(std::uint8_t from) { return peer(static_cast<std::uint8_t>(from % 4)); }
-
-MissionConfig mission() {
-  MissionConfig cfg;
-  cfg.name = "fuzz";
-  cfg.grid = {8, 6, 40.0};
-  cfg.team.size = 2;
-  cfg.team.uavs = {{2, 2, 0}, {6, 5, 180}};
-  cfg.targets.count = 1;
-  cfg.targets.cells = {{2, 2}};
-  cfg.time.max_steps = 50;
-  cfg.runtime.step_timeout_s = 0.5;
-  cfg.runtime.lost_after = 2;
-  cfg.validate();
-  return cfg;
-}
 
 StatusMessage ready(const LockstepCoordinator& co, int id) {
   return {static_cast<std::uint32_t>(id), ProcessState::Ready, 0, co.announcement().mission_hash, "w1", ""};
@@ -68,10 +49,7 @@ void write_seeds(const std::string& dir);
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  if (const char* dir = std::getenv("SWARM_FUZZ_WRITE_SEEDS")) {
-    write_seeds(dir);
-    std::exit(0);
-  }
+  fuzz::write_seeds_if_asked(write_seeds);
   return 0;
 }
 
@@ -121,47 +99,34 @@ namespace {
 
 // Real samples of one step: the agents' shares and commands, their READY and STOPPING.
 void write_seeds(const std::string& dir) {
-  const MissionConfig cfg = mission();
-  World world(cfg);
-  LockstepCoordinator co(world, "w1", {10.0, 0.0}, [](int, const PeerKey&) { return true; });
-  Agent a1(world.config(), 1), a2(world.config(), 2);
-  co.on_status(peer(1), ready(co, 1), 0);
-  co.on_status(peer(2), ready(co, 2), 0);
-  co.start(0);
+  const auto m = fuzz::run_seed_mission(3);
   std::vector<std::uint8_t> step, shares, commands, status;
-  for (int k = 0; k < 3; ++k) {
-    auto st = co.begin_step(k);
+  for (std::size_t k = 0; k < m.steps.size(); ++k) {
+    const auto& st = m.steps[k];
     std::vector<std::uint8_t> one;
-    for (auto& rd : st.readings) {
-      Agent& a = rd.agent == 1 ? a1 : a2;
-      Share s = a.sense(rd);
-      const std::uint8_t from = static_cast<std::uint8_t>(rd.agent);
-      fuzz::append_sample<idl::Share, idl::SharePubSubType>(one, kShare, from, dds::to_idl_copy(s));
-      if (k == 0) fuzz::append_sample<idl::Share, idl::SharePubSubType>(shares, kShare, from, dds::to_idl_copy(s));
-      co.on_share(peer(from), std::move(s), 0);
+    for (std::size_t i = 0; i < st.shares.size(); ++i) {
+      const auto from = static_cast<std::uint8_t>(st.readings[i].agent);
+      fuzz::append_sample<idl::Share, idl::SharePubSubType>(one, kShare, from, dds::to_idl_copy(st.shares[i]));
+      if (k == 0) fuzz::append_sample<idl::Share, idl::SharePubSubType>(shares, kShare, from, dds::to_idl_copy(st.shares[i]));
     }
     fuzz::append_action(one, kAdvance);
-    for (auto& b : co.relay(k + 0.1)) {
-      Agent& a = b.dst == 1 ? a1 : a2;
-      AgentOutput out = a.act(b);
-      const std::uint8_t from = static_cast<std::uint8_t>(b.dst);
-      fuzz::append_sample<idl::Command, idl::CommandPubSubType>(one, kCommand, from, dds::to_idl_copy(out));
+    for (std::size_t i = 0; i < st.commands.size(); ++i) {
+      const auto from = static_cast<std::uint8_t>(st.inboxes[i].dst);
+      fuzz::append_sample<idl::Command, idl::CommandPubSubType>(one, kCommand, from, dds::to_idl_copy(st.commands[i]));
       if (k == 0)
-        fuzz::append_sample<idl::Command, idl::CommandPubSubType>(commands, kCommand, from, dds::to_idl_copy(out));
-      co.on_command(peer(from), std::move(out), 0);
+        fuzz::append_sample<idl::Command, idl::CommandPubSubType>(commands, kCommand, from, dds::to_idl_copy(st.commands[i]));
     }
     fuzz::append_action(one, kAdvance);
-    co.finish(k + 0.2);
     step.insert(step.end(), one.begin(), one.end());
     if (k == 0) fuzz::write_seed(dir, "one_step", one);
   }
   fuzz::write_seed(dir, "three_steps", step);
   fuzz::write_seed(dir, "shares", shares);
   fuzz::write_seed(dir, "commands", commands);
-  StatusMessage r = ready(co, 1), stop = ready(co, 2);
+  StatusMessage stop = m.ready2;
   stop.state = ProcessState::Stopping;
   stop.detail = "signal";
-  fuzz::append_sample<idl::Status, idl::StatusPubSubType>(status, kStatus, 1, dds::to_idl(r));
+  fuzz::append_sample<idl::Status, idl::StatusPubSubType>(status, kStatus, 1, dds::to_idl(m.ready1));
   fuzz::append_sample<idl::Status, idl::StatusPubSubType>(status, kStatus, 2, dds::to_idl(stop));
   fuzz::write_seed(dir, "status", status);
 }

@@ -1,0 +1,87 @@
+// libFuzzer target: the two IDL types that no protocol layer reads. Each record is a
+// GroundTruth sample (what observers read from swarm/ground_truth) or a MapSample (the
+// round-trip benchmark's payload, tests/integration/ddsping_main.cpp) as CDR bytes; they go
+// through the type support every topic registers (BoundedType: check_cdr against the
+// bounds, then the generated decode), under the seed mission's bounds or the config limits
+// (`from` picks). Whatever is accepted must be within the bounds, re-serialize into at
+// most max_cdr_size bytes (the readers' payload size) and decode again to the same value.
+#include <cstdlib>
+
+#include "dds/convert.hpp"
+#include "fuzz_records.hpp"
+#include "swarm_idl/swarmPubSubTypes.h"
+
+namespace {
+
+using namespace swarm;
+namespace idl = swarm::idl;
+
+enum Kind : std::uint8_t { kTruth = 0, kMap = 1, kKinds = 2 };
+
+void write_seeds(const std::string& dir);
+
+bool within(const idl::GroundTruth& g, const MessageBounds& b) {
+  const std::size_t edges = std::size_t{b.team} * (b.team > 0 ? b.team - 1 : 0) / 2;  // wire_check.cpp
+  return g.poses().size() <= b.team && g.targets().size() <= b.targets && g.links().size() <= edges;
+}
+bool within(const idl::MapSample& m, const MessageBounds& b) { return m.q().size() <= b.cells; }
+
+/// Serialize what was accepted, bound its size, decode it again: the same value.
+template <class T, class PST>
+void round_trip(const T& sample, const MessageBounds& bounds) {
+  if (!within(sample, bounds)) std::abort();
+  PST type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(const_cast<T*>(&sample))());
+  if (!type.serialize(const_cast<T*>(&sample), &payload)) std::abort();
+  if (payload.length > dds::max_cdr_size<T>(bounds)) std::abort();
+  fuzz::Record again{0, 0, payload.data, payload.length};
+  const auto back = fuzz::deserialize<T, PST>(again, bounds);
+  if (!back || !(*back == sample)) std::abort();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  fuzz::write_seeds_if_asked(write_seeds);
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const MessageBounds mission_bounds = bounds_of(fuzz::mission()), limits{};
+  for (const auto& r : fuzz::split_records(data, size)) {
+    const MessageBounds& bounds = r.from % 2 ? limits : mission_bounds;
+    switch (r.kind % kKinds) {
+      case kTruth:
+        if (auto g = fuzz::deserialize<idl::GroundTruth, idl::GroundTruthPubSubType>(r, bounds))
+          round_trip<idl::GroundTruth, idl::GroundTruthPubSubType>(*g, bounds);
+        break;
+      case kMap:
+        if (auto m = fuzz::deserialize<idl::MapSample, idl::MapSamplePubSubType>(r, bounds))
+          round_trip<idl::MapSample, idl::MapSamplePubSubType>(*m, bounds);
+        break;
+    }
+  }
+  return 0;
+}
+
+namespace {
+
+// The ground truth of three real steps, and agent 1's fused map of step 0 as a MapSample.
+void write_seeds(const std::string& dir) {
+  const auto m = fuzz::run_seed_mission(3);
+  std::vector<std::uint8_t> truth, map;
+  for (const auto& st : m.steps)
+    fuzz::append_sample<idl::GroundTruth, idl::GroundTruthPubSubType>(truth, kTruth, 0,
+                                                                      dds::to_idl(st.record, st.targets));
+  fuzz::write_seed(dir, "ground_truth", truth);
+  idl::MapSample sample;
+  sample.step(0);
+  sample.agent(1);
+  const auto cmd = dds::to_idl_copy(m.steps[0].commands[0]);
+  sample.q(cmd.q());
+  fuzz::append_sample<idl::MapSample, idl::MapSamplePubSubType>(map, kMap, 0, sample);
+  fuzz::append_sample<idl::MapSample, idl::MapSamplePubSubType>(map, kMap, 1, sample);
+  fuzz::write_seed(dir, "map_sample", map);
+}
+
+}  // namespace
