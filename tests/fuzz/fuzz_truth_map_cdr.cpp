@@ -4,7 +4,7 @@
 // through the type support every topic registers (BoundedType: check_cdr against the
 // bounds, then the generated decode), under the seed mission's bounds or the config limits
 // (`from` picks). Whatever is accepted must be within the bounds, re-serialize into at
-// most max_cdr_size bytes (the readers' payload size) and decode again to the same value.
+// most max_cdr_size bytes (the readers' payload size) and decode again to the same bytes.
 #include <cstdlib>
 
 #include "dds/convert.hpp"
@@ -26,17 +26,23 @@ bool within(const idl::GroundTruth& g, const MessageBounds& b) {
 }
 bool within(const idl::MapSample& m, const MessageBounds& b) { return m.q().size() <= b.cells; }
 
-/// Serialize what was accepted, bound its size, decode it again: the same value.
 template <class T, class PST>
-void round_trip(const T& sample, const MessageBounds& bounds) {
-  if (!within(sample, bounds)) std::abort();
+std::vector<std::uint8_t> serialize(const T& sample) {
   PST type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(const_cast<T*>(&sample))());
   if (!type.serialize(const_cast<T*>(&sample), &payload)) std::abort();
-  if (payload.length > dds::max_cdr_size<T>(bounds)) std::abort();
-  fuzz::Record again{0, 0, payload.data, payload.length};
-  const auto back = fuzz::deserialize<T, PST>(again, bounds);
-  if (!back || !(*back == sample)) std::abort();
+  return {payload.data, payload.data + payload.length};
+}
+
+/// Serialize what was accepted, bound its size, decode it again: the same bytes once more
+/// (bytes, not ==: a NaN in a map or in lambda2 is a value the decoder must carry).
+template <class T, class PST>
+void round_trip(const T& sample, const MessageBounds& bounds) {
+  if (!within(sample, bounds)) std::abort();
+  const auto bytes = serialize<T, PST>(sample);
+  if (bytes.size() > dds::max_cdr_size<T>(bounds)) std::abort();
+  const auto back = fuzz::deserialize<T, PST>(fuzz::Record{0, 0, bytes.data(), bytes.size()}, bounds);
+  if (!back || serialize<T, PST>(*back) != bytes) std::abort();
 }
 
 }  // namespace
