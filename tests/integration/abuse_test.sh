@@ -9,8 +9,8 @@
 #       every flood sample that arrived is counted (summary.json, agent stats), the logs
 #       hold summary lines, not one per sample, and each process's peak RSS stays under
 #       twice its normal figure. Steps/s: printed; checked only for a stall (ratio >=
-#       $SWARM_ABUSE_MIN_STEPS_RATIO, default 0.05): the goal of half is not met by a flood of
-#       swarm/status (docs/DDS.md, "Bad input").
+#       $SWARM_ABUSE_MIN_STEPS_RATIO, default 0.05): the goal of half is not met in plain mode:
+#       Fast DDS 2.9 cannot stop receiving a hostile writer (docs/DDS.md, "Floods").
 #   abuse_test.sh bounded  ...   the same pair with single samples of 10^7 elements on every
 #       topic (and a 10^7-byte mission text) plus raw CDR with false length fields, a
 #       boolean 7 and a foreign encapsulation: completes, equals swarm-sim, exact counts of
