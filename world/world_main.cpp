@@ -144,6 +144,9 @@ class WorldShell {
       ++steps_;
     }
     const double wall = swarm::now_s() - t_start;
+    lock.unlock();  // oversize drops still in Fast DDS's log queue reach the coordinator, under m_
+    wire::flush_oversize_drops();
+    lock.lock();
     auto done = coord_.done_status();
     coord_.summarize_rejections(swarm::now_s());
     auto notices = coord_.take_notices();
@@ -156,6 +159,10 @@ class WorldShell {
     extra["wall_time_s"] = swarm::now_s() - t0_wall;
     extra["handshake_s"] = handshake_s_;
     extra["peak_rss_kb"] = static_cast<double>(swarm::peak_rss_kb());
+    // Remote writers matched at once by the world's readers (capped in swarm_qos.xml).
+    extra["peak_matched_writers.share"] = share_r_->matched_peak();
+    extra["peak_matched_writers.command"] = command_r_->matched_peak();
+    extra["peak_matched_writers.status"] = status_r_->matched_peak();
     // The run folder is final before DONE: whatever happens while the agents leave
     // (a transport fault at teardown), the mission's results are on disk.
     recorder.finish(swarm::to_string(world_.status()), world_.abort_reason(), coord_.rejections());

@@ -27,6 +27,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "oversize.hpp"
 #include "type_support.hpp"
 #include "swarm/messages.hpp"
 #include "swarm/protocol.hpp"
@@ -103,6 +104,8 @@ class MatchCount {
  public:
   int current() const { return current_.load(); }
   int total() const { return total_.load(); }
+  /// The most endpoints matched at once (bounded by the QoS allocation limits, swarm_qos.xml).
+  int peak() const { return peak_.load(); }
   /// True while an endpoint of that participant is matched.
   bool with(const ParticipantKey& p) const {
     std::lock_guard<std::mutex> lock(m_);
@@ -118,6 +121,8 @@ class MatchCount {
     }
     current_.store(current);
     total_.store(total_count);
+    for (int p = peak_.load(); current > p && !peak_.compare_exchange_weak(p, current);) {
+    }
   }
 
  private:
@@ -125,6 +130,7 @@ class MatchCount {
   std::map<ParticipantKey, int> peers_;
   std::atomic<int> current_{0};
   std::atomic<int> total_{0};
+  std::atomic<int> peak_{0};
 };
 
 /// A DomainParticipant with one publisher and one subscriber per partition ("" is the
@@ -215,7 +221,9 @@ class Writer : public eprosima::fastdds::dds::DataWriterListener {
 
 /// Typed reader: every valid sample is handed to `on_sample` from a DDS thread; every
 /// sample its BoundedType refused to decode is counted by reason and reported to
-/// `on_refused` (same thread, after the take: no middleware lock is held).
+/// `on_refused` (same thread, after the take: no middleware lock is held), and so is every
+/// sample Fast DDS dropped for being larger than the payload size (TooLarge, from Fast
+/// DDS's logging thread: oversize.hpp; flush_oversize_drops() before reading the counts).
 template <class T, class PST>
 class Reader : public eprosima::fastdds::dds::DataReaderListener {
  public:
@@ -225,9 +233,14 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
          Handler on_sample, std::function<void()> on_change = {}, RefusalHandler on_refused = {})
       : on_sample_(std::move(on_sample)), on_change_(std::move(on_change)), on_refused_(std::move(on_refused)) {
     reader_ = p.create_reader(p.template topic<T, PST>(topic_name), profile_name, partition, this);
+    oversize_ = std::make_unique<OversizeWatch>(reader_->type()->m_typeSize, [this] {
+      ++refused_;
+      if (on_refused_) on_refused_(RejectReason::TooLarge, 1);
+    });
   }
   int matched() const { return matches_.current(); }
   int matched_total() const { return matches_.total(); }
+  int matched_peak() const { return matches_.peak(); }
   bool matched_with(const ParticipantKey& p) const { return matches_.with(p); }
   /// Samples refused before decoding, all reasons (tests).
   std::uint64_t refused() const { return refused_.load(); }
@@ -263,6 +276,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   std::function<void()> on_change_;
   RefusalHandler on_refused_;
   std::atomic<std::uint64_t> refused_{0};
+  std::unique_ptr<OversizeWatch> oversize_;  // last: gone before what its callback uses
 };
 
 }  // namespace swarm::dds
