@@ -17,7 +17,8 @@ Agent::Agent(const MissionConfig& cfg, int id)
       pheromone_field_(grid_),
       planner_(grid_, cfg.planner, cfg.comm.range_m),
       shape_(shape_of(cfg)),
-      thresholds_(cfg.maps.p_max, cfg.maps.p_min) {
+      thresholds_(cfg.maps.p_max, cfg.maps.p_min),
+      encoder_(cfg.comm.encoding, static_cast<std::size_t>(grid_.cell_count()), log_odds(cfg.maps.prior_p)) {
   if (id < 1 || id > cfg.team.size) throw std::invalid_argument("Agent: id out of range [1, team.size]");
   const std::size_t cells = static_cast<std::size_t>(grid_.cell_count());
   q_.assign(cells, log_odds(cfg.maps.prior_p));
@@ -27,6 +28,7 @@ Agent::Agent(const MissionConfig& cfg, int id)
   pheromone_.assign(cells, 0.0);
   release_.assign(cells, 0);
   last_seen_.assign(cells, -1.0);
+  copies_.assign(static_cast<std::size_t>(cfg.team.size), NeighbourCopy(cfg.comm.encoding, cells, q_.front()));
 }
 
 void Agent::mark_seen(const Cell& at, double t) {
@@ -48,14 +50,15 @@ Share Agent::sense(const SensorReading& reading) {
   return make_share();
 }
 
-/// The Share of this step: H (12) as float, the pose, the links kept at the last act.
-/// Only evidence fusion needs the observations; the literal modes keep shares small.
-Share Agent::make_share() const {
+/// The Share of this step: H (12) in the mission's encoding (comm.encoding), the pose,
+/// the links kept at the last act. Only evidence fusion needs the observations; the
+/// literal modes keep shares small.
+Share Agent::make_share() {
   Share share;
   share.step = step_;
   share.src = static_cast<std::uint32_t>(id_);
   share.pose = pose_;
-  share.h = h_;
+  encoder_.encode(h_, share);
   share.links.assign(links_.begin(), links_.end());
   if (cfg_.maps.fusion == FusionMode::Evidence) share.observations = own_obs_;
   return share;
@@ -66,7 +69,7 @@ AgentOutput Agent::act(const Inbox& inbox) {
   const double t = step_ * cfg_.time.dt_s;
   std::uint32_t rejected = 0;
   const std::vector<const Share*> shares = accept_shares(inbox, rejected);
-  fuse(shares);
+  fuse(shares, reconstruct(shares));
   AgentStats stats = update_revisit_and_pheromone(shares, t);
   const std::vector<Vec2> disks = choose_links(shares);
   const PlanResult plan = plan_path(shares, disks);
@@ -93,21 +96,38 @@ std::vector<const Share*> Agent::accept_shares(const Inbox& inbox, std::uint32_t
   return shares;
 }
 
+/// Each accepted share into this agent's copy of its sender's H (swarm/encoding.hpp):
+/// the map to fuse, or an empty span for none (observations only; a delta copy that is
+/// stale after a missed share, until the sender's next keyframe).
+std::vector<std::span<const float>> Agent::reconstruct(const std::vector<const Share*>& shares) {
+  std::vector<std::span<const float>> maps;
+  maps.reserve(shares.size());
+  for (const Share* s : shares) maps.push_back(copies_[s->src - 1].update(*s));
+  return maps;
+}
+
 /// Q_{i,c,k} from the own H and the neighbours' H_j: fusion (13), the evidence-preserving
 /// variant (each observation counted once), or no fusion (the uncooperative update of
-/// Scenario 7: Q = H).
-void Agent::fuse(const std::vector<const Share*>& shares) {
+/// Scenario 7: Q = H). `maps` holds per share the neighbour's reconstructed H, empty when
+/// there is none to fuse: (13) then averages over the maps there are, and evidence fusion
+/// adds that neighbour's observations in full (docs/CONFIG.md "Share encodings").
+void Agent::fuse(const std::vector<const Share*>& shares, const std::vector<std::span<const float>>& maps) {
   std::vector<std::span<const float>> hs;
-  for (const Share* s : shares) hs.emplace_back(s->h);
+  std::vector<std::span<const Observation>> mapped_obs, unmapped_obs;
+  for (std::size_t i = 0; i < shares.size(); ++i) {
+    if (maps[i].empty()) {
+      unmapped_obs.emplace_back(shares[i]->observations);
+    } else {
+      hs.push_back(maps[i]);
+      mapped_obs.emplace_back(shares[i]->observations);
+    }
+  }
   switch (cfg_.maps.fusion) {
     case FusionMode::Consensus: fuse_consensus(h_, hs, cfg_.team.size, cfg_.maps.q_max, q_); break;
-    case FusionMode::Evidence: {
-      std::vector<std::span<const Observation>> spans;
-      for (const Share* sh : shares) spans.emplace_back(sh->observations);
-      fuse_evidence(h_, own_obs_, hs, spans, cfg_.team.size, cfg_.sensor.p_detect, cfg_.sensor.p_false,
-                    cfg_.maps.q_max, q_);
+    case FusionMode::Evidence:
+      fuse_evidence(h_, own_obs_, hs, mapped_obs, cfg_.team.size, cfg_.sensor.p_detect, cfg_.sensor.p_false,
+                    cfg_.maps.q_max, q_, unmapped_obs);
       break;
-    }
     case FusionMode::None:
       for (std::size_t c = 0; c < q_.size(); ++c) q_[c] = h_[c];
       break;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "swarm/config.hpp"
+#include "swarm/encoding.hpp"
 #include "swarm/grid.hpp"
 #include "swarm/maps.hpp"
 #include "swarm/messages.hpp"
@@ -43,10 +44,11 @@ class Agent {
 
  private:
   void mark_seen(const Cell& at, double t);
-  Share make_share() const;
+  Share make_share();
   // The steps of act, in call order (documented in agent.cpp).
   std::vector<const Share*> accept_shares(const Inbox& inbox, std::uint32_t& rejected);
-  void fuse(const std::vector<const Share*>& shares);
+  std::vector<std::span<const float>> reconstruct(const std::vector<const Share*>& shares);
+  void fuse(const std::vector<const Share*>& shares, const std::vector<std::span<const float>>& maps);
   AgentStats update_revisit_and_pheromone(const std::vector<const Share*>& shares, double t);
   std::vector<Vec2> choose_links(const std::vector<const Share*>& shares);
   PlanResult plan_path(const std::vector<const Share*>& shares, const std::vector<Vec2>& disks);
@@ -75,6 +77,8 @@ class Agent {
   std::vector<double> last_seen_;  // tau_c; negative: never seen
   std::vector<int> links_;
   std::uint64_t rejected_total_ = 0;
+  ShareEncoder encoder_;               // H -> this agent's shares (comm.encoding)
+  std::vector<NeighbourCopy> copies_;  // per team id - 1: what this agent last reconstructed
 };
 
 }  // namespace swarm

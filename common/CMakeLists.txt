@@ -2,6 +2,7 @@
 # clocks, no files except config loading.
 add_library(swarm_core
   src/config.cpp
+  src/encoding.cpp
   src/grid.cpp
   src/graph.cpp
   src/maps.cpp

@@ -5,6 +5,7 @@ include(GoogleTest)
 # Unit tests: one group per paper equation, hand-computed expectations.
 add_executable(swarm_unit_tests
   unit/config_test.cpp
+  unit/encoding_test.cpp
   unit/recorder_test.cpp
   unit/graph_test.cpp
   unit/grid_test.cpp

@@ -65,7 +65,10 @@ idl::Share to_idl(Share&& s) {
   o.step(s.step);
   o.src(s.src);
   o.pose(to_idl(s.pose));
+  o.seq(s.seq);
+  o.encoding(static_cast<std::uint8_t>(s.encoding));
   o.h(std::move(s.h));
+  o.payload(std::move(s.payload));
   o.links(std::move(s.links));
   o.observations(observations_to_idl(s.observations));
   return o;
@@ -76,7 +79,11 @@ Share from_idl(idl::Share&& s) {
   o.step = s.step();
   o.src = s.src();
   o.pose = from_idl(s.pose());
+  o.seq = s.seq();
+  // Any octet: check_message refuses an id that is not the mission's (encoding_mismatch).
+  o.encoding = static_cast<ShareEncoding>(s.encoding());
   o.h = std::move(s.h());
+  o.payload = std::move(s.payload());
   o.links = std::move(s.links());
   o.observations = observations_from_idl(s.observations());
   return o;

@@ -138,11 +138,14 @@ template <class V> void sensor_reading(V& v, const MessageBounds& b) {
 template <class V> void share(V& v, const MessageBounds& b) {
   v.fixed(8, 4);  // step, src
   pose(v);
-  v.array(b.cells, 4, 4);  // h
-  v.array(b.team, 4, 4);   // links
+  v.fixed(4, 4);             // seq
+  v.fixed(1, 1);             // encoding
+  v.array(b.cells, 4, 4);    // h
+  v.array(b.payload, 1, 1);  // payload
+  v.array(b.team, 4, 4);     // links
   v.sequence(b.observations, kMinObservation, [](auto& w) { observation(w); });
 }
-constexpr std::size_t kMinShare = 8 + 12 + 3 * 4;
+constexpr std::size_t kMinShare = 8 + 12 + 4 + 1 + 3 + 4 * 4;
 
 template <class V> void inbox(V& v, const MessageBounds& b) {
   v.fixed(8, 4);   // step, dst

@@ -37,10 +37,16 @@ template <class V> void visit(V& v, SensorConfig& c) {
   v("p_detect", c.p_detect);
   v("p_false", c.p_false);
 }
+template <class V> void visit(V& v, EncodingConfig& c) {
+  v("kind", c.kind);
+  v("q_max", c.q_max);
+  v("keyframe_every", c.keyframe_every);
+}
 template <class V> void visit(V& v, CommConfig& c) {
   v("range_m", c.range_m);
   v("loss_prob", c.loss_prob);
   v("delay_steps", c.delay_steps);
+  v("encoding", c.encoding);
 }
 template <class V> void visit(V& v, MapConfig& c) {
   v("prior_p", c.prior_p);
@@ -128,6 +134,11 @@ template <> struct EnumNames<Case2Scope> {
 template <> struct EnumNames<ConnectivityMode> {
   static constexpr std::pair<ConnectivityMode, const char*> table[] = {
       {ConnectivityMode::Mst, "mst"}, {ConnectivityMode::Full, "full"}, {ConnectivityMode::None, "none"}};
+};
+template <> struct EnumNames<ShareEncoding> {
+  static constexpr std::pair<ShareEncoding, const char*> table[] = {
+      {ShareEncoding::Float32, "float32"}, {ShareEncoding::Int8, "int8"},     {ShareEncoding::Int16, "int16"},
+      {ShareEncoding::Delta8, "delta8"},   {ShareEncoding::Delta16, "delta16"}, {ShareEncoding::Observations, "observations"}};
 };
 template <> struct EnumNames<Placement> {
   static constexpr std::pair<Placement, const char*> table[] = {{Placement::Table, "table"},
@@ -523,6 +534,7 @@ const char* to_string(FusionMode m) { return enum_name(m); }
 const char* to_string(Case2Scope s) { return enum_name(s); }
 const char* to_string(ConnectivityMode m) { return enum_name(m); }
 const char* to_string(Placement p) { return enum_name(p); }
+const char* to_string(ShareEncoding e) { return enum_name(e); }
 
 void MissionConfig::validate() const {
   // name: it names the run folder (runs/<name>-seed<seed>-<time>) and sits in summary.json.
@@ -568,6 +580,10 @@ void MissionConfig::validate() const {
   require(comm.loss_prob >= 0 && comm.loss_prob < 1, "comm.loss_prob", comm.loss_prob, "must be in [0, 1)");
   require(comm.delay_steps >= 0 && comm.delay_steps <= 1000, "comm.delay_steps", comm.delay_steps,
           "must be in [0, 1000]");
+  require(comm.encoding.q_max > 0 && comm.encoding.q_max <= 50, "comm.encoding.q_max", comm.encoding.q_max,
+          "must be in (0, 50]");
+  require(comm.encoding.keyframe_every >= 1 && comm.encoding.keyframe_every <= 100000, "comm.encoding.keyframe_every",
+          comm.encoding.keyframe_every, "must be in [1, 100000]");
   require(maps.prior_p > 0 && maps.prior_p < 1, "maps.prior_p", maps.prior_p, "must be in (0, 1) (Theorem 1)");
   require(maps.p_max > 0.5 && maps.p_max < 1, "maps.p_max", maps.p_max, "must be in (0.5, 1)");
   require(maps.p_min > 0 && maps.p_min < 0.5, "maps.p_min", maps.p_min, "must be in (0, 0.5)");
@@ -577,6 +593,22 @@ void MissionConfig::validate() const {
     const double q_needed = std::max(std::abs(std::log(1 / maps.p_max - 1)), std::abs(std::log(1 / maps.p_min - 1)));
     require(maps.q_max > q_needed, "maps.q_max", maps.q_max,
             "must exceed |ln(1/p - 1)| of p_max and p_min, or no cell can ever be confirmed");
+  }
+  {
+    // The int and delta kinds carry H in [-Q_max, Q_max] of the quantiser: a smaller
+    // range than the confirmation thresholds would keep every neighbour's map unconfirmed.
+    const ShareEncoding k = comm.encoding.kind;
+    const bool quantised = k == ShareEncoding::Int8 || k == ShareEncoding::Int16 || k == ShareEncoding::Delta8 ||
+                           k == ShareEncoding::Delta16;
+    const double q_needed = std::max(std::abs(std::log(1 / maps.p_max - 1)), std::abs(std::log(1 / maps.p_min - 1)));
+    if (quantised)
+      require(comm.encoding.q_max > q_needed, "comm.encoding.q_max", comm.encoding.q_max,
+              "must exceed |ln(1/p - 1)| of maps.p_max and maps.p_min, or no shared map can carry a confirmation");
+    // Consensus (13) averages the neighbours' maps H_j; an observations-only share has none.
+    if (k == ShareEncoding::Observations && maps.fusion == FusionMode::Consensus)
+      throw ConfigError("comm.encoding.kind = 'observations' with maps.fusion = 'consensus': consensus (13) averages "
+                        "the neighbours' maps H_j, which this encoding does not send; use maps.fusion evidence (or "
+                        "none), or an encoding that carries H");
   }
   require(maps.k_eta > 0 && maps.k_eta <= 100, "maps.k_eta", maps.k_eta, "must be in (0, 100] (15)");
   require(pheromone.g_s > 0 && pheromone.g_s < 1, "pheromone.g_s", pheromone.g_s, "must be in (0, 1) (18)");

@@ -50,7 +50,8 @@ void fuse_consensus(std::span<const float> own_h, const std::vector<std::span<co
 void fuse_evidence(std::span<const float> own_h, std::span<const Observation> own_obs,
                    const std::vector<std::span<const float>>& neighbour_h,
                    const std::vector<std::span<const Observation>>& neighbour_obs, int team_size, double p_detect,
-                   double p_false, double q_max, std::span<double> q_out) {
+                   double p_false, double q_max, std::span<double> q_out,
+                   const std::vector<std::span<const Observation>>& unmapped_obs) {
   if (neighbour_h.size() != neighbour_obs.size()) throw std::invalid_argument("fuse_evidence: one obs list per map");
   const auto w = consensus_weights(static_cast<int>(neighbour_h.size()), team_size);
   const std::size_t n = q_out.size();
@@ -65,6 +66,7 @@ void fuse_evidence(std::span<const float> own_h, std::span<const Observation> ow
   };
   add(own_obs, w.self);
   for (const auto& obs : neighbour_obs) add(obs, w.neighbour);
+  for (const auto& obs : unmapped_obs) add(obs, 0.0);
   for (std::size_t c = 0; c < n; ++c) q_out[c] = clamp_log_odds(q_out[c], q_max);
 }
 

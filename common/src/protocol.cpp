@@ -1,5 +1,7 @@
 #include "swarm/protocol.hpp"
 
+#include "swarm/encoding.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -51,6 +53,8 @@ const char* to_string(RejectReason r) {
     case RejectReason::BadLink: return "bad_link";
     case RejectReason::BadState: return "bad_state";
     case RejectReason::NonViableTurn: return "non_viable_turn";
+    case RejectReason::EncodingMismatch: return "encoding_mismatch";
+    case RejectReason::BadPayload: return "bad_payload";
     case RejectReason::TooLarge: return "too_large";
     case RejectReason::BadEncoding: return "bad_encoding";
   }
@@ -59,12 +63,15 @@ const char* to_string(RejectReason r) {
 
 std::string rejection_key(MessageKind k, RejectReason r) { return std::string(to_string(k)) + "." + to_string(r); }
 
-MissionShape shape_of(const MissionConfig& cfg) { return {cfg.team.size, cfg.grid.cells_x, cfg.grid.cells_y}; }
+MissionShape shape_of(const MissionConfig& cfg) {
+  return {cfg.team.size, cfg.grid.cells_x, cfg.grid.cells_y, cfg.comm.encoding.kind};
+}
 
 MessageBounds bounds_of(const MissionConfig& cfg) {
   MessageBounds b;
   const auto cells = static_cast<std::uint32_t>(cfg.grid.cells_x) * static_cast<std::uint32_t>(cfg.grid.cells_y);
   b.cells = cells;
+  b.payload = static_cast<std::uint32_t>(max_payload_bytes(cfg.comm.encoding.kind, cells));
   // The FoV (6) is the cells within R_s of the UAV's cell (Grid): at most a square of
   // side 2 reach + 1.
   const double reach = std::floor(cfg.sensor.radius_m / cfg.grid.cell_size_m + 1e-9);
@@ -127,8 +134,11 @@ RejectReason check_message(const SensorReading& r, const MissionShape& shape) {
 RejectReason check_message(const Share& s, const MissionShape& shape) {
   if (!shape.in_team(s.src)) return RejectReason::UnknownId;
   if (!shape.valid(s.pose)) return RejectReason::BadPose;
-  if (static_cast<int>(s.h.size()) != shape.cells()) return RejectReason::BadSize;
+  if (s.encoding != shape.encoding) return RejectReason::EncodingMismatch;
+  const bool float_map = s.encoding == ShareEncoding::Float32;
+  if (s.h.size() != (float_map ? static_cast<std::size_t>(shape.cells()) : 0)) return RejectReason::BadSize;
   if (!all_finite(s.h)) return RejectReason::NonFinite;
+  if (!check_payload(s.encoding, s.payload, static_cast<std::size_t>(shape.cells()))) return RejectReason::BadPayload;
   if (const auto r = check_observations(s.observations, shape); r != RejectReason::Ok) return r;
   for (auto l : s.links)
     if (!shape.in_team(l) || l == s.src) return RejectReason::BadLink;

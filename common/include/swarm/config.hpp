@@ -47,10 +47,23 @@ struct SensorConfig {
   double p_false = 0.3;        ///< p_f
 };
 
+/// What a share carries on the wire (docs/CONFIG.md "Share encodings", swarm/encoding.hpp):
+/// H as float32 (the paper's share), H quantised to int8 / int16 codes, sparse deltas of
+/// those codes with keyframes, or only the step's observations (evidence fusion).
+enum class ShareEncoding : std::uint8_t { Float32 = 0, Int8 = 1, Int16 = 2, Delta8 = 3, Delta16 = 4, Observations = 5 };
+inline constexpr int kShareEncodings = 6;
+
+struct EncodingConfig {
+  ShareEncoding kind = ShareEncoding::Float32;
+  double q_max = 6.0;          ///< the quantiser's range [-q_max, q_max] (int and delta kinds)
+  int keyframe_every = 10;     ///< delta kinds: every this many shares of a sender is a keyframe
+};
+
 struct CommConfig {
   double range_m = 4000.0;     ///< R_c
   double loss_prob = 0.0;      ///< independent loss per relayed share
   int delay_steps = 0;         ///< shares delivered this many steps late (0: same step)
+  EncodingConfig encoding;
 };
 
 enum class FusionMode { Consensus, Evidence, None };
@@ -188,5 +201,6 @@ const char* to_string(FusionMode m);
 const char* to_string(Case2Scope s);
 const char* to_string(ConnectivityMode m);
 const char* to_string(Placement p);
+const char* to_string(ShareEncoding e);
 
 }  // namespace swarm

@@ -55,10 +55,16 @@ void fuse_consensus(std::span<const float> own_h, const std::vector<std::span<co
 /// A convex combination of maps keeps each observation's weight <= 1 in every map, so
 /// nothing is counted twice; on a fully connected team this is centralised Bayes (9).
 /// `own_obs` / `neighbour_obs` are the observations behind own_h / neighbour_h.
+/// `unmapped_obs`: observations of neighbours whose map is not fused this step (an
+/// observations-only share, a stale delta copy: docs/CONFIG.md "Share encodings"); they
+/// enter with w_ij = 0 for the missing prior part, i.e. their increments in full, and the
+/// weights of (13) count only the fused maps. With no neighbour map at all this is
+/// Q_i = H_i + sum_j v_j.
 void fuse_evidence(std::span<const float> own_h, std::span<const Observation> own_obs,
                    const std::vector<std::span<const float>>& neighbour_h,
                    const std::vector<std::span<const Observation>>& neighbour_obs, int team_size, double p_detect,
-                   double p_false, double q_max, std::span<double> q_out);
+                   double p_false, double q_max, std::span<double> q_out,
+                   const std::vector<std::span<const Observation>>& unmapped_obs = {});
 
 /// Uncertainty (15): eta = exp(-K_eta |Q|), in (0, 1].
 double uncertainty(double q, double k_eta);

@@ -39,21 +39,36 @@ struct SensorReading {
   std::vector<Observation> observations;
 };
 
-/// 2. share: A_i -> world, H_i of (12) and the state needed by neighbours.
+/// 2. share: A_i -> world, H_i of (12) and the state needed by neighbours. What carries
+/// H depends on comm.encoding.kind (swarm/encoding.hpp): float32 in `h`; int8 / int16
+/// codes or sparse deltas of them in `payload`; observations only: neither.
 struct Share {
   std::uint32_t step = 0;
   std::uint32_t src = 0;
   Pose pose;
-  std::vector<float> h;                ///< H_{i,c,k}, one per cell; float on the wire
+  std::uint32_t seq = 0;               ///< the sender's share count: 0 for its first share
+  ShareEncoding encoding = ShareEncoding::Float32;
+  std::vector<float> h;                ///< H_{i,c,k}, one per cell (float32 only)
+  std::vector<std::uint8_t> payload;   ///< H encoded (int8, int16, delta8, delta16)
   std::vector<Observation> observations;  ///< this step's Z behind H (fusion: evidence only)
   std::vector<std::uint32_t> links;    ///< neighbour ids A_i maintains (connectivity)
 };
 
 /// Bytes a share occupies on the radio: what the link model fragments and its bitrate cap
-/// counts. The XCDR1 payload of idl/swarm.idl's Share (float32 H): header 20 B, then each
-/// sequence as a 4-byte length and its elements (an Observation pads to 8 B).
+/// counts. Exactly the XCDR1 body of idl/swarm.idl's Share as Fast CDR writes it (the
+/// 4-byte encapsulation not counted): step, src, pose, seq 24 B, the encoding octet, then
+/// each sequence as a 4-byte length (aligned to 4) and its elements: h 4 B each, payload
+/// 1 B each, links 4 B each, observations 8 B each but the last (cell 4 B + boolean 1 B,
+/// the next one aligned to 4). tests/dds/convert_test.cpp checks it against Fast CDR.
 inline std::size_t wire_bytes(const Share& s) {
-  return 20 + 4 + 4 * s.h.size() + 4 + 4 * s.links.size() + 4 + 8 * s.observations.size();
+  const auto pad4 = [](std::size_t n) { return (n + 3) & ~std::size_t{3}; };
+  std::size_t n = 24 + 1;                           // step, src, pose, seq; encoding
+  n = pad4(n) + 4 + 4 * s.h.size();                 // h
+  n = pad4(n) + 4 + s.payload.size();               // payload
+  n = pad4(n) + 4 + 4 * s.links.size();             // links
+  n = pad4(n) + 4;                                  // observations
+  if (!s.observations.empty()) n += 8 * (s.observations.size() - 1) + 5;
+  return n;
 }
 
 /// 3. relay: world -> A_j, every share from a UAV in range of j (and not lost/delayed).

@@ -42,6 +42,8 @@ enum class RejectReason : std::uint8_t {
   BadLink,             ///< a maintained link to an id not in the team
   BadState,            ///< a status with an unknown state
   NonViableTurn,       ///< a turn that would leave the region (the world flies autopilot)
+  EncodingMismatch,       ///< a share in another encoding than the mission's comm.encoding.kind
+  BadPayload,          ///< a share's encoded map that does not decode (swarm/encoding.hpp)
   // Decided by the transport before a sample is decoded (common/dds/wire_check.hpp).
   TooLarge,            ///< a sequence or text longer than the mission's MessageBounds allow
   BadEncoding,         ///< bytes that are not a sample of the type (lengths past the end, ...)
@@ -58,6 +60,7 @@ struct MissionShape {
   int team_size = 0;
   int cells_x = 0;
   int cells_y = 0;
+  ShareEncoding encoding = ShareEncoding::Float32;  ///< comm.encoding.kind
   int cells() const { return cells_x * cells_y; }
   bool in_team(std::int64_t id) const { return id >= 1 && id <= team_size; }
   bool valid(const Pose& p) const {
@@ -80,6 +83,9 @@ inline constexpr std::uint32_t kMaxWorldIdBytes = 64;   ///< valid_world_id
 /// the validated config limits (any mission).
 struct MessageBounds {
   std::uint32_t cells = kMaxCells;          ///< floats of a map (exactly this many in a correct one)
+  /// Bytes of a share's encoded map (max_payload_bytes of the mission's encoding; the
+  /// default: of delta16 at kMaxCells, the largest of any encoding).
+  std::uint32_t payload = 1 + 3 * kMaxCells;
   std::uint32_t observations = kMaxCells;   ///< observations of a reading or share: the FoV (6)
   std::uint32_t team = kMaxTeamSize;        ///< shares of an inbox, links of a share, UAVs of the ground truth
   std::uint32_t horizon = kMaxHorizon;      ///< planned poses of a command
