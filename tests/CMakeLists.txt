@@ -27,6 +27,7 @@ gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 12
 # so ctest runs are deterministic.
 add_executable(swarm_property_tests
   property/main.cpp
+  property/encoding_property_test.cpp
   property/engine_property_test.cpp
   property/graph_property_test.cpp
   property/maps_property_test.cpp

@@ -41,6 +41,7 @@ template <class V> void visit(V& v, EncodingConfig& c) {
   v("kind", c.kind);
   v("q_max", c.q_max);
   v("keyframe_every", c.keyframe_every);
+  v("stale_copy", c.stale_copy);
 }
 template <class V> void visit(V& v, CommConfig& c) {
   v("range_m", c.range_m);
@@ -139,6 +140,10 @@ template <> struct EnumNames<ShareEncoding> {
   static constexpr std::pair<ShareEncoding, const char*> table[] = {
       {ShareEncoding::Float32, "float32"}, {ShareEncoding::Int8, "int8"},     {ShareEncoding::Int16, "int16"},
       {ShareEncoding::Delta8, "delta8"},   {ShareEncoding::Delta16, "delta16"}, {ShareEncoding::Observations, "observations"}};
+};
+template <> struct EnumNames<StaleCopy> {
+  static constexpr std::pair<StaleCopy, const char*> table[] = {{StaleCopy::Exclude, "exclude"},
+                                                                 {StaleCopy::Fuse, "fuse"}};
 };
 template <> struct EnumNames<Placement> {
   static constexpr std::pair<Placement, const char*> table[] = {{Placement::Table, "table"},
@@ -535,6 +540,7 @@ const char* to_string(Case2Scope s) { return enum_name(s); }
 const char* to_string(ConnectivityMode m) { return enum_name(m); }
 const char* to_string(Placement p) { return enum_name(p); }
 const char* to_string(ShareEncoding e) { return enum_name(e); }
+const char* to_string(StaleCopy s) { return enum_name(s); }
 
 void MissionConfig::validate() const {
   // name: it names the run folder (runs/<name>-seed<seed>-<time>) and sits in summary.json.

@@ -181,16 +181,21 @@ std::span<const float> NeighbourCopy::update(const Share& s) {
     return h_;
   }
   // A delta applies only on top of the sender's previous share; after a gap the copy is
-  // stale (not fused) until a keyframe rebuilds it from the prior map.
+  // stale until a keyframe rebuilds it from the prior map: meanwhile nothing is fused, or
+  // (stale_copy fuse) the copy as of its last complete share.
   if (delta_is_keyframe(s.payload)) {
     codes_ = prior_codes_;
     for (std::size_t c = 0; c < codes_.size(); ++c) refresh(c);
     synced_ = true;
+    complete_once_ = true;
   } else if (!synced_ || s.seq != last_seq_ + 1) {
     synced_ = false;
   }
   last_seq_ = s.seq;
-  if (!synced_) return {};
+  if (!synced_) {
+    if (cfg_.stale_copy == StaleCopy::Fuse && complete_once_) return h_;
+    return {};
+  }
   apply_delta(s.payload, bits_, codes_, refresh);
   return h_;
 }

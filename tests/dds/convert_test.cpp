@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "dds/convert.hpp"
+#include "swarm_idl/swarmPubSubTypes.h"
 
 namespace swarm::dds {
 namespace {
@@ -53,6 +54,42 @@ TEST(Convert, ShareRoundTripKeepsEveryFieldAndTheMapBits) {
   EXPECT_TRUE(back.observations[0].detected);
   EXPECT_FALSE(back.observations[1].detected);
   EXPECT_EQ(back.links, (std::vector<std::uint32_t>{1, 4}));
+  EXPECT_EQ(back.seq, 0u);
+  EXPECT_EQ(back.encoding, ShareEncoding::Float32);
+}
+
+TEST(Convert, EncodedShareRoundTripKeepsSeqEncodingAndPayload) {
+  Share s = sample_share();
+  s.h.clear();
+  s.seq = 41;
+  s.encoding = ShareEncoding::Delta16;
+  s.payload = {1, 0, 0xff, 0x7f};
+  const Share back = from_idl(to_idl_copy(s));
+  EXPECT_EQ(back.seq, 41u);
+  EXPECT_EQ(back.encoding, ShareEncoding::Delta16);
+  EXPECT_EQ(back.payload, s.payload);
+  EXPECT_TRUE(back.h.empty());
+}
+
+/// wire_bytes (messages.hpp) is exactly what Fast CDR writes after the encapsulation,
+/// for every mix of sequence lengths (the padding between them included).
+TEST(Convert, WireBytesIsTheSerialisedSizeOfTheShare) {
+  for (std::size_t h : {0u, 1u, 2500u})
+    for (std::size_t p : {0u, 1u, 2u, 3u, 5u})
+      for (std::size_t l : {0u, 1u, 3u})
+        for (std::size_t o : {0u, 1u, 2u, 29u}) {
+          Share s = sample_share();
+          s.h.assign(h, 0.5f);
+          s.payload.assign(p, 7);
+          s.links.assign(l, 1);
+          s.observations.assign(o, Observation{3, true});
+          const std::size_t expected = wire_bytes(s);
+          idl::Share wire = to_idl(std::move(s));
+          idl::SharePubSubType type;
+          eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&wire)() + 8);
+          ASSERT_TRUE(type.serialize(&wire, &payload));
+          EXPECT_EQ(expected, payload.length - 4u) << h << " " << p << " " << l << " " << o;
+        }
 }
 
 TEST(Convert, InboxRoundTripKeepsTheRecipientAndEveryShare) {

@@ -26,6 +26,7 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
 MessageBounds small_bounds() {
   MessageBounds b;
   b.cells = 30;
+  b.payload = 61;
   b.observations = 9;
   b.team = 4;
   b.horizon = 3;
@@ -48,6 +49,7 @@ idl::Share full_share(const MessageBounds& b) {
   s.step(7);
   s.src(2);
   s.h().assign(b.cells, 0.25f);
+  s.payload().assign(b.payload, 1);
   s.links().assign(b.team, 1);
   s.observations().resize(b.observations);
   for (auto& o : s.observations()) o.detected(true);
@@ -159,7 +161,8 @@ void check_type(const Case<T, PST>& c) {
 TEST(WireCheck, EveryTypeAtItsBoundsOverThemTruncatedAndCorrupted) {
   check_type(Case<idl::Share, idl::SharePubSubType>{
       full_share,
-      {[](idl::Share& s) { s.h().push_back(0); }, [](idl::Share& s) { s.links().push_back(1); },
+      {[](idl::Share& s) { s.h().push_back(0); }, [](idl::Share& s) { s.payload().push_back(0); },
+       [](idl::Share& s) { s.links().push_back(1); },
        [](idl::Share& s) { s.observations().emplace_back(); }}});
   check_type(Case<idl::SensorReading, idl::SensorReadingPubSubType>{
       full_reading, {[](idl::SensorReading& r) { r.observations().emplace_back(); }}});

@@ -23,6 +23,26 @@ swarm_equivalence_test(scenario2 ${_scenarios}/scenario1.yaml 102 --set comm.ran
 swarm_equivalence_test(loss_delay ${_scenarios}/scenario1.yaml 115 --set comm.range_m=1000 --set comm.loss_prob=0.2
                        --set comm.delay_steps=2)
 
+# Every share encoding (docs/CONFIG.md "Share encodings") with loss and delay on the
+# links, so that delta copies go stale and recover at keyframes in the agent processes
+# exactly as in the embedded engine. Domains 176-179; int8 and int16 one after the other
+# on 176.
+set(_lossy --set comm.range_m=1000 --set comm.loss_prob=0.2 --set comm.delay_steps=1 --set time.max_steps=300)
+add_test(NAME integration.equivalence.encoding_int8_int16
+  COMMAND bash -c "bash \"$0\" \"$1\" \"$2\" \"$3\" 176 \"$4/int8\" 1 \"\${@:5}\" --set comm.encoding.kind=int8 && bash \"$0\" \"$1\" \"$2\" \"$3\" 176 \"$4/int16\" 1 \"\${@:5}\" --set comm.encoding.kind=int16"
+          ${_driver} ${_run_mission} $<TARGET_FILE:swarm-sim> ${_scenarios}/scenario1.yaml
+          ${CMAKE_CURRENT_BINARY_DIR}/encoding_int8_int16 ${_lossy})
+set_tests_properties(integration.equivalence.encoding_int8_int16 PROPERTIES
+  TIMEOUT 300
+  LABELS integration
+  ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_BINARY_DIR};SWARM_QOS_FILE=${PROJECT_SOURCE_DIR}/common/dds/swarm_qos.xml")
+swarm_equivalence_test(encoding_delta8 ${_scenarios}/scenario1.yaml 177 ${_lossy}
+                       --set comm.encoding.kind=delta8 --set comm.encoding.keyframe_every=7)
+swarm_equivalence_test(encoding_delta16_evidence ${_scenarios}/scenario1.yaml 178 ${_lossy}
+                       --set comm.encoding.kind=delta16 --set comm.encoding.keyframe_every=5 --set maps.fusion=evidence)
+swarm_equivalence_test(encoding_observations ${_scenarios}/scenario1.yaml 179 ${_lossy}
+                       --set comm.encoding.kind=observations --set maps.fusion=evidence)
+
 # 32 agent processes (random placement, R_c = 1000 m so deliveries differ per agent),
 # 150 steps: the same files as the embedded engine.
 swarm_equivalence_test(n32 ${_scenarios}/scenario1.yaml 171 --set team.size=32 --set team.placement=random

@@ -122,6 +122,24 @@ TEST(Delta, StaleAfterALostShareUntilTheNextKeyframe) {
   // Delta sizes: flag + one (gap, code) entry; keyframe 4: the 5 cells off the prior.
   EXPECT_EQ(sent[1].payload.size(), 3u);
   EXPECT_EQ(sent[4].payload.size(), 1 + 5 * 2u);
+  // stale_copy fuse: the copy of share 1 is fused while stale (shares 2 lost, 3 a delta
+  // on 2: not applied), then the keyframe 4 rebuilds it.
+  auto cfg_fuse = cfg;
+  cfg_fuse.stale_copy = StaleCopy::Fuse;
+  NeighbourCopy keep(cfg_fuse, cells, 0.0);
+  keep.update(sent[0]);
+  const auto after1 = keep.update(sent[1]);
+  EXPECT_EQ(std::vector<float>(after1.begin(), after1.end()), (std::vector<float>{0.5f, 0.5f, 0, 0, 0, 0}));
+  NeighbourCopy keep2(cfg_fuse, cells, 0.0);
+  keep2.update(sent[0]);
+  keep2.update(sent[1]);
+  const auto stale3 = keep2.update(sent[3]);
+  EXPECT_EQ(std::vector<float>(stale3.begin(), stale3.end()), (std::vector<float>{0.5f, 0.5f, 0, 0, 0, 0}));
+  EXPECT_FALSE(keep2.synced());
+  const auto fresh4 = keep2.update(sent[4]);
+  EXPECT_EQ(std::vector<float>(fresh4.begin(), fresh4.end()), (std::vector<float>{0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0}));
+  NeighbourCopy never(cfg_fuse, cells, 0.0);
+  EXPECT_TRUE(never.update(sent[5]).empty());  // no keyframe yet: nothing to fuse
   // A receiver that first hears a sender in the middle of a chain waits for a keyframe.
   NeighbourCopy late(cfg, cells, 0.0);
   EXPECT_TRUE(late.update(sent[5]).empty());
@@ -226,6 +244,8 @@ TEST(EncodingConfig, PairingsAndRanges) {
   EXPECT_EQ(y.comm.encoding.keyframe_every, 5);
   EXPECT_EQ(load_mission_yaml(to_yaml(y)).comm.encoding.kind, ShareEncoding::Delta8);
   EXPECT_THROW(load_mission_yaml("comm:\n  encoding:\n    kind: zip\n"), ConfigError);
+  EXPECT_EQ(load_mission_yaml("comm:\n  encoding:\n    stale_copy: fuse\n").comm.encoding.stale_copy, StaleCopy::Fuse);
+  EXPECT_THROW(load_mission_yaml("comm:\n  encoding:\n    stale_copy: maybe\n"), ConfigError);
   EXPECT_THROW(load_mission_yaml("comm:\n  encoding:\n    bits: 8\n"), ConfigError);
 }
 

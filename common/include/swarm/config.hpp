@@ -52,11 +52,15 @@ struct SensorConfig {
 /// those codes with keyframes, or only the step's observations (evidence fusion).
 enum class ShareEncoding : std::uint8_t { Float32 = 0, Int8 = 1, Int16 = 2, Delta8 = 3, Delta16 = 4, Observations = 5 };
 inline constexpr int kShareEncodings = 6;
+/// What a receiver fuses of a neighbour whose delta copy is stale (a missed share, until
+/// the next keyframe): nothing (Exclude) or the copy as of its last complete share (Fuse).
+enum class StaleCopy : std::uint8_t { Exclude, Fuse };
 
 struct EncodingConfig {
   ShareEncoding kind = ShareEncoding::Float32;
   double q_max = 6.0;          ///< the quantiser's range [-q_max, q_max] (int and delta kinds)
   int keyframe_every = 10;     ///< delta kinds: every this many shares of a sender is a keyframe
+  StaleCopy stale_copy = StaleCopy::Exclude;  ///< delta kinds: a stale copy is left out or fused as it is
 };
 
 struct CommConfig {
@@ -202,5 +206,6 @@ const char* to_string(Case2Scope s);
 const char* to_string(ConnectivityMode m);
 const char* to_string(Placement p);
 const char* to_string(ShareEncoding e);
+const char* to_string(StaleCopy s);
 
 }  // namespace swarm

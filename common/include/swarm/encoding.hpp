@@ -82,7 +82,9 @@ class NeighbourCopy {
   NeighbourCopy(const EncodingConfig& cfg, std::size_t cells, double prior_h);
   /// Takes a share that passed check_message and returns the neighbour's H to fuse, or
   /// an empty span when there is none: observations only, or a delta chain broken by a
-  /// missed share (stale until the next keyframe; docs/CONFIG.md). float32 returns s.h.
+  /// missed share (stale until the next keyframe; docs/CONFIG.md) with stale_copy
+  /// exclude, or one never complete yet. With stale_copy fuse a stale copy is returned as
+  /// of its last complete share (later deltas are not applied to it). float32 returns s.h.
   std::span<const float> update(const Share& s);
   /// A delta chain in step: the last share completed a reconstruction.
   bool synced() const { return synced_; }
@@ -91,6 +93,7 @@ class NeighbourCopy {
   EncodingConfig cfg_;
   int bits_;
   bool synced_ = false;
+  bool complete_once_ = false;  // a keyframe was applied: h_ is some share's H
   std::uint32_t last_seq_ = 0;
   std::vector<std::int16_t> prior_codes_, codes_;
   std::vector<float> h_;

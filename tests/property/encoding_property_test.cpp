@@ -1,0 +1,110 @@
+// Property tests of the share encodings (swarm/encoding.hpp): the quantiser's error bound
+// (half a step inside [-Q_max, Q_max], clipping beyond), dense and delta round trips, a
+// delta chain under random loss (a copy is either exactly the sender's map or stale, and
+// every keyframe brings it back), and that check_payload admits only what decodes.
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "swarm/encoding.hpp"
+
+namespace swarm {
+namespace {
+
+RC_GTEST_PROP(EncodingProperty, QuantiserErrorIsAtMostHalfAStepInsideAndClipsOutside, ()) {
+  const int bits = *rc::gen::element(8, 16);
+  const double q_max = *rc::gen::inRange(100, 5001) / 100.0;  // 1 .. 50
+  const double h = *rc::gen::inRange(-1'000'000, 1'000'001) / 1e6 * 2 * q_max;  // [-2 q_max, 2 q_max]
+  const double step = quantisation_step(q_max, bits);
+  const std::int32_t code = quantise(h, q_max, bits);
+  RC_ASSERT(std::abs(code) <= (1 << (bits - 1)) - 1);
+  const double back = dequantise(code, q_max, bits);
+  const double float_eps = 1e-6 * q_max;  // the value travels as float
+  if (std::abs(h) <= q_max) RC_ASSERT(std::abs(back - h) <= step / 2 + float_eps);
+  else RC_ASSERT(std::abs(back - std::copysign(q_max, h)) <= float_eps);
+}
+
+RC_GTEST_PROP(EncodingProperty, DenseRoundTrip, ()) {
+  const int bits = *rc::gen::element(8, 16);
+  const int top = (1 << (bits - 1)) - 1;
+  const auto codes = *rc::gen::container<std::vector<std::int16_t>>(
+      rc::gen::map(rc::gen::inRange(-top, top + 1), [](int v) { return static_cast<std::int16_t>(v); }));
+  const auto payload = encode_dense(codes, bits);
+  RC_ASSERT(payload.size() == codes.size() * (bits / 8));
+  RC_ASSERT(check_payload(bits == 8 ? ShareEncoding::Int8 : ShareEncoding::Int16, payload, codes.size()));
+  std::vector<std::int16_t> back(codes.size());
+  decode_dense(payload, bits, back);
+  RC_ASSERT(back == codes);
+}
+
+RC_GTEST_PROP(EncodingProperty, DeltaChainUnderLossIsExactOrStale, ()) {
+  const auto kind = *rc::gen::element(ShareEncoding::Delta8, ShareEncoding::Delta16);
+  const int bits = code_bits(kind);
+  const std::size_t cells = *rc::gen::inRange<std::size_t>(1, 300);
+  EncodingConfig cfg;
+  cfg.kind = kind;
+  cfg.q_max = 6.0;
+  cfg.keyframe_every = *rc::gen::inRange(1, 8);
+  cfg.stale_copy = *rc::gen::element(StaleCopy::Exclude, StaleCopy::Fuse);
+  const double prior = *rc::gen::element(0.0, 1.5);
+  ShareEncoder tx(cfg, cells, prior);
+  NeighbourCopy rx(cfg, cells, prior);
+  std::vector<float> h(cells, static_cast<float>(prior));
+  const int shares = *rc::gen::inRange(1, 40);
+  bool stale = true;  // nothing received yet
+  std::vector<float> last_complete;  // the copy as of the last in-sync share (stale_copy fuse)
+  for (int k = 0; k < shares; ++k) {
+    // A few cells change per step (a FoV), sometimes many (fusion).
+    const int changes = *rc::gen::inRange(0, static_cast<int>(cells) + 1);
+    for (int c = 0; c < changes; ++c)
+      h[*rc::gen::inRange<std::size_t>(0, cells)] = static_cast<float>(*rc::gen::inRange(-7000, 7001) / 1000.0);
+    Share s;
+    tx.encode(h, s);
+    RC_ASSERT(check_payload(kind, s.payload, cells));
+    RC_ASSERT(s.payload.size() <= max_payload_bytes(kind, cells));
+    const bool keyframe = s.seq % static_cast<std::uint32_t>(cfg.keyframe_every) == 0;
+    RC_ASSERT(delta_is_keyframe(s.payload) == keyframe);
+    if (*rc::gen::inRange(0, 4) == 0) {  // lost
+      stale = true;
+      continue;
+    }
+    if (keyframe) stale = false;
+    const auto got = rx.update(s);
+    if (!stale) {
+      RC_ASSERT(got.size() == cells);
+      last_complete.assign(cells, 0.0f);
+      for (std::size_t c = 0; c < cells; ++c) {
+        RC_ASSERT(got[c] == dequantise(quantise(h[c], cfg.q_max, bits), cfg.q_max, bits));
+        last_complete[c] = got[c];
+      }
+    } else if (cfg.stale_copy == StaleCopy::Fuse && !last_complete.empty()) {
+      RC_ASSERT(std::vector<float>(got.begin(), got.end()) == last_complete);  // held, not patched
+    } else {
+      RC_ASSERT(got.empty());
+    }
+  }
+}
+
+RC_GTEST_PROP(EncodingProperty, CheckedPayloadsDecodeInsideTheGrid, ()) {
+  const auto kind = *rc::gen::element(ShareEncoding::Delta8, ShareEncoding::Delta16, ShareEncoding::Int8,
+                                      ShareEncoding::Int16);
+  const std::size_t cells = *rc::gen::inRange<std::size_t>(1, 40);
+  auto payload = *rc::gen::container<std::vector<std::uint8_t>>(rc::gen::arbitrary<std::uint8_t>());
+  if (is_delta(kind) && !payload.empty()) payload[0] &= 1;  // make acceptance likelier
+  if (!check_payload(kind, payload, cells)) return;
+  std::vector<std::int16_t> codes(cells, 0);
+  const int bits = code_bits(kind);
+  const int top = (1 << (bits - 1)) - 1;
+  if (is_delta(kind)) {
+    apply_delta(payload, bits, codes, [&](std::size_t c) { RC_ASSERT(c < cells); });
+  } else {
+    decode_dense(payload, bits, codes);
+  }
+  for (auto c : codes) RC_ASSERT(std::abs(int{c}) <= top);
+}
+
+}  // namespace
+}  // namespace swarm
