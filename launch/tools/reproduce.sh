@@ -2,7 +2,7 @@
 # reproduce.sh: the whole Section 5 reproduction, one experiment after the other.
 #   reproduce.sh [OUT] [RUNS] [JOBS] [EXPERIMENT...]
 # OUT (default runs/repro), RUNS per group (default 100), JOBS (default 2); experiments
-# default to every launch/experiments/s5*.yaml; NAME:R gives one experiment R runs per group
+# default to every launch/experiments/s[0-9]*.yaml (the Section 5 studies and ours, s61_...); NAME:R gives one experiment R runs per group
 # instead of RUNS. Binaries: $SWARM_BIN_DIR (default build/).
 # Writes OUT/<experiment>/ (see experiment.py) and OUT/reproduction.json (revision,
 # machine, wall time of each experiment and the total). Interrupted? Run it again: the
@@ -15,7 +15,7 @@ jobs=${3:-2}
 shift $(( $# < 3 ? $# : 3 ))
 exps=("$@")
 if ((${#exps[@]} == 0)); then
-  for f in "$root"/launch/experiments/s5*.yaml; do exps+=("$(basename "$f" .yaml)"); done
+  for f in "$root"/launch/experiments/s[0-9]*.yaml; do exps+=("$(basename "$f" .yaml)"); done
 fi
 mkdir -p "$out"
 bin=${SWARM_BIN_DIR:-$root/build}

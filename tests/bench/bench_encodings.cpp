@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
         ref = double(f.bytes) / f.shares;
     const double mean = r.shares ? double(r.bytes) / r.shares : 0.0;
     char line[256];
-    std::snprintf(line, sizeof line, "| %dx%d | %s | %s | %.1f | %llu | %.1fx | %.1f%s | %.4f |\n", r.cells_x,
+    std::snprintf(line, sizeof line, "| %dx%d | %s | %s | %.1f | %llu | %.1fx | %.1f%s | %.3g |\n", r.cells_x,
                   r.cells_x, r.encoding.c_str(), r.fusion.c_str(), mean, static_cast<unsigned long long>(r.max_bytes),
                   mean > 0 ? ref / mean : 0.0, r.mission_time_s, r.status == "complete" ? "" : " (step limit)",
                   r.deviation_mean);

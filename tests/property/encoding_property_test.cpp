@@ -92,11 +92,23 @@ RC_GTEST_PROP(EncodingProperty, CheckedPayloadsDecodeInsideTheGrid, ()) {
   const auto kind = *rc::gen::element(ShareEncoding::Delta8, ShareEncoding::Delta16, ShareEncoding::Int8,
                                       ShareEncoding::Int16);
   const std::size_t cells = *rc::gen::inRange<std::size_t>(1, 40);
-  auto payload = *rc::gen::container<std::vector<std::uint8_t>>(rc::gen::arbitrary<std::uint8_t>());
-  if (is_delta(kind) && !payload.empty()) payload[0] &= 1;  // make acceptance likelier
+  const int bits = code_bits(kind);
+  // Mostly well-shaped payloads (so that many pass the check) with arbitrary bytes in them.
+  std::vector<std::uint8_t> payload;
+  if (is_delta(kind)) {
+    payload.push_back(static_cast<std::uint8_t>(*rc::gen::inRange(0, 3)));  // 2: refused
+    const int entries = *rc::gen::inRange(0, 12);
+    for (int e = 0; e < entries; ++e) {
+      payload.push_back(static_cast<std::uint8_t>(*rc::gen::inRange(0, 12)));  // gap, sometimes past the grid
+      for (int b = 0; b < bits / 8; ++b) payload.push_back(*rc::gen::arbitrary<std::uint8_t>());
+    }
+  } else {
+    payload = *rc::gen::container<std::vector<std::uint8_t>>(cells * (bits / 8), rc::gen::arbitrary<std::uint8_t>());
+  }
+  if (*rc::gen::inRange(0, 5) == 0) payload.push_back(*rc::gen::arbitrary<std::uint8_t>());  // trailing junk
+  RC_CLASSIFY(check_payload(kind, payload, cells), "accepted");
   if (!check_payload(kind, payload, cells)) return;
   std::vector<std::int16_t> codes(cells, 0);
-  const int bits = code_bits(kind);
   const int top = (1 << (bits - 1)) - 1;
   if (is_delta(kind)) {
     apply_delta(payload, bits, codes, [&](std::size_t c) { RC_ASSERT(c < cells); });

@@ -71,7 +71,8 @@ TEST(RangeLimit, SharesOnlyInsideRcAndDeviationFollowsTheLinks) {
     EXPECT_EQ(s.edges, s.distance <= cfg.comm.range_m ? in_range : std::vector<Edge>()) << "step " << k;
     EXPECT_TRUE(s.maintained_edges.empty()) << "step " << k;
     // Per directed link: one share offered, delivered or lost to range, its wire bytes
-    // 20 + 4 + 4 * 800 cells + 4 (no links) + 4 (no observations: consensus fusion).
+    // 24 (step, src, pose, seq) + 1 (encoding) + 3 (padding) + 4 + 4 * 800 cells (float32 h)
+    // + 4 (empty payload) + 4 (no links) + 4 (no observations: consensus fusion).
     const bool near = s.distance <= cfg.comm.range_m;
     ASSERT_EQ(s.link_stats.size(), 2u) << "step " << k;
     for (const auto& ls : s.link_stats) {
@@ -79,8 +80,8 @@ TEST(RangeLimit, SharesOnlyInsideRcAndDeviationFollowsTheLinks) {
       EXPECT_EQ(ls.delivered, near ? 1u : 0u) << "step " << k;
       EXPECT_EQ(ls.lost_range, near ? 0u : 1u) << "step " << k;
       EXPECT_EQ(ls.lost_random, 0u);
-      EXPECT_EQ(ls.bytes_sent, 3232u);
-      EXPECT_EQ(ls.bytes_delivered, near ? 3232u : 0u);
+      EXPECT_EQ(ls.bytes_sent, 3244u);
+      EXPECT_EQ(ls.bytes_delivered, near ? 3244u : 0u);
     }
     EXPECT_EQ(s.link_stats[0].src, 1);
     EXPECT_EQ(s.link_stats[1].src, 2);

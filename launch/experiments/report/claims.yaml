@@ -253,3 +253,5 @@ tables:
   s55_sensor: [mission_time_s, last_confirmation_s, t_eta_0.1_s, false_confirmations]
   s56_range: [mission_time_s, deviation_mean, final_deviation, t_dev_0.01_s, steps_disconnected]
   s57_cooperation: [mission_time_s, uncertainty_at_60s, deviation_mean, final_deviation, t_dev_0.01_s]
+  s61_encodings: [mission_time_s, last_confirmation_s, unconfirmed_targets, deviation_mean, final_deviation,
+                  false_confirmations]
