@@ -782,10 +782,14 @@ void run_raw(int domain, const std::string& wid, const AbuseOptions& o, double t
   auto pose = [](CdrBytes& c) { c.u32(1); c.u32(1); c.u32(0); };
   if (o.raw.count("share"))
     targets.push_back({dds::topic::kShare, "swarm::idl::Share", dds::profile::kStepWriter,
-                       raw_variants([&](CdrBytes& c) { c.u32(0); c.u32(victim); pose(c); }, b.cells,
+                       raw_variants([&](CdrBytes& c) { c.u32(0); c.u32(victim); pose(c); c.u32(0); c.octets(1); },
+                                    b.cells,
                                     [&](CdrBytes& c) {
                                       c.u32(0); c.u32(victim); pose(c);
+                                      c.u32(0);     // seq
+                                      c.octets(1);  // encoding: float32
                                       c.u32(0);  // h
+                                      c.u32(0);  // payload
                                       c.u32(0);  // links
                                       c.u32(1);  // one observation
                                       c.u32(0);
