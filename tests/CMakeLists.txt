@@ -5,6 +5,7 @@ include(GoogleTest)
 # Unit tests: one group per paper equation, hand-computed expectations.
 add_executable(swarm_unit_tests
   unit/config_test.cpp
+  unit/encoding_test.cpp
   unit/recorder_test.cpp
   unit/graph_test.cpp
   unit/grid_test.cpp
@@ -28,6 +29,7 @@ gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 12
 # so ctest runs are deterministic.
 add_executable(swarm_property_tests
   property/main.cpp
+  property/encoding_property_test.cpp
   property/engine_property_test.cpp
   property/graph_property_test.cpp
   property/maps_property_test.cpp

@@ -81,6 +81,12 @@ template <class V> void visit(V& v, CommEventConfig& c) {
   v("y_max_m", c.y_max_m);
   v("loss_prob", c.loss_prob);
 }
+template <class V> void visit(V& v, EncodingConfig& c) {
+  v("kind", c.kind);
+  v("q_max", c.q_max);
+  v("keyframe_every", c.keyframe_every);
+  v("stale_copy", c.stale_copy);
+}
 template <class V> void visit(V& v, CommConfig& c) {
   v("range_m", c.range_m);
   v("loss_prob", c.loss_prob);
@@ -92,6 +98,7 @@ template <class V> void visit(V& v, CommConfig& c) {
     if (v.given("radio")) c.link = radio_preset(c.radio);
   v("link", c.link);
   v("events", c.events);
+  v("encoding", c.encoding);
 }
 template <class V> void visit(V& v, MapConfig& c) {
   v("prior_p", c.prior_p);
@@ -210,6 +217,14 @@ template <> struct EnumNames<CommEventKind> {
 };
 template <> struct EnumNames<JamShape> {
   static constexpr std::pair<JamShape, const char*> table[] = {{JamShape::Disk, "disk"}, {JamShape::Rect, "rect"}};
+template <> struct EnumNames<ShareEncoding> {
+  static constexpr std::pair<ShareEncoding, const char*> table[] = {
+      {ShareEncoding::Float32, "float32"}, {ShareEncoding::Int8, "int8"},     {ShareEncoding::Int16, "int16"},
+      {ShareEncoding::Delta8, "delta8"},   {ShareEncoding::Delta16, "delta16"}, {ShareEncoding::Observations, "observations"}};
+};
+template <> struct EnumNames<StaleCopy> {
+  static constexpr std::pair<StaleCopy, const char*> table[] = {{StaleCopy::Exclude, "exclude"},
+                                                                 {StaleCopy::Fuse, "fuse"}};
 };
 template <> struct EnumNames<Placement> {
   static constexpr std::pair<Placement, const char*> table[] = {{Placement::Table, "table"},
@@ -776,6 +791,8 @@ LinkConfig radio_preset(RadioPreset preset) {
   c.queue_limit_shares = 8;
   return c;
 }
+const char* to_string(ShareEncoding e) { return enum_name(e); }
+const char* to_string(StaleCopy s) { return enum_name(s); }
 
 void MissionConfig::validate() const {
   // name: it names the run folder (runs/<name>-seed<seed>-<time>) and sits in summary.json.
@@ -822,6 +839,10 @@ void MissionConfig::validate() const {
   require(comm.delay_steps >= 0 && comm.delay_steps <= 1000, "comm.delay_steps", comm.delay_steps,
           "must be in [0, 1000]");
   validate_link(*this);
+  require(comm.encoding.q_max > 0 && comm.encoding.q_max <= 50, "comm.encoding.q_max", comm.encoding.q_max,
+          "must be in (0, 50]");
+  require(comm.encoding.keyframe_every >= 1 && comm.encoding.keyframe_every <= 100000, "comm.encoding.keyframe_every",
+          comm.encoding.keyframe_every, "must be in [1, 100000]");
   require(maps.prior_p > 0 && maps.prior_p < 1, "maps.prior_p", maps.prior_p, "must be in (0, 1) (Theorem 1)");
   require(maps.p_max > 0.5 && maps.p_max < 1, "maps.p_max", maps.p_max, "must be in (0.5, 1)");
   require(maps.p_min > 0 && maps.p_min < 0.5, "maps.p_min", maps.p_min, "must be in (0, 0.5)");
@@ -831,6 +852,22 @@ void MissionConfig::validate() const {
     const double q_needed = std::max(std::abs(std::log(1 / maps.p_max - 1)), std::abs(std::log(1 / maps.p_min - 1)));
     require(maps.q_max > q_needed, "maps.q_max", maps.q_max,
             "must exceed |ln(1/p - 1)| of p_max and p_min, or no cell can ever be confirmed");
+  }
+  {
+    // The int and delta kinds carry H in [-Q_max, Q_max] of the quantiser: a smaller
+    // range than the confirmation thresholds would keep every neighbour's map unconfirmed.
+    const ShareEncoding k = comm.encoding.kind;
+    const bool quantised = k == ShareEncoding::Int8 || k == ShareEncoding::Int16 || k == ShareEncoding::Delta8 ||
+                           k == ShareEncoding::Delta16;
+    const double q_needed = std::max(std::abs(std::log(1 / maps.p_max - 1)), std::abs(std::log(1 / maps.p_min - 1)));
+    if (quantised)
+      require(comm.encoding.q_max > q_needed, "comm.encoding.q_max", comm.encoding.q_max,
+              "must exceed |ln(1/p - 1)| of maps.p_max and maps.p_min, or no shared map can carry a confirmation");
+    // Consensus (13) averages the neighbours' maps H_j; an observations-only share has none.
+    if (k == ShareEncoding::Observations && maps.fusion == FusionMode::Consensus)
+      throw ConfigError("comm.encoding.kind = 'observations' with maps.fusion = 'consensus': consensus (13) averages "
+                        "the neighbours' maps H_j, which this encoding does not send; use maps.fusion evidence (or "
+                        "none), or an encoding that carries H");
   }
   require(maps.k_eta > 0 && maps.k_eta <= 100, "maps.k_eta", maps.k_eta, "must be in (0, 100] (15)");
   require(pheromone.g_s > 0 && pheromone.g_s < 1, "pheromone.g_s", pheromone.g_s, "must be in (0, 1) (18)");

@@ -105,6 +105,21 @@ struct CommEventConfig {
   double loss_prob = 1;                       ///< jam: extra loss while src or dst is inside (1: no link)
 };
 
+/// What a share carries on the wire (docs/CONFIG.md "Share encodings", swarm/encoding.hpp):
+/// H as float32 (the paper's share), H quantised to int8 / int16 codes, sparse deltas of
+/// those codes with keyframes, or only the step's observations (evidence fusion).
+enum class ShareEncoding : std::uint8_t { Float32 = 0, Int8 = 1, Int16 = 2, Delta8 = 3, Delta16 = 4, Observations = 5 };
+/// What a receiver fuses of a neighbour whose delta copy is stale (a missed share, until
+/// the next keyframe): nothing (Exclude) or the copy as of its last complete share (Fuse).
+enum class StaleCopy : std::uint8_t { Exclude, Fuse };
+
+struct EncodingConfig {
+  ShareEncoding kind = ShareEncoding::Float32;
+  double q_max = 6.0;          ///< the quantiser's range [-q_max, q_max] (int and delta kinds)
+  int keyframe_every = 10;     ///< delta kinds: every this many shares of a sender is a keyframe
+  StaleCopy stale_copy = StaleCopy::Exclude;  ///< delta kinds: a stale copy is left out or fused as it is
+};
+
 struct CommConfig {
   double range_m = 4000.0;     ///< R_c
   double loss_prob = 0.0;      ///< independent loss per relayed share
@@ -112,6 +127,7 @@ struct CommConfig {
   RadioPreset radio = RadioPreset::None;  ///< reading it sets every comm.link key
   LinkConfig link;
   std::vector<CommEventConfig> events = {};
+  EncodingConfig encoding;
 };
 
 /// The comm.link values of a preset (None: the defaults, the disk model).
@@ -274,5 +290,7 @@ const char* to_string(LinkModel m);
 const char* to_string(Modulation m);
 const char* to_string(RadioPreset p);
 const char* to_string(CommEventKind k);
+const char* to_string(ShareEncoding e);
+const char* to_string(StaleCopy s);
 
 }  // namespace swarm

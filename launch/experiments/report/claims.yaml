@@ -295,3 +295,5 @@ tables:
   s61_partition: [mission_time_s, deviation_at_39s, deviation_max, t_reconverge_40_0.001_s]
   s61b_partition_range: [mission_time_s, deviation_at_39s, deviation_max, t_reconverge_40_0.001_s]
   s62_jamming: [mission_time_s, coverage_at_30s, coverage_at_60s, final_coverage, deviation_mean, radio_delivered_pct]
+  s63_encodings: [mission_time_s, last_confirmation_s, unconfirmed_targets, deviation_mean, final_deviation,
+                  false_confirmations]
