@@ -30,12 +30,12 @@
       <rtps>
         <!-- Remote participants this one keeps (discovery data, proxies) and endpoints per
              remote participant: a flood of fake participants or endpoints stops here
-             (docs/DDS.md, "Bounds"). 64 agents + their in-lease replacements + world,
+             (docs/DDS.md, "Bounds"). 128 agents + their in-lease replacements + world,
              observers and other missions on the domain; a world has 2N + 3 writers. -->
         <allocation>
-          <total_participants><initial>8</initial><maximum>256</maximum><increment>8</increment></total_participants>
+          <total_participants><initial>8</initial><maximum>320</maximum><increment>8</increment></total_participants>
           <total_readers><initial>8</initial><maximum>64</maximum><increment>8</increment></total_readers>
-          <total_writers><initial>8</initial><maximum>160</maximum><increment>8</increment></total_writers>
+          <total_writers><initial>8</initial><maximum>320</maximum><increment>8</increment></total_writers>
         </allocation>
         <builtin>
           <discovery_config>
@@ -82,9 +82,9 @@
       <times>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
-      <!-- At most this many remote writers matched (N <= 64 agents, a replacement of each
+      <!-- At most this many remote writers matched (N <= 128 agents, a replacement of each
            within its lease, slack): more are refused, not allocated. -->
-      <matchedPublishersAllocation><initial>4</initial><maximum>160</maximum><increment>4</increment></matchedPublishersAllocation>
+      <matchedPublishersAllocation><initial>4</initial><maximum>320</maximum><increment>4</increment></matchedPublishersAllocation>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
@@ -116,9 +116,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <!-- At most this many remote writers matched (N <= 64 agents, a replacement of each
+      <!-- At most this many remote writers matched (N <= 128 agents, a replacement of each
            within its lease, slack): more are refused, not allocated. -->
-      <matchedPublishersAllocation><initial>4</initial><maximum>160</maximum><increment>4</increment></matchedPublishersAllocation>
+      <matchedPublishersAllocation><initial>4</initial><maximum>320</maximum><increment>4</increment></matchedPublishersAllocation>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 

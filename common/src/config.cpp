@@ -217,6 +217,7 @@ template <> struct EnumNames<CommEventKind> {
 };
 template <> struct EnumNames<JamShape> {
   static constexpr std::pair<JamShape, const char*> table[] = {{JamShape::Disk, "disk"}, {JamShape::Rect, "rect"}};
+};
 template <> struct EnumNames<ShareEncoding> {
   static constexpr std::pair<ShareEncoding, const char*> table[] = {
       {ShareEncoding::Float32, "float32"}, {ShareEncoding::Int8, "int8"},     {ShareEncoding::Int16, "int16"},

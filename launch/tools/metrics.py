@@ -111,6 +111,12 @@ def _radio_delivered_pct(r, _):
     return 100.0 * radio.get("delivered", 0) / radio["attempted"] if radio.get("attempted") else math.nan
 
 
+def _radio_bytes_per_step(r, _):
+    radio = r.s.get("radio") or {}
+    steps = r.s.get("steps") or 0
+    return float(radio.get("bytes_sent", 0)) / steps if steps else math.nan
+
+
 def _summary_value(name):
     def f(r, _):
         x = r.s.get(name)
@@ -199,6 +205,9 @@ REGISTRY = [
     Metric("radio_delay_mean_steps", r"radio_delay_mean_steps", "",
            "mean delay of the delivered shares, delivery step - share step (summary.json radio)",
            "mean share delay (steps)", _radio("delay_mean_steps")),
+    Metric("radio_bytes_per_step", r"radio_bytes_per_step", "B",
+           "bytes offered to the radio per step, all directed links together (wire_bytes of each attempted "
+           "share; summary.json radio.bytes_sent / steps)", "bytes offered per step", _radio_bytes_per_step),
     Metric("min_distance_m", r"min_distance_m", "m", "smallest pairwise UAV distance over the run, in m",
            "minimum distance between UAVs", _summary_value("min_distance_m")),
 ]

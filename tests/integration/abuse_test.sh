@@ -18,10 +18,10 @@
 #       Fast DDS dropped for their size), RSS under twice the normal figure, no Fast DDS
 #       drop line in any output (they are counted instead),
 #       steps/s printed (checked as in flood).
-#   abuse_test.sh writers  ...   the same pair with one participant creating 200 writers of
-#       swarm/share and 200 of swarm/status mid-mission: the readers' and participants'
+#   abuse_test.sh writers  ...   the same pair with one participant creating 400 writers of
+#       swarm/share and 400 of swarm/status mid-mission: the readers' and participants'
 #       allocation limits (swarm_qos.xml) cap what the world matches (summary.json
-#       peak_matched_writers.* <= 160), the mission completes, equals swarm-sim, RSS < 2x.
+#       peak_matched_writers.* <= 320), the mission completes, equals swarm-sim, RSS < 2x.
 #   abuse_test.sh observer ...   swarm-world --wait-observers 1; an observer started after
 #       every agent is READY still receives every step of swarm/ground_truth.
 #
@@ -93,7 +93,7 @@ if [[ $mode == flood ]]; then
   mission abused --flood share --flood command --flood status --flood sensor --flood inbox --distinct-ids \
     --count 100000 --victim 1 --flood-at 20
 elif [[ $mode == writers ]]; then
-  mission abused --writers 200 --flood-at 20
+  mission abused --writers 400 --flood-at 20
 else
   mission abused --oversize share --oversize command --oversize status --oversize sensor --oversize inbox \
     --oversize mission --elements 10000000 --raw share --raw command --raw status --raw sensor --raw inbox \
@@ -158,7 +158,7 @@ elif mode == "writers":
     for k in ["share", "command", "status"]:
         n = s1["process"].get(f"peak_matched_writers.{k}", -1)
         print(f"peak matched writers {k}: {n} (normal {s0['process'].get(f'peak_matched_writers.{k}')})")
-        if not 4 <= n <= 160: print(f"  {k}: expected 4..160"); ok = False
+        if not 4 <= n <= 320: print(f"  {k}: expected 4..320"); ok = False
     if rej: print("  unexpected world rejections"); ok = False
 else:
     # Raw CDR: a length over the bound (too_large, refused by the CDR walk), a length past

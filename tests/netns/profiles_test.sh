@@ -12,7 +12,7 @@ names() { grep -o 'profile_name="[^"]*"' "$1" | sort; }
 # The QoS of the writer/reader profiles, without comments, data sharing and blanks.
 qos() {
   sed -n '/<data_writer\|<data_reader/,/<\/data_writer>\|<\/data_reader>/p' "$1" |
-    grep -v '<data_sharing>' | sed 's/<!--.*-->//; s/^ *//; /^$/d'
+    perl -0pe 's/<!--.*?-->//gs' | grep -v '<data_sharing>' | sed 's/^ *//; /^$/d'
 }
 status=0
 for f in "$@"; do

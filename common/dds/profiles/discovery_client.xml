@@ -39,9 +39,9 @@
       <rtps>
         <!-- As swarm_qos.xml: remote participants and endpoints per participant bounded. -->
         <allocation>
-          <total_participants><initial>8</initial><maximum>256</maximum><increment>8</increment></total_participants>
+          <total_participants><initial>8</initial><maximum>320</maximum><increment>8</increment></total_participants>
           <total_readers><initial>8</initial><maximum>64</maximum><increment>8</increment></total_readers>
-          <total_writers><initial>8</initial><maximum>160</maximum><increment>8</increment></total_writers>
+          <total_writers><initial>8</initial><maximum>320</maximum><increment>8</increment></total_writers>
         </allocation>
         <userTransports><transport_id>swarm_udpv4</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -106,7 +106,7 @@
       <times>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
-      <matchedPublishersAllocation><initial>4</initial><maximum>160</maximum><increment>4</increment></matchedPublishersAllocation>
+      <matchedPublishersAllocation><initial>4</initial><maximum>320</maximum><increment>4</increment></matchedPublishersAllocation>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
@@ -140,7 +140,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <matchedPublishersAllocation><initial>4</initial><maximum>160</maximum><increment>4</increment></matchedPublishersAllocation>
+      <matchedPublishersAllocation><initial>4</initial><maximum>320</maximum><increment>4</increment></matchedPublishersAllocation>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
     </data_reader>
 
