@@ -3,23 +3,22 @@
 # transmit queue of 8 shares; docs/CONFIG.md "Radio presets"), against the same encodings
 # on the paper's ideal disk radio (s63_encodings). R_c stays 4000 m (the planner's disks
 # never bind in Scenario 1); the presets decide the deliveries. observations needs
-# evidence fusion (its float32 reference is group D).
+# evidence fusion (its float32 reference is group C). A mission still running at 300 s
+# (time.max_steps 3000) ends at the step limit and counts as such.
 name: s64_radio_front
 title: "Issue 10: encodings under radio presets (Scenario 1)"
 section: "10.4"
 scenario: launch/scenarios/scenario1.yaml
 runs: 100
-set: [comm.encoding.keyframe_every=10, time.max_steps=6000]
+set: [comm.encoding.keyframe_every=10, time.max_steps=3000]
 groups:
   - label: A float32
     set: [comm.encoding.kind=float32]
-  - label: B int8
-    set: [comm.encoding.kind=int8]
-  - label: C delta16
+  - label: B delta16
     set: [comm.encoding.kind=delta16]
-  - label: D float32 evidence
+  - label: C float32 evidence
     set: [comm.encoding.kind=float32, maps.fusion=evidence]
-  - label: E observations evidence
+  - label: D observations evidence
     set: [comm.encoding.kind=observations, maps.fusion=evidence]
 sweep:
   comm.radio: [sik_telemetry, esp_now, lora_sf7, wifi_80211a]

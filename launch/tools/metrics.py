@@ -22,7 +22,7 @@ import numpy as np
 class Metric:
     key: str          # the family as written in the docs: 't_eta_<x>_s'
     pattern: str      # full-match regex of the names; group 1 = the parameter, if any
-    unit: str         # 's', '%', 'm' or ''
+    unit: str         # 's', '%', 'm', 'B' (bytes) or ''
     help: str
     label: str        # axis label; '{}' is replaced by the parameter
     compute: Callable  # (Run, parameter string or None) -> float

@@ -84,7 +84,7 @@ class RegistryTest(unittest.TestCase):
     def test_every_family_is_complete(self):
         for m in reg.REGISTRY:
             self.assertTrue(m.help and m.label, m.key)
-            self.assertIn(m.unit, ("s", "%", "m", ""), m.key)
+            self.assertIn(m.unit, ("s", "%", "m", "B", ""), m.key)
         for name, unit in (("t_eta_0.1_s", "s"), ("coverage_at_20s", "%"), ("revisited_rate_mean_35s", "%"),
                            ("min_distance_m", "m"), ("uncertainty_at_60s", ""), ("eta_auc_60s", "s"),
                            ("confirm_T3_s", "s"), ("deviation_mean", "")):
