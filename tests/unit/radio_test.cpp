@@ -82,7 +82,7 @@ TEST(RadioEquations, StandardNormalFromCounterUniforms) {
 }
 
 // Two or three UAVs on a 40 x 20 grid, always in range of each other (R_c 1e6 m), no
-// connectivity links: each share is 20 + 4 + 4 * 800 + 4 + 4 = 3232 bytes on the wire.
+// connectivity links: each float32 share is 3244 bytes on the wire (wire_bytes: 20 + 4 + 4 * 800 + 4 + 4 + 12 of seq, encoding, payload).
 MissionConfig radio_mission(int uavs = 2) {
   MissionConfig cfg;
   cfg.grid = {40, 20, 40.0};
@@ -160,7 +160,7 @@ TEST(RadioWorld, IidLossMatchesLossProb) {
 }
 
 TEST(RadioWorld, QueueAtAKnownBitrate) {
-  // 1616 bytes per step (103424 bit/s at dt = 0.125 s): a 3232-byte share needs two
+  // 1622 bytes per step (103808 bit/s at dt = 0.125 s): a 3244-byte share needs two
   // steps, one share arrives per step, so the queue fills to its limit of 3 and every
   // other share is tail-dropped. Hand trace of link 1 -> 2 (k: delivered share, queue
   // after the step, tail drop):
@@ -176,7 +176,7 @@ TEST(RadioWorld, QueueAtAKnownBitrate) {
   MissionConfig cfg = radio_mission();
   cfg.time.dt_s = 0.125;
   cfg.uav.speed_mps = 320;  // one cell per step
-  cfg.comm.link.bitrate_bps = 103424;
+  cfg.comm.link.bitrate_bps = 103808;
   cfg.comm.link.queue_limit_shares = 3;
   cfg.validate();
   World world(cfg);
@@ -191,9 +191,9 @@ TEST(RadioWorld, QueueAtAKnownBitrate) {
       EXPECT_EQ(l.delivered, delay[k] >= 0 ? 1u : 0u) << "k " << k;
       EXPECT_EQ(l.delay_sum_steps, delay[k] >= 0 ? static_cast<unsigned>(delay[k]) : 0u) << "k " << k;
       EXPECT_EQ(l.queue_shares, queue[k]) << "k " << k;
-      EXPECT_EQ(l.queue_bytes, 3232u * queue[k]) << "k " << k;
+      EXPECT_EQ(l.queue_bytes, 3244u * queue[k]) << "k " << k;
       EXPECT_EQ(l.lost_queue, k >= 5 && k % 2 == 1 ? 1u : 0u) << "k " << k;
-      EXPECT_EQ(l.bytes_delivered, delay[k] >= 0 ? 3232u : 0u) << "k " << k;
+      EXPECT_EQ(l.bytes_delivered, delay[k] >= 0 ? 3244u : 0u) << "k " << k;
     }
     EXPECT_EQ(rec.metrics.messages_dropped, k >= 5 && k % 2 == 1 ? 2u : 0u) << "k " << k;
   }
@@ -271,7 +271,7 @@ TEST(RadioWorld, LogDistanceSnrFromThePosesAndFragmentLoss) {
     EXPECT_NEAR(rec.link_stats[1].snr_db, snr12 - 6, 1e-9) << "k " << k;
     for (const LinkStat& l : rec.link_stats) {
       const double ber = bit_error_rate(Modulation::Bpsk, std::pow(10, l.snr_db / 10));
-      expected_loss += share_error_rate(ber, 3232, 250, 20);
+      expected_loss += share_error_rate(ber, 3244, 250, 20);
       lost += l.lost_fragment;
       EXPECT_EQ(l.delivered + l.lost_fragment, 1u);
     }
