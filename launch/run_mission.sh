@@ -185,7 +185,7 @@ case $world_rc in
 esac
 # A world that died left summary.json at status "running": close the folder (rows up to
 # its last checkpoint, status "crashed" with the exit status or signal).
-if [[ -f $out/summary.json ]] && ! python3 "$here/tools/finish_crashed.py" "$out" "$world_rc"; then
+if [[ -f $out/summary.json ]] && ! /usr/bin/python3 "$here/tools/finish_crashed.py" "$out" "$world_rc"; then
   echo "$prog: error: could not close the run folder $out" >&2
 fi
 # the same lines are in world.log: keep the copy only when the world failed
