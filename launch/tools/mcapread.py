@@ -20,9 +20,12 @@ messages() uses the chunk indexes and message indexes when the file has them (on
 chunks that hold a wanted channel are decompressed) and otherwise walks the data section;
 messages come in log_time order (ties: file order), as the spec asks of indexed readers.
 
+A file cut short (no closing magic: its writer died) is recovered as `mcap recover`
+does: r.recovered is True and the file is read up to its last whole record, by a
+linear scan (no summary); its chunks' CRCs are still checked.
+
 What it checks, raising McapError (a file is data, not an expected outcome of the
-program: a damaged one is an error): the magic at both ends (a file without the closing
-magic is reported as truncated), every record length against the file size, the summary
+program: a damaged one is an error): the leading magic, every record length against the file size, the summary
 CRC of the footer when the file is opened, the CRC of every chunk it decompresses; and in
 verify() also the data section CRC of the DataEnd record, that each chunk index points at
 a chunk record with its times, sizes and compression, that each message index entry
@@ -190,6 +193,22 @@ def _records(buf, start, end, what):
         pos += 9 + n
 
 
+def last_whole_record_end(buf):
+    """The offset just past the last whole record of a file cut short (its writer died):
+    records are walked from the header on; the walk stops at a torn record or at a
+    DataEnd (the writer died writing the summary). Raises McapError without a header."""
+    pos, end = len(MAGIC), len(MAGIC)
+    while len(buf) - pos >= 9:
+        op, n = struct.unpack_from("<BQ", buf, pos)
+        if n > len(buf) - pos - 9 or op == DATA_END:
+            break
+        pos += 9 + n
+        end = pos
+    if end == len(MAGIC):
+        raise McapError("truncated: not even the Header record is whole")
+    return end
+
+
 def _parse_message(c):
     return Message(c.u16(), c.u32(), c.u64(), c.u64(), c.take(c.end - c.pos))
 
@@ -248,13 +267,17 @@ class McapReader:
         b = self.buf
         if len(b) < len(MAGIC) or b[:len(MAGIC)] != MAGIC:
             raise McapError(f"{path}: not an MCAP file (no magic at the start)")
-        if len(b) < 2 * len(MAGIC) + FOOTER_SIZE or b[-len(MAGIC):] != MAGIC:
-            raise McapError(f"{path}: truncated (no footer and closing magic at the end; "
-                            f"{len(b)} bytes)")
         self.header = self._read_header()
         self.schemas, self.channels, self.chunk_indexes = {}, {}, []
         self.statistics, self.metadata_indexes, self.summary_offsets = None, [], {}
-        self._read_footer_and_summary()
+        # A file without the closing magic (its writer died) is recovered: read up to its
+        # last whole record, as `mcap recover` does. Chunk CRCs are still checked.
+        self.recovered = len(b) < 2 * len(MAGIC) + FOOTER_SIZE or b[-len(MAGIC):] != MAGIC
+        if self.recovered:
+            self.summary_start, self.summary_offset_start = 0, 0
+            self.footer_offset = last_whole_record_end(b)
+        else:
+            self._read_footer_and_summary()
         if not self.channels:  # no summary: the schemas and channels from the data section
             for op, rec in self._scan():
                 if op == SCHEMA:
@@ -266,7 +289,7 @@ class McapReader:
 
     def _read_header(self):
         b = self.buf
-        op, start, end, _ = next(_records(b, len(MAGIC), len(b) - len(MAGIC), "header"))
+        op, start, end, _ = next(_records(b, len(MAGIC), len(b), "header"))
         if op != HEADER:
             raise McapError(f"{self.path}: the first record is opcode 0x{op:02x}, not a Header")
         c = _Cursor(b, start, end, "header")
@@ -341,7 +364,7 @@ class McapReader:
                 rec = self._parse_plain(op, c)
                 if rec is not None:
                     yield op, rec
-        if verify:
+        if verify and not self.recovered:
             raise McapError(f"{self.path}: no DataEnd record at the end of the data section")
 
     @staticmethod
@@ -491,7 +514,7 @@ class McapReader:
                     raise McapError(f"{self.path}: message on channel {rec.channel_id}, which has no Channel record")
             elif op == DATA_END:
                 saw_end = True
-        if not saw_end:
+        if not saw_end and not self.recovered:
             raise McapError(f"{self.path}: no DataEnd record")
         if self.chunk_indexes and len(self.chunk_indexes) != len(chunks):  # chunk indexes are optional
             raise McapError(f"{self.path}: {len(chunks)} chunks in the data section, "
@@ -541,6 +564,7 @@ def main(argv=None):
         return 1
     counts = r.statistics.channel_message_counts if r.statistics else {}
     print(json.dumps({"profile": r.header.profile, "library": r.header.library, "messages": n,
+                      "recovered": r.recovered,
                       "chunks": len(r.chunk_indexes), "metadata": r.metadata(),
                       "channels": [{"topic": c.topic, "schema": r.schemas[c.schema_id].name if c.schema_id else "",
                                     "encoding": c.message_encoding, "messages": counts.get(c.id)}
