@@ -212,11 +212,31 @@ class McapReaderTest(unittest.TestCase):
 
     def test_truncated_and_foreign_files(self):
         data = open(self.zstd, "rb").read()
-        for cut in (len(data) - 1, len(data) - 8, len(data) // 2, 20, 3):
+        full = McapReader(self.zstd)
+        for cut in (20, 3):
             p = os.path.join(self.dir, f"cut{cut}.mcap")
             open(p, "wb").write(data[:cut])
             with self.assertRaisesRegex(McapError, "truncated|not an MCAP"):
                 McapReader(p)
+        # cut anywhere else (a writer that died): recovered up to the last whole chunk
+        for cut in (len(data) - 1, len(data) - 8, len(data) // 2, full.chunk_indexes[0].chunk_start_offset + 5):
+            p = os.path.join(self.dir, f"cut{cut}.mcap")
+            open(p, "wb").write(data[:cut])
+            r = McapReader(p)
+            self.assertTrue(r.recovered, cut)
+            whole = [ci for ci in full.chunk_indexes if ci.chunk_start_offset + ci.chunk_length <= cut]
+            want = sorted((t, cid) for ci in whole for cid, e in full.message_index(ci).items() for t, _ in e)
+            got = sorted((m.log_time, m.channel_id) for _, m in r.messages())
+            self.assertEqual(got, want, cut)
+            self.assertEqual(r.verify(), len(want), cut)
+        # a damaged chunk in a recovered file is still refused
+        ci = full.chunk_indexes[0]
+        p = os.path.join(self.dir, "cut_flipped.mcap")
+        torn = bytearray(data[:ci.chunk_start_offset + ci.chunk_length + 3])
+        torn[ci.chunk_start_offset + ci.chunk_length - 2] ^= 1
+        open(p, "wb").write(torn)
+        with self.assertRaisesRegex(McapError, "zstd|CRC mismatch"):
+            list(McapReader(p).messages())
         p = os.path.join(self.dir, "foreign.mcap")
         open(p, "wb").write(b"PK\x03\x04" + data[4:])
         with self.assertRaisesRegex(McapError, "not an MCAP file"):
@@ -256,8 +276,12 @@ class McapReaderTest(unittest.TestCase):
         open(cut, "wb").write(open(self.zstd, "rb").read()[:-5])
         p = subprocess.run([PY, os.path.join(TOOLS, "mcapread.py"), cut], stdout=subprocess.PIPE,
                            stderr=subprocess.PIPE, text=True, timeout=60)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(json.loads(p.stdout)["recovered"])
+        p = subprocess.run([PY, os.path.join(TOOLS, "mcapread.py"), os.path.join(TOOLS, "mcapread.py")],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
         self.assertEqual(p.returncode, 1)
-        self.assertIn("truncated", p.stderr)
+        self.assertIn("not an MCAP", p.stderr)
 
 
 class LoadRunTest(unittest.TestCase):
@@ -358,8 +382,10 @@ class LoadRunTest(unittest.TestCase):
             McapReader(bad).verify()
         half = os.path.join(os.path.dirname(d), "half.mcap")
         open(half, "wb").write(open(rec, "rb").read()[:os.path.getsize(rec) // 2])
-        with self.assertRaisesRegex(McapError, "truncated"):
-            McapReader(half)
+        r = McapReader(half)  # a world that died: recovered, its whole chunks read
+        self.assertTrue(r.recovered)
+        whole = [c for c in run.recording.chunk_indexes if c.chunk_start_offset + c.chunk_length <= os.path.getsize(half)]
+        self.assertEqual(r.verify(), sum(len(e) for c in whole for e in run.recording.message_index(c).values()))
 
 
 def rows_of(d, name):
