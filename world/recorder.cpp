@@ -183,7 +183,7 @@ void RunRecorder::record(const StepRecord& rec) {
     RecordFrame f = *rec.frame;
     f.metrics_json = metrics_json(m);
     f.link_stats_json = link_stats_json(rec.link_stats);
-    mcap_->write(f);
+    mcap_->write(std::move(f));
   }
 }
 

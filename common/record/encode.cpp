@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <map>
@@ -257,17 +258,22 @@ namespace {
 /// Appends the base64 text of `size` bytes to `out` (written in place: the grids are
 /// most of a recording's bytes).
 void append_base64(std::string& out, const void* data, std::size_t size) {
+  // Two output characters per lookup (a 4096-entry table of 12-bit groups): the grids'
+  // base64 is a tenth of a recording's CPU.
+  static const std::array<std::array<char, 2>, 4096> pairs = [] {
+    std::array<std::array<char, 2>, 4096> t{};
+    for (int v = 0; v < 4096; ++v) t[v] = {kAlphabet[v >> 6], kAlphabet[v & 63]};
+    return t;
+  }();
   const auto* p = static_cast<const unsigned char*>(data);
   const std::size_t at = out.size();
   out.resize(at + (size + 2) / 3 * 4);
   char* o = out.data() + at;
   std::size_t i = 0;
-  for (; i + 2 < size; i += 3) {
+  for (; i + 2 < size; i += 3, o += 4) {
     const std::uint32_t v = (p[i] << 16) | (p[i + 1] << 8) | p[i + 2];
-    *o++ = kAlphabet[v >> 18];
-    *o++ = kAlphabet[(v >> 12) & 63];
-    *o++ = kAlphabet[(v >> 6) & 63];
-    *o++ = kAlphabet[v & 63];
+    std::memcpy(o, pairs[v >> 12].data(), 2);
+    std::memcpy(o + 2, pairs[v & 4095].data(), 2);
   }
   if (i < size) {
     std::uint32_t v = p[i] << 16;
@@ -311,18 +317,14 @@ std::string base64_decode(const std::string& text) {
   return out;
 }
 
-std::string encode_grid(const std::vector<float>& values, std::uint32_t step, const RecordLayout& l) {
-  if (values.size() != static_cast<std::size_t>(l.cells_x) * l.cells_y)
-    throw std::invalid_argument("encode_grid: " + std::to_string(values.size()) + " values for a " +
-                                std::to_string(l.cells_x) + " x " + std::to_string(l.cells_y) + " grid");
-  // Little-endian float32 (the only byte order the project builds for is little-endian,
-  // static_assert below), so the bytes are the vector's.
-  static_assert(std::endian::native == std::endian::little, "foxglove.Grid data is little-endian");
-  // Everything but the data through nlohmann (its number texts), the data appended in
-  // place: a json string value would be copied and escape-scanned (the recording's
-  // hottest path).
+namespace {
+
+/// Everything of a foxglove.Grid after its timestamp up to the opening quote of `data`:
+/// the same for every grid of a run, so nlohmann formats it (its number texts) once per
+/// frame, not once per grid (the grids are most of a recording's cost).
+std::string grid_header_tail(const RecordLayout& l) {
   json j;
-  j["timestamp"] = timestamp(log_time_ns(step, l.dt_s));
+  j["timestamp"] = timestamp(0);
   j["frame_id"] = "map";
   j["pose"] = pose(-l.cells_x * l.cell_size_m / 2, -l.cells_y * l.cell_size_m / 2, 0);
   j["column_count"] = l.cells_x;
@@ -331,12 +333,41 @@ std::string encode_grid(const std::vector<float>& values, std::uint32_t step, co
   j["cell_stride"] = 4;
   j["fields"] = json::array({{{"name", "value"}, {"offset", 0}, {"type", 7}}});
   j["data"] = "";
-  std::string out = j.dump();
-  out.resize(out.size() - 2);  // the closing "" of data and the }
-  out.reserve(out.size() + (values.size() * 4 + 2) / 3 * 4 + 2);
+  std::string text = j.dump();
+  const std::string head = R"({"timestamp":{"sec":0,"nsec":0})";
+  if (text.compare(0, head.size(), head) != 0) throw std::logic_error("grid_header_tail: unexpected grid text");
+  text.erase(0, head.size());
+  text.resize(text.size() - 2);  // the closing "" of data and the }
+  return text;
+}
+
+std::string grid_json(const std::vector<float>& values, std::uint32_t step, const RecordLayout& l,
+                      const std::string& tail) {
+  if (values.size() != static_cast<std::size_t>(l.cells_x) * l.cells_y)
+    throw std::invalid_argument("encode_grid: " + std::to_string(values.size()) + " values for a " +
+                                std::to_string(l.cells_x) + " x " + std::to_string(l.cells_y) + " grid");
+  // Little-endian float32 (the only byte order the project builds for is little-endian,
+  // static_assert below), so the bytes are the vector's.
+  static_assert(std::endian::native == std::endian::little, "foxglove.Grid data is little-endian");
+  const std::uint64_t ns = log_time_ns(step, l.dt_s);
+  std::string out;
+  out.reserve(64 + tail.size() + (values.size() * 4 + 2) / 3 * 4 + 2);
+  out += R"({"timestamp":{"sec":)";
+  out += std::to_string(ns / 1000000000ull);
+  out += R"(,"nsec":)";
+  out += std::to_string(ns % 1000000000ull);
+  out += '}';
+  out += tail;
+  // The data appended in place: a json string value would be copied and escape-scanned.
   append_base64(out, values.data(), values.size() * sizeof(float));
   out += "\"}";
   return out;
+}
+
+}  // namespace
+
+std::string encode_grid(const std::vector<float>& values, std::uint32_t step, const RecordLayout& l) {
+  return grid_json(values, step, l, grid_header_tail(l));
 }
 
 std::vector<float> decode_grid(const std::string& text) {
@@ -362,12 +393,13 @@ std::vector<EncodedMessage> encode_frame(const RecordFrame& f, const RecordLayou
   std::vector<const RecordedMaps*> by_id(l.team_size + 1, nullptr);
   for (const auto& m : f.maps)
     if (m.id >= 1 && m.id <= l.team_size) by_id[m.id] = &m;
+  const std::string tail = grid_header_tail(l);
   for (int id = 1; id <= l.team_size; ++id) {
     if (!by_id[id]) continue;
     for (auto layer : l.maps) {
       const auto& v = layer_values(*by_id[id], layer);
       if (v.empty()) continue;
-      out.push_back({map_topic(id, layer), "foxglove.Grid", encode_grid(v, f.step, l)});
+      out.push_back({map_topic(id, layer), "foxglove.Grid", grid_json(v, f.step, l, tail)});
     }
   }
   return out;

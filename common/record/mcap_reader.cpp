@@ -107,16 +107,19 @@ Reader::Reader(const std::filesystem::path& path) : path_(path.string()) {
   if (!in) throw std::runtime_error("cannot read " + path_);
   file_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   const auto failf = [this](std::uint64_t o, const std::string& r, const std::string& p) { fail(o, r, p); };
-  if (file_.size() < kMagic.size() * 2 + 9 + 20 || file_.compare(0, kMagic.size(), kMagic) != 0)
+  if (file_.size() < kMagic.size() + 9 || file_.compare(0, kMagic.size(), kMagic) != 0)
     fail(0, "magic", "not an MCAP file (leading magic missing or file too short)");
-  if (file_.compare(file_.size() - kMagic.size(), kMagic.size(), kMagic) != 0)
-    fail(file_.size() - kMagic.size(), "magic", "trailing magic missing: the file is truncated or not closed");
   {
     const auto h = record_at(file_, kMagic.size(), 0, failf);
     if (h.op != static_cast<std::uint8_t>(Opcode::Header)) fail(h.offset, opcode_name(h.op), "first record is not a Header");
     Cursor c(path_, h.content, h.offset, "Header");
     profile_ = c.str();
     library_ = c.str();
+  }
+  if (file_.size() < kMagic.size() * 2 + 9 + 20 ||
+      file_.compare(file_.size() - kMagic.size(), kMagic.size(), kMagic) != 0) {
+    recover_truncated();
+    return;
   }
   const std::uint64_t footer_at = file_.size() - kMagic.size() - 9 - 20;
   const auto f = record_at(file_, footer_at, 0, failf);
@@ -262,6 +265,26 @@ void Reader::scan_without_summary() {
   }
 }
 
+void Reader::recover_truncated() {
+  // A writer that died (docs/RECORDING.md "Crash safety"): everything up to the last
+  // record that is whole is kept, as `mcap recover` does; a torn last record is dropped.
+  // Chunk CRCs are still checked when a chunk is read.
+  recovered_ = true;
+  std::uint64_t at = kMagic.size();
+  std::uint64_t last_complete = at;
+  while (file_.size() - at >= 9) {
+    std::uint64_t len = 0;
+    for (int i = 8; i >= 1; --i) len = (len << 8) | static_cast<std::uint8_t>(file_[at + i]);
+    if (len > file_.size() - at - 9) break;  // the torn record
+    const auto op = static_cast<std::uint8_t>(file_[at]);
+    at += 9 + len;
+    if (op == static_cast<std::uint8_t>(Opcode::DataEnd)) break;  // died while writing the summary
+    last_complete = at;
+  }
+  data_end_ = last_complete;
+  scan_without_summary();
+}
+
 const Channel* Reader::channel(const std::string& topic) const {
   for (const auto& [id, ch] : channels_)
     if (ch.topic == topic) return &ch;
@@ -341,7 +364,7 @@ std::vector<Message> Reader::messages(const ReadOptions& options) const {
 
 void Reader::validate() const {
   const auto failf = [this](std::uint64_t o, const std::string& r, const std::string& p) { fail(o, r, p); };
-  const std::string_view data(file_.data(), file_.size() - kMagic.size());
+  const std::string_view data(file_.data(), recovered_ ? data_end_ : file_.size() - kMagic.size());
   bool saw_data_end = false;
   std::string last_chunk;  // records of the last chunk, for its message indexes
   std::uint64_t last_chunk_at = 0;
@@ -382,7 +405,7 @@ void Reader::validate() const {
       default: break;
     }
   }
-  if (!saw_data_end) fail(data.size(), "DataEnd", "no DataEnd record: the file is truncated");
+  if (!saw_data_end && !recovered_) fail(data.size(), "DataEnd", "no DataEnd record: the file is truncated");
 }
 
 }  // namespace swarm::mcap

@@ -75,8 +75,16 @@ struct ReadOptions {
 class Reader {
  public:
   /// Reads the file; checks both magics, the footer, the summary CRC and every summary
-  /// record. A file without a summary section is read with a linear scan instead.
+  /// record. A file without a summary section is read with a linear scan instead. A file
+  /// without the trailing magic (a writer that died) is recovered: a linear scan keeps
+  /// every whole record up to the first torn one (recovered() is then true; a CRC error
+  /// inside a kept chunk is still a FormatError when the chunk is read).
   explicit Reader(const std::filesystem::path& path);
+
+  /// True when the file had no footer and was read up to its last whole record.
+  bool recovered() const { return recovered_; }
+  /// The bytes read as data section (for a recovered file: up to the last whole record).
+  std::uint64_t data_end() const { return data_end_; }
 
   const std::string& profile() const { return profile_; }
   const std::string& library() const { return library_; }
@@ -102,6 +110,7 @@ class Reader {
   std::string decompress_chunk(std::uint64_t offset) const;
   void read_summary(std::uint64_t start, std::uint64_t end);
   void scan_without_summary();
+  void recover_truncated();
 
   std::string path_;
   std::string file_;
@@ -112,6 +121,7 @@ class Reader {
   std::optional<Statistics> statistics_;
   std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> metadata_index_;  // name -> (offset, length)
   std::uint64_t data_end_ = 0;  // offset of the data end record (or of the footer)
+  bool recovered_ = false;
 };
 
 /// The opcode's spec name ("Chunk", "Footer", ...), "opcode 0x.." for others.

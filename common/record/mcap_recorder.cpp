@@ -32,6 +32,7 @@ McapRecorder::McapRecorder(const std::filesystem::path& path, const RecordLayout
                                        {"team_size", std::to_string(layout_.team_size)},
                                        {"every_steps", std::to_string(info.every_steps)},
                                        {"version", info.version}});
+  thread_ = std::thread([this] { run(); });
 }
 
 McapRecorder::~McapRecorder() {
@@ -41,7 +42,47 @@ McapRecorder::~McapRecorder() {
   }
 }
 
-void McapRecorder::write(const RecordFrame& frame) {
+void McapRecorder::rethrow_locked() {
+  if (error_) std::rethrow_exception(error_);  // sticky: the file is not written past it
+}
+
+void McapRecorder::write(const RecordFrame& frame) { write(RecordFrame(frame)); }
+
+void McapRecorder::write(RecordFrame&& frame) {
+  std::unique_lock lock(mutex_);
+  if (closed_) throw std::logic_error("McapRecorder::write after close");
+  rethrow_locked();
+  changed_.wait(lock, [&] { return queue_.size() < kQueueFrames || error_; });
+  rethrow_locked();
+  queue_.push_back(std::move(frame));
+  changed_.notify_all();
+}
+
+void McapRecorder::run() {
+  for (;;) {
+    RecordFrame frame;
+    {
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [&] { return !queue_.empty() || stopping_; });
+      if (queue_.empty()) return;  // stopping, everything written
+      frame = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    changed_.notify_all();
+    try {
+      encode(frame);
+    } catch (...) {
+      std::lock_guard lock(mutex_);
+      error_ = std::current_exception();
+      queue_.clear();
+      stopping_ = true;
+      changed_.notify_all();
+      return;
+    }
+  }
+}
+
+void McapRecorder::encode(const RecordFrame& frame) {
   const std::uint64_t ns = log_time_ns(frame.step, layout_.dt_s);
   for (const auto& m : encode_frame(frame, layout_)) {
     const auto it = channel_.find(m.topic);
@@ -50,6 +91,20 @@ void McapRecorder::write(const RecordFrame& frame) {
   }
 }
 
-void McapRecorder::close() { writer_.close(); }
+void McapRecorder::close() {
+  {
+    std::lock_guard lock(mutex_);
+    if (closed_) return;
+    closed_ = true;
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  {
+    std::lock_guard lock(mutex_);
+    rethrow_locked();
+  }
+  writer_.close();
+}
 
 }  // namespace swarm

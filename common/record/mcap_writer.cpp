@@ -144,9 +144,12 @@ void Writer::write_message(std::uint16_t channel_id, std::uint32_t sequence, std
 
 void Writer::flush_chunk() {
   if (chunk_.empty()) return;
+  // One compression context for the whole file (a new one per chunk allocated ~1 MB each time).
+  if (!zstd_) zstd_.reset(ZSTD_createCCtx());
+  if (!zstd_) throw std::runtime_error("zstd: cannot create a compression context");
   std::string compressed(ZSTD_compressBound(chunk_.size()), '\0');
-  const std::size_t n =
-      ZSTD_compress(compressed.data(), compressed.size(), chunk_.data(), chunk_.size(), options_.zstd_level);
+  const std::size_t n = ZSTD_compressCCtx(zstd_.get(), compressed.data(), compressed.size(), chunk_.data(),
+                                          chunk_.size(), options_.zstd_level);
   if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(n));
   compressed.resize(n);
   Bytes b;
@@ -182,7 +185,14 @@ void Writer::flush_chunk() {
   chunk_index_.push_back(std::move(ix));
   chunk_.clear();
   chunk_messages_.clear();
+  // Each finished chunk and its indexes reach the file at once: a process killed later
+  // loses only the open chunk (readers recover the complete ones, finish_crashed.py
+  // closes the file). By size, never by time, so the bytes do not depend on timing.
+  out_.flush();
+  if (!out_) throw std::runtime_error("cannot write " + path_.string());
 }
+
+void Writer::ZstdFree::operator()(ZSTD_CCtx* c) const { ZSTD_freeCCtx(c); }
 
 void Writer::close() {
   if (closed_) return;

@@ -3,16 +3,20 @@
 // CRC-32 of their uncompressed records, a message index per channel after each chunk,
 // data end with the data section CRC, then the summary section (schemas, channels,
 // statistics, metadata indexes, chunk indexes), the summary offsets and the footer with
-// the summary CRC. Attachments are not written. No transport, no threads.
+// the summary CRC. Attachments are not written. No transport, no threads. Every finished
+// chunk is flushed to the file with its message indexes (crash safety, RECORDING.md).
 #pragma once
 
 #include <cstdint>
 #include <fstream>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
+
+struct ZSTD_CCtx_s;
 
 namespace swarm::mcap {
 
@@ -81,8 +85,12 @@ class Writer {
   void put(const std::string& bytes);  ///< to the file, counted in the data CRC while open
   void flush_chunk();
 
+  struct ZstdFree {
+    void operator()(ZSTD_CCtx_s* c) const;
+  };
   std::filesystem::path path_;
   WriterOptions options_;
+  std::unique_ptr<ZSTD_CCtx_s, ZstdFree> zstd_;
   std::ofstream out_;
   bool closed_ = false;
   std::uint64_t offset_ = 0;

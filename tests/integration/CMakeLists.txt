@@ -53,10 +53,11 @@ add_test(NAME integration.rejoin
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rejoin_test.sh ${CMAKE_BINARY_DIR} ${_scenarios}/scenario1.yaml 104
           ${CMAKE_CURRENT_BINARY_DIR}/rejoin)
 # The world killed mid-mission (SIGABRT, SIGKILL): exit 128 + signal, the run folder
-# complete up to its last checkpoint, summary.json status "crashed" with the signal.
+# complete up to its last checkpoint, summary.json status "crashed" with the signal, its
+# recording.mcap finished and read by @mcap/core.
 add_test(NAME integration.crash
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crash_test.sh ${_run_mission} ${_scenarios}/scenario1.yaml 136
-          ${CMAKE_CURRENT_BINARY_DIR}/crash)
+          ${CMAKE_CURRENT_BINARY_DIR}/crash ${PROJECT_SOURCE_DIR}/tests/record/check_mcap.mjs ${CMAKE_BINARY_DIR}/npm)
 set_tests_properties(integration.interrupt integration.rejoin integration.crash PROPERTIES
   TIMEOUT 120
   LABELS integration

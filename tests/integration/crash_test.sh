@@ -3,12 +3,18 @@
 # exits 128 + signal and the run folder is complete up to the world's last checkpoint:
 # summary.json status "crashed" with the signal, `steps` = S > 0, metrics.csv rows for
 # steps 0..S-1 exactly, trajectories.csv N rows for each of them, links.csv and
-# events.csv only steps < S, events.csv ending with mission_end "crashed: ...".
+# events.csv only steps < S, events.csv ending with mission_end "crashed: ...". The
+# recording.mcap the world left without its footer is finished by the launcher
+# (finish_crashed.py): the official @mcap/core (CHECKER, node, NPM_DIR) reads it, every
+# CRC and index, and finds exactly the steps 0..K-1 of crash.recording_steps = K, with
+# 0 < K <= S and every map channel one message per step.
 #
-#   crash_test.sh RUN_MISSION SCENARIO DOMAIN WORKDIR
+#   crash_test.sh RUN_MISSION SCENARIO DOMAIN WORKDIR CHECKER NPM_DIR
 set -u
-(($# == 4)) || { echo "usage: $0 RUN_MISSION SCENARIO DOMAIN WORKDIR" >&2; exit 2; }
-run_mission=$1 scenario=$2 domain=$3 work=$4
+(($# == 6)) || { echo "usage: $0 RUN_MISSION SCENARIO DOMAIN WORKDIR CHECKER NPM_DIR" >&2; exit 2; }
+run_mission=$1 scenario=$2 domain=$3 work=$4 checker=$5
+export SWARM_NPM_DIR=$6
+[[ -d $SWARM_NPM_DIR/node_modules/@mcap/core ]] || { echo "FAIL: no @mcap/core in $SWARM_NPM_DIR (launch/swarm test installs it)" >&2; exit 1; }
 rm -rf "$work"
 mkdir -p "$work"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -45,6 +51,7 @@ def check(cond, what):
         print(f"  {name}: {what}", file=sys.stderr)
         sys.exit(1)
 check(s["status"] == "crashed", f"status {s['status']}")
+K = s["crash"].pop("recording_steps", None)
 check(s["crash"] == {"exit_status": 128 + num, "signal": num, "signal_name": "SIG" + name}, f"crash {s['crash']}")
 check(s["reason"].startswith(f"swarm-world killed by SIG{name}"), f"reason {s['reason']}")
 S = s["steps"]
@@ -61,8 +68,14 @@ events = rows("events.csv")
 check(all(int(r["step"]) < S for r in events), "events.csv has rows past the last step")
 check(events[-1]["event"] == "mission_end" and events[-1]["detail"].startswith("crashed: "),
       f"events.csv ends with {events[-1]}")
-print(f"  SIG{name}: {S} steps on disk, every file consistent")
+check(K is not None and 0 < K <= S, f"recording_steps {K} (steps {S})")
+json.dump({"team_size": 4, "steps": list(range(K)), "layers": ["probability", "uncertainty", "pheromone", "revisit"],
+           "cells_x": 50, "cells_y": 50}, open(f"{run}/expect.json", "w"))
+print(f"  SIG{name}: {S} steps on disk, every file consistent; recording.mcap finished at {K} steps")
 PY
+  node "$checker" "$run/recording.mcap" --expect "$run/expect.json" >"$run/check.json" ||
+    fail "$sig: @mcap/core does not accept the finished recording: $(cat "$run/check.json")"
+  echo "  SIG$sig: @mcap/core reads the recording: $(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["checks"]))' "$run/check.json") checks"
 }
 
 crash_once ABRT 6

@@ -9,6 +9,8 @@
 #include <limits>
 #include <fstream>
 #include <iterator>
+#include <chrono>
+#include <thread>
 
 #include "encode.hpp"
 #include "engine.hpp"
@@ -137,17 +139,39 @@ TEST(Mcap, FlippedSummaryByteIsASummaryCrcError) {
   }
 }
 
-TEST(Mcap, TruncatedFileNamesTheMissingMagic) {
+TEST(Mcap, TruncatedFileIsRecoveredUpToItsLastWholeChunk) {
+  // A writer killed mid-run: cut at every byte of the data section, the reader keeps
+  // exactly the messages of the chunks that are whole before the cut.
   const auto path = write_sample("trunc.mcap");
-  auto bytes = slurp(path);
-  spit(path, bytes.substr(0, bytes.size() / 2));
-  try {
-    mcap::Reader r(path);
-    FAIL() << "a truncated file was read";
-  } catch (const mcap::FormatError& e) {
-    EXPECT_EQ(e.offset(), bytes.size() / 2 - 8);
-    EXPECT_NE(std::string(e.what()).find("trailing magic missing"), std::string::npos) << e.what();
+  const auto bytes = slurp(path);
+  const mcap::Reader full(path);
+  ASSERT_FALSE(full.recovered());
+  const auto all = full.messages();
+  ASSERT_GE(full.chunks().size(), 3u);
+  const auto cut_path = temp_file("trunc_cut.mcap");
+  for (std::size_t cut = full.chunks().front().offset; cut < full.data_end(); cut += 7) {
+    spit(cut_path, bytes.substr(0, cut));
+    const mcap::Reader r(cut_path);
+    EXPECT_TRUE(r.recovered());
+    EXPECT_EQ(r.channels().size(), 2u);
+    std::vector<std::uint32_t> want, got;
+    for (const auto& c : full.chunks())
+      if (c.offset + c.length <= cut)
+        for (const auto& m : full.messages({{}, c.start_time, c.end_time})) want.push_back(m.sequence);
+    for (const auto& m : r.messages()) got.push_back(m.sequence);
+    EXPECT_EQ(got, want) << "cut at " << cut;
+    EXPECT_NO_THROW(r.validate()) << "cut at " << cut;
+    EXPECT_EQ(r.metadata("swarmsearch")->at("cells_x"), "50");
   }
+  // The last chunk whole, then a flipped byte inside it: still refused.
+  const auto& last = full.chunks().back();
+  auto torn = bytes.substr(0, last.offset + last.length + 3);
+  torn[last.offset + last.length - 2] ^= 1;  // in its compressed records
+  spit(cut_path, torn);
+  const mcap::Reader r(cut_path);
+  EXPECT_TRUE(r.recovered());
+  EXPECT_THROW(r.messages(), mcap::FormatError);
+  EXPECT_THROW(r.validate(), mcap::FormatError);
 }
 
 TEST(Mcap, DataSectionCrcCoversEveryByteBeforeDataEnd) {
@@ -262,6 +286,68 @@ TEST(RecordEncode, FrameGivesTheContractChannelsInOrder) {
   EXPECT_EQ(arrow["pose"]["position"]["x"], 5.0);
   // The planned cell (2, 2) of a 2 x 2 grid of 10 m cells centred on the origin: (5, 5).
   EXPECT_EQ(scene["entities"][0]["lines"][0]["points"][1]["y"], 5.0);
+}
+
+TEST(McapRecorder, TheWriterThreadsErrorReachesTheCaller) {
+  // Encoding runs on the recorder's thread: a malformed frame (a map of the wrong size)
+  // is rethrown by a later write() or by close(), and again by every later close().
+  RecordLayout l;
+  l.cells_x = 2;
+  l.cells_y = 2;
+  l.cell_size_m = 10;
+  l.dt_s = 0.5;
+  l.team_size = 1;
+  const auto path = temp_file("rec_error.mcap");
+  McapRecorder rec(path, l, {"abc123", "0.1.0", 1});
+  RecordFrame bad;
+  bad.maps = {{1, {0.1f, 0.2f, 0.3f}, {}, {}, {}}};
+  bool thrown = false;
+  try {
+    rec.write(bad);
+    for (std::uint32_t k = 1; k < 10 * McapRecorder::kQueueFrames; ++k) {
+      RecordFrame f;
+      f.step = k;
+      rec.write(f);
+    }
+    rec.close();
+  } catch (const std::invalid_argument& e) {
+    thrown = true;
+    EXPECT_NE(std::string(e.what()).find("3 values for a 2 x 2 grid"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(thrown);
+  EXPECT_THROW(rec.close(), std::invalid_argument);  // sticky
+}
+
+TEST(McapRecorder, TheFileDependsOnTheFramesNotOnTheWriterThreadsTiming) {
+  // Chunks close by size: the same frames give the same bytes, whether the writer
+  // thread keeps up (a pause between frames) or the queue is full.
+  RecordLayout l;
+  l.cells_x = 20;
+  l.cells_y = 20;
+  l.cell_size_m = 10;
+  l.dt_s = 0.5;
+  l.team_size = 2;
+  auto run = [&](const std::string& name, bool pause) {
+    const auto path = temp_file(name);
+    McapRecorder rec(path, l, {"abc123", "0.1.0", 1});
+    for (std::uint32_t k = 0; k < 400; ++k) {
+      RecordFrame f;
+      f.step = k;
+      f.t = k * 0.5;
+      for (int id = 1; id <= 2; ++id) {
+        std::vector<float> v(400);
+        for (std::size_t c = 0; c < v.size(); ++c) v[c] = static_cast<float>((k * 31 + c * 7 + id) % 101) / 100;
+        f.maps.push_back({id, v, v, v, v});
+      }
+      rec.write(std::move(f));
+      if (pause && k % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    rec.close();
+    return slurp(path);
+  };
+  const auto a = run("timing_a.mcap", false), b = run("timing_b.mcap", true);
+  EXPECT_EQ(a, b);
+  EXPECT_GT(mcap::Reader(temp_file("timing_a.mcap")).chunks().size(), 1u);
 }
 
 TEST(McapRecorder, WritesTheMetadataRecordAndOneMessagePerChannelAndFrame) {
