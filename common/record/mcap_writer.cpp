@@ -59,6 +59,49 @@ Writer::~Writer() {
     close();
   } catch (...) {
   }
+  stop_thread();
+}
+
+void Writer::stop_thread() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  changed_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void Writer::drain() {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return (pending_.empty() && !busy_) || error_; });
+  if (error_) std::rethrow_exception(error_);
+}
+
+void Writer::compress_loop() {
+  for (;;) {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return !pending_.empty() || stop_; });
+    if (pending_.empty()) return;
+    busy_ = true;
+    PendingChunk c = std::move(pending_.front());
+    pending_.pop_front();
+    lock.unlock();
+    changed_.notify_all();
+    try {
+      write_chunk(c);
+    } catch (...) {
+      lock.lock();
+      error_ = std::current_exception();
+      pending_.clear();
+      busy_ = false;
+      changed_.notify_all();
+      return;
+    }
+    lock.lock();
+    busy_ = false;
+    lock.unlock();
+    changed_.notify_all();
+  }
 }
 
 void Writer::put(const std::string& bytes) {
@@ -70,6 +113,8 @@ void Writer::put(const std::string& bytes) {
 
 std::uint16_t Writer::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
   if (closed_) throw std::logic_error("mcap::Writer::add_schema after close");
+  flush_chunk();  // schemas and channels live outside chunks
+  drain();
   const auto id = static_cast<std::uint16_t>(schema_records_.size() + 1);
   Bytes b;
   b.u16(id);
@@ -88,6 +133,8 @@ std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& to
   if (closed_) throw std::logic_error("mcap::Writer::add_channel after close");
   if (schema_id > schema_records_.size())
     throw std::logic_error("mcap::Writer::add_channel: unknown schema id " + std::to_string(schema_id));
+  flush_chunk();
+  drain();
   const auto id = static_cast<std::uint16_t>(channel_records_.size());
   Bytes b;
   b.u16(id);
@@ -104,6 +151,7 @@ std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& to
 void Writer::add_metadata(const std::string& name, const std::map<std::string, std::string>& metadata) {
   if (closed_) throw std::logic_error("mcap::Writer::add_metadata after close");
   flush_chunk();  // metadata lives outside chunks
+  drain();
   Bytes b;
   b.str(name);
   b.map(metadata);
@@ -115,6 +163,7 @@ void Writer::add_metadata(const std::string& name, const std::map<std::string, s
 void Writer::write_message(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time,
                            std::uint64_t publish_time, std::string_view data) {
   if (closed_) throw std::logic_error("mcap::Writer::write_message after close");
+
   if (!channel_schema_.count(channel_id))
     throw std::logic_error("mcap::Writer::write_message: unknown channel id " + std::to_string(channel_id));
   if (chunk_.empty()) {
@@ -144,33 +193,51 @@ void Writer::write_message(std::uint16_t channel_id, std::uint32_t sequence, std
 
 void Writer::flush_chunk() {
   if (chunk_.empty()) return;
+  PendingChunk c;
+  c.records.reserve(options_.chunk_size + (options_.chunk_size >> 2));
+  c.records.swap(chunk_);
+  c.start_time = chunk_start_;
+  c.end_time = chunk_end_;
+  c.messages.swap(chunk_messages_);
+  std::unique_lock lock(mutex_);
+  if (error_) std::rethrow_exception(error_);
+  if (!thread_.joinable()) thread_ = std::thread([this] { compress_loop(); });
+  changed_.wait(lock, [&] { return pending_.size() < 2 || error_; });
+  if (error_) std::rethrow_exception(error_);
+  pending_.push_back(std::move(c));
+  lock.unlock();
+  changed_.notify_all();
+}
+
+void Writer::write_chunk(const PendingChunk& pc) {
+  const std::string& chunk = pc.records;
   // One compression context for the whole file (a new one per chunk allocated ~1 MB each time).
   if (!zstd_) zstd_.reset(ZSTD_createCCtx());
   if (!zstd_) throw std::runtime_error("zstd: cannot create a compression context");
-  std::string compressed(ZSTD_compressBound(chunk_.size()), '\0');
-  const std::size_t n = ZSTD_compressCCtx(zstd_.get(), compressed.data(), compressed.size(), chunk_.data(),
-                                          chunk_.size(), options_.zstd_level);
+  std::string compressed(ZSTD_compressBound(chunk.size()), '\0');
+  const std::size_t n = ZSTD_compressCCtx(zstd_.get(), compressed.data(), compressed.size(), chunk.data(),
+                                          chunk.size(), options_.zstd_level);
   if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(n));
   compressed.resize(n);
   Bytes b;
-  b.u64(chunk_start_);
-  b.u64(chunk_end_);
-  b.u64(chunk_.size());
-  b.u32(crc32(chunk_.data(), chunk_.size()));
+  b.u64(pc.start_time);
+  b.u64(pc.end_time);
+  b.u64(chunk.size());
+  b.u32(crc32(chunk.data(), chunk.size()));
   b.str("zstd");
   b.u64(compressed.size());
   b.s += compressed;
   ChunkIndex ix{};
-  ix.start_time = chunk_start_;
-  ix.end_time = chunk_end_;
+  ix.start_time = pc.start_time;
+  ix.end_time = pc.end_time;
   ix.chunk_offset = offset_;
   const auto rec = record(Opcode::Chunk, b.s);
   ix.chunk_length = rec.size();
   ix.compressed_size = compressed.size();
-  ix.uncompressed_size = chunk_.size();
+  ix.uncompressed_size = chunk.size();
   put(rec);
   const std::uint64_t index_start = offset_;
-  for (const auto& [channel, entries] : chunk_messages_) {
+  for (const auto& [channel, entries] : pc.messages) {
     Bytes m;
     m.u16(channel);
     m.u32(static_cast<std::uint32_t>(entries.size() * 16));
@@ -183,8 +250,6 @@ void Writer::flush_chunk() {
   }
   ix.message_index_length = offset_ - index_start;
   chunk_index_.push_back(std::move(ix));
-  chunk_.clear();
-  chunk_messages_.clear();
   // Each finished chunk and its indexes reach the file at once: a process killed later
   // loses only the open chunk (readers recover the complete ones, finish_crashed.py
   // closes the file). By size, never by time, so the bytes do not depend on timing.
@@ -196,8 +261,10 @@ void Writer::ZstdFree::operator()(ZSTD_CCtx* c) const { ZSTD_freeCCtx(c); }
 
 void Writer::close() {
   if (closed_) return;
-  flush_chunk();
   closed_ = true;
+  flush_chunk();
+  drain();
+  stop_thread();
   {
     Bytes b;
     b.u32(data_crc_);

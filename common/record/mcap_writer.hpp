@@ -3,15 +3,22 @@
 // CRC-32 of their uncompressed records, a message index per channel after each chunk,
 // data end with the data section CRC, then the summary section (schemas, channels,
 // statistics, metadata indexes, chunk indexes), the summary offsets and the footer with
-// the summary CRC. Attachments are not written. No transport, no threads. Every finished
-// chunk is flushed to the file with its message indexes (crash safety, RECORDING.md).
+// the summary CRC. Attachments are not written. No transport. A finished chunk is
+// compressed (CRC, zstd) and written by a thread of the writer's own, in order, while the
+// caller fills the next one; it reaches the file with its message indexes at once (crash
+// safety, RECORDING.md). The bytes depend only on the calls, never on that thread's timing.
 #pragma once
 
 #include <cstdint>
 #include <fstream>
 #include <filesystem>
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <thread>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -73,7 +80,6 @@ class Writer {
   /// Flushes the open chunk, writes data end, summary, summary offsets, footer and magic.
   /// Idempotent.
   void close();
-  std::uint64_t bytes_written() const { return offset_; }
 
  private:
   struct ChunkIndex {
@@ -82,8 +88,18 @@ class Writer {
     std::uint64_t message_index_length;
     std::uint64_t compressed_size, uncompressed_size;
   };
+  /// A closed chunk waiting for the compression thread.
+  struct PendingChunk {
+    std::string records;
+    std::uint64_t start_time = 0, end_time = 0;
+    std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> messages;
+  };
   void put(const std::string& bytes);  ///< to the file, counted in the data CRC while open
-  void flush_chunk();
+  void flush_chunk();                  ///< hands the open chunk to the compression thread
+  void write_chunk(const PendingChunk& c);  ///< CRC, zstd, chunk record, message indexes
+  void compress_loop();                ///< the compression thread
+  void drain();                        ///< waits until every handed chunk is written; rethrows its error
+  void stop_thread();
 
   struct ZstdFree {
     void operator()(ZSTD_CCtx_s* c) const;
@@ -91,6 +107,13 @@ class Writer {
   std::filesystem::path path_;
   WriterOptions options_;
   std::unique_ptr<ZSTD_CCtx_s, ZstdFree> zstd_;
+  // The compression thread: chunks in order, at most two waiting.
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<PendingChunk> pending_;
+  bool busy_ = false, stop_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
   std::ofstream out_;
   bool closed_ = false;
   std::uint64_t offset_ = 0;
