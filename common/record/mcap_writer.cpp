@@ -1,5 +1,6 @@
 #include "mcap_writer.hpp"
 
+#include <zlib.h>
 #include <zstd.h>
 
 #include <algorithm>
@@ -10,38 +11,11 @@
 
 namespace swarm::mcap {
 
-namespace {
-
-// Slice-by-8 tables: CRC-32 of the uncompressed chunks runs over every recorded byte
-// (~200 MB for Scenario 1), and a byte-at-a-time table was a third of the recording's
-// cost.
-using CrcTables = std::array<std::array<std::uint32_t, 256>, 8>;
-CrcTables make_crc_tables() {
-  CrcTables t{};
-  for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    t[0][i] = c;
-  }
-  for (std::uint32_t i = 0; i < 256; ++i)
-    for (int s = 1; s < 8; ++s) t[s][i] = (t[s - 1][i] >> 8) ^ t[0][t[s - 1][i] & 0xFF];
-  return t;
-}
-
-}  // namespace
-
+// zlib's CRC-32 (the same polynomial and convention as the spec's): the chunk CRC runs
+// over every recorded byte (~200 MB for Scenario 1); measured 5.3 GB/s against 0.9 GB/s
+// for a slice-by-8 table (docs/PERFORMANCE.md).
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
-  static const CrcTables t = make_crc_tables();
-  const auto* p = static_cast<const std::uint8_t*>(data);
-  crc = ~crc;
-  for (; size >= 8; size -= 8, p += 8) {
-    const std::uint32_t lo = crc ^ (p[0] | p[1] << 8 | p[2] << 16 | static_cast<std::uint32_t>(p[3]) << 24);
-    const std::uint32_t hi = p[4] | p[5] << 8 | p[6] << 16 | static_cast<std::uint32_t>(p[7]) << 24;
-    crc = t[7][lo & 0xFF] ^ t[6][(lo >> 8) & 0xFF] ^ t[5][(lo >> 16) & 0xFF] ^ t[4][lo >> 24] ^ t[3][hi & 0xFF] ^
-          t[2][(hi >> 8) & 0xFF] ^ t[1][(hi >> 16) & 0xFF] ^ t[0][hi >> 24];
-  }
-  for (; size > 0; --size, ++p) crc = t[0][(crc ^ *p) & 0xFF] ^ (crc >> 8);
-  return ~crc;
+  return static_cast<std::uint32_t>(::crc32_z(crc, static_cast<const Bytef*>(data), size));
 }
 
 Writer::Writer(const std::filesystem::path& path, const WriterOptions& options) : path_(path), options_(options) {
