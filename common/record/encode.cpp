@@ -92,14 +92,6 @@ json pose(double x, double y, double z, double yaw = 0) {
           {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(yaw / 2)}, {"w", std::cos(yaw / 2)}}}};
 }
 
-json entity(const std::string& id, std::uint64_t ns) {
-  return {{"timestamp", timestamp(ns)}, {"frame_id", "map"},         {"id", id},
-          {"lifetime", timestamp(0)},   {"frame_locked", false},     {"metadata", json::array()},
-          {"arrows", json::array()},    {"cubes", json::array()},    {"spheres", json::array()},
-          {"cylinders", json::array()}, {"lines", json::array()},    {"triangles", json::array()},
-          {"texts", json::array()},     {"models", json::array()}};
-}
-
 constexpr double kPi = 3.14159265358979323846;
 
 /// The centre of cell (m, n) in the map frame: the region is centred on the origin.
@@ -108,102 +100,181 @@ std::pair<double, double> cell_centre(const RecordLayout& l, int m, int n) {
           (n - 0.5) * l.cell_size_m - l.cells_y * l.cell_size_m / 2};
 }
 
-json line(int type, const json& points, const json& c, double thickness) {
-  return {{"type", type},          {"pose", pose(0, 0, 0)},  {"thickness", thickness}, {"scale_invariant", false},
-          {"points", points},      {"color", c},             {"colors", json::array()}, {"indices", json::array()}};
+/// The scene and /uavs JSON written by hand, once per step, in the text nlohmann's dump()
+/// gives (its number formatting, nlohmann::detail::to_chars, "null" for a non-finite
+/// value; keys in insertion order, no spaces): building them as json trees was a fifth
+/// of a recording's CPU (allocations). RecordEncode tests compare with nlohmann.
+class JsonText {
+ public:
+  std::string s;
+  JsonText& raw(std::string_view t) {
+    s.append(t.data(), t.size());
+    return *this;
+  }
+  JsonText& key(std::string_view k) {  // "k": (keys here never need escaping)
+    s += '"';
+    raw(k);
+    return raw("\":");
+  }
+  JsonText& num(double v) {
+    if (!std::isfinite(v)) return raw("null");
+    char buf[64];
+    char* end = nlohmann::detail::to_chars(buf, buf + sizeof buf, v);
+    s.append(buf, static_cast<std::size_t>(end - buf));
+    return *this;
+  }
+  JsonText& integer(long long v) { return raw(std::to_string(v)); }
+  JsonText& boolean(bool v) { return raw(v ? "true" : "false"); }
+  JsonText& str(std::string_view v) {  // plain ASCII names and labels
+    s += '"';
+    raw(v);
+    s += '"';
+    return *this;
+  }
+  JsonText& vec3(double x, double y, double z) {
+    raw("{\"x\":").num(x).raw(",\"y\":").num(y).raw(",\"z\":").num(z);
+    return raw("}");
+  }
+  JsonText& color(double r, double g, double b, double a) {
+    raw("{\"r\":").num(r).raw(",\"g\":").num(g).raw(",\"b\":").num(b).raw(",\"a\":").num(a);
+    return raw("}");
+  }
+  /// A pose at (x, y, z) turned by `yaw` radians about z.
+  JsonText& pose(double x, double y, double z, double yaw = 0) {
+    raw("{\"position\":").vec3(x, y, z).raw(",\"orientation\":{\"x\":").num(0.0).raw(",\"y\":").num(0.0);
+    raw(",\"z\":").num(std::sin(yaw / 2)).raw(",\"w\":").num(std::cos(yaw / 2));
+    return raw("}}");
+  }
+  JsonText& timestamp(std::uint64_t ns) {
+    raw("{\"sec\":").raw(std::to_string(ns / 1000000000ull)).raw(",\"nsec\":").raw(std::to_string(ns % 1000000000ull));
+    return raw("}");
+  }
+};
+
+/// foxglove.SceneEntity up to its "arrows" value: `{"timestamp":...,"arrows":`.
+void entity_head(JsonText& j, const std::string& id, std::uint64_t ns) {
+  j.raw("{").key("timestamp").timestamp(ns).raw(",").key("frame_id").str("map").raw(",").key("id").str(id);
+  j.raw(",").key("lifetime").timestamp(0).raw(",").key("frame_locked").boolean(false).raw(",").key("metadata").raw("[]");
+}
+
+/// A foxglove.LinePrimitive; `points` appends the points' JSON array.
+template <class Points>
+void line(JsonText& j, int type, Points&& points, double r, double g, double b, double a, double thickness) {
+  j.raw("{").key("type").integer(type).raw(",").key("pose").pose(0, 0, 0).raw(",").key("thickness").num(thickness);
+  j.raw(",").key("scale_invariant").boolean(false).raw(",").key("points").raw("[");
+  points();
+  j.raw("],").key("color").color(r, g, b, a).raw(",").key("colors").raw("[],").key("indices").raw("[]}");
 }
 
 std::string scene_json(const RecordFrame& f, const RecordLayout& l, std::uint64_t ns) {
-  json entities = json::array();
+  JsonText j;
+  j.s.reserve(4096);
   const double s = l.cell_size_m;
   std::map<int, std::pair<double, double>> where;  // uav id -> position, for links
+  j.raw("{\"deletions\":[],\"entities\":[");
+  bool first_entity = true;
   for (const auto& u : f.uavs) {
     where[u.id] = {u.position.x, u.position.y};
-    json e = entity("uav" + std::to_string(u.id), ns);
+    if (!first_entity) j.raw(",");
+    first_entity = false;
+    entity_head(j, "uav" + std::to_string(u.id), ns);
     const double yaw = u.pose.heading * kPi / 4;
     const double a = u.active ? 1.0 : 0.3;
-    e["arrows"].push_back({{"pose", pose(u.position.x, u.position.y, 2, yaw)},
-                           {"shaft_length", 0.8 * s},
-                           {"shaft_diameter", 0.25 * s},
-                           {"head_length", 0.6 * s},
-                           {"head_diameter", 0.6 * s},
-                           {"color", color(0.1, 0.3, 0.9, a)}});
-    if (u.fov_radius_m > 0)
-      e["cylinders"].push_back({{"pose", pose(u.position.x, u.position.y, 0.5)},
-                                {"size", vec3(2 * u.fov_radius_m, 2 * u.fov_radius_m, 0.2)},
-                                {"bottom_scale", 1.0},
-                                {"top_scale", 1.0},
-                                {"color", color(0.2, 0.6, 1.0, 0.2 * a)}});
-    if (!u.planned.empty()) {
-      json pts = json::array();
-      pts.push_back(vec3(u.position.x, u.position.y, 1.5));
-      for (const auto& p : u.planned) {
-        const auto [x, y] = cell_centre(l, p.cell.m, p.cell.n);
-        pts.push_back(vec3(x, y, 1.5));
+    j.raw(",\"arrows\":[{").key("pose").pose(u.position.x, u.position.y, 2, yaw);
+    j.raw(",").key("shaft_length").num(0.8 * s).raw(",").key("shaft_diameter").num(0.25 * s);
+    j.raw(",").key("head_length").num(0.6 * s).raw(",").key("head_diameter").num(0.6 * s);
+    j.raw(",").key("color").color(0.1, 0.3, 0.9, a).raw("}],\"cubes\":[],\"spheres\":[],\"cylinders\":[");
+    if (u.fov_radius_m > 0) {
+      j.raw("{").key("pose").pose(u.position.x, u.position.y, 0.5).raw(",").key("size").vec3(2 * u.fov_radius_m, 2 * u.fov_radius_m, 0.2);
+      j.raw(",").key("bottom_scale").num(1.0).raw(",").key("top_scale").num(1.0).raw(",").key("color").color(0.2, 0.6, 1.0, 0.2 * a).raw("}");
+    }
+    j.raw("],\"lines\":[");
+    if (!u.planned.empty())
+      line(j, 0, [&] {
+        j.vec3(u.position.x, u.position.y, 1.5);
+        for (const auto& p : u.planned) {
+          const auto [x, y] = cell_centre(l, p.cell.m, p.cell.n);
+          j.raw(",").vec3(x, y, 1.5);
+        }
+      }, 0.1, 0.3, 0.9, 0.8 * a, 0.15 * s);
+    j.raw("],\"triangles\":[],\"texts\":[{").key("pose").pose(u.position.x, u.position.y, 3);
+    j.raw(",").key("billboard").boolean(true).raw(",").key("font_size").num(14.0).raw(",").key("scale_invariant").boolean(true);
+    j.raw(",").key("color").color(1, 1, 1, 1).raw(",").key("text").str("UAV " + std::to_string(u.id)).raw("}],\"models\":[]}");
+  }
+  auto link_points = [&](const std::vector<std::pair<int, int>>& links) {
+    return [&j, &where, &links] {
+      bool first = true;
+      for (const auto& [a, b] : links) {
+        const auto ia = where.find(a), ib = where.find(b);
+        if (ia == where.end() || ib == where.end()) continue;
+        if (!first) j.raw(",");
+        first = false;
+        j.vec3(ia->second.first, ia->second.second, 1).raw(",").vec3(ib->second.first, ib->second.second, 1);
       }
-      e["lines"].push_back(line(0, pts, color(0.1, 0.3, 0.9, 0.8 * a), 0.15 * s));
-    }
-    e["texts"].push_back({{"pose", pose(u.position.x, u.position.y, 3)},
-                          {"billboard", true},
-                          {"font_size", 14.0},
-                          {"scale_invariant", true},
-                          {"color", color(1, 1, 1, 1)},
-                          {"text", "UAV " + std::to_string(u.id)}});
-    entities.push_back(std::move(e));
-  }
-  auto link_lines = [&](const std::vector<std::pair<int, int>>& links) {
-    json pts = json::array();
-    for (const auto& [a, b] : links) {
-      const auto ia = where.find(a), ib = where.find(b);
-      if (ia == where.end() || ib == where.end()) continue;
-      pts.push_back(vec3(ia->second.first, ia->second.second, 1));
-      pts.push_back(vec3(ib->second.first, ib->second.second, 1));
-    }
-    return pts;
+    };
   };
-  {
-    json e = entity("links", ns);
-    e["lines"].push_back(line(1, link_lines(f.links), color(0.6, 0.6, 0.6, 0.6), 0.1 * s));
-    e["lines"].push_back(line(1, link_lines(f.maintained_links), color(0.1, 0.8, 0.2, 1.0), 0.2 * s));
-    entities.push_back(std::move(e));
+  if (!first_entity) j.raw(",");
+  entity_head(j, "links", ns);
+  j.raw(",\"arrows\":[],\"cubes\":[],\"spheres\":[],\"cylinders\":[],\"lines\":[");
+  line(j, 1, link_points(f.links), 0.6, 0.6, 0.6, 0.6, 0.1 * s);
+  j.raw(",");
+  line(j, 1, link_points(f.maintained_links), 0.1, 0.8, 0.2, 1.0, 0.2 * s);
+  j.raw("],\"triangles\":[],\"texts\":[],\"models\":[]},");
+  entity_head(j, "targets", ns);
+  j.raw(",\"arrows\":[],\"cubes\":[");
+  for (std::size_t i = 0; i < f.targets.size(); ++i) {
+    const auto& t = f.targets[i];
+    const auto [x, y] = cell_centre(l, t.cell.m, t.cell.n);
+    if (i) j.raw(",");
+    j.raw("{").key("pose").pose(x, y, 0.5).raw(",").key("size").vec3(0.8 * s, 0.8 * s, 1).raw(",").key("color");
+    if (t.confirmed)
+      j.color(0.1, 0.8, 0.2, 1);
+    else if (t.detected)
+      j.color(1.0, 0.6, 0.0, 1);
+    else
+      j.color(0.9, 0.1, 0.1, 1);
+    j.raw("}");
   }
-  {
-    json e = entity("targets", ns);
-    for (const auto& t : f.targets) {
-      const auto [x, y] = cell_centre(l, t.cell.m, t.cell.n);
-      const json c = t.confirmed ? color(0.1, 0.8, 0.2, 1) : t.detected ? color(1.0, 0.6, 0.0, 1) : color(0.9, 0.1, 0.1, 1);
-      e["cubes"].push_back({{"pose", pose(x, y, 0.5)}, {"size", vec3(0.8 * s, 0.8 * s, 1)}, {"color", c}});
-    }
-    entities.push_back(std::move(e));
-  }
-  return json{{"deletions", json::array()}, {"entities", std::move(entities)}}.dump();
+  j.raw("],\"spheres\":[],\"cylinders\":[],\"lines\":[],\"triangles\":[],\"texts\":[],\"models\":[]}]}");
+  return std::move(j.s);
 }
 
 std::string uavs_json(const RecordFrame& f) {
-  json uavs = json::array();
-  for (const auto& u : f.uavs) {
-    json planned = json::array();
-    for (const auto& p : u.planned) planned.push_back({p.cell.m, p.cell.n, p.heading});
-    uavs.push_back({{"id", u.id},
-                    {"m", u.pose.cell.m},
-                    {"n", u.pose.cell.n},
-                    {"heading", u.pose.heading},
-                    {"x", u.position.x},
-                    {"y", u.position.y},
-                    {"active", u.active},
-                    {"fov_radius_m", u.fov_radius_m},
-                    {"planned", std::move(planned)}});
+  JsonText j;
+  j.s.reserve(1024);
+  j.raw("{").key("step").integer(f.step).raw(",").key("t").num(f.t).raw(",\"uavs\":[");
+  for (std::size_t i = 0; i < f.uavs.size(); ++i) {
+    const auto& u = f.uavs[i];
+    if (i) j.raw(",");
+    j.raw("{").key("id").integer(u.id).raw(",").key("m").integer(u.pose.cell.m).raw(",").key("n").integer(u.pose.cell.n);
+    j.raw(",").key("heading").integer(u.pose.heading).raw(",").key("x").num(u.position.x).raw(",").key("y").num(u.position.y);
+    j.raw(",").key("active").boolean(u.active).raw(",").key("fov_radius_m").num(u.fov_radius_m).raw(",\"planned\":[");
+    for (std::size_t k = 0; k < u.planned.size(); ++k) {
+      const auto& p = u.planned[k];
+      if (k) j.raw(",");
+      j.raw("[").integer(p.cell.m).raw(",").integer(p.cell.n).raw(",").integer(p.heading).raw("]");
+    }
+    j.raw("]}");
   }
-  json targets = json::array();
-  for (const auto& t : f.targets)
-    targets.push_back(
-        {{"id", t.id}, {"m", t.cell.m}, {"n", t.cell.n}, {"detected", t.detected}, {"confirmed", t.confirmed}});
-  json links = json::array(), kept = json::array();
-  for (const auto& [a, b] : f.links) links.push_back({a, b});
-  for (const auto& [a, b] : f.maintained_links) kept.push_back({a, b});
-  return json{{"step", f.step},       {"t", f.t},          {"uavs", std::move(uavs)}, {"targets", std::move(targets)},
-              {"links", std::move(links)}, {"maintained_links", std::move(kept)}}
-      .dump();
+  j.raw("],\"targets\":[");
+  for (std::size_t i = 0; i < f.targets.size(); ++i) {
+    const auto& t = f.targets[i];
+    if (i) j.raw(",");
+    j.raw("{").key("id").integer(t.id).raw(",").key("m").integer(t.cell.m).raw(",").key("n").integer(t.cell.n);
+    j.raw(",").key("detected").boolean(t.detected).raw(",").key("confirmed").boolean(t.confirmed).raw("}");
+  }
+  auto pairs = [&](const std::vector<std::pair<int, int>>& links) {
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      if (i) j.raw(",");
+      j.raw("[").integer(links[i].first).raw(",").integer(links[i].second).raw("]");
+    }
+  };
+  j.raw("],\"links\":[");
+  pairs(f.links);
+  j.raw("],\"maintained_links\":[");
+  pairs(f.maintained_links);
+  j.raw("]}");
+  return std::move(j.s);
 }
 
 const std::vector<float>& layer_values(const RecordedMaps& m, MapLayer layer) {
