@@ -188,6 +188,50 @@ TEST(Mcap, DataSectionCrcCoversEveryByteBeforeDataEnd) {
   }
 }
 
+TEST(RecordEncode, SceneAndUavsTextIsNlohmannsOwnDump) {
+  // The scene and /uavs JSON are written by hand: they must be the text nlohmann's dump()
+  // gives for the same values (parse + dump is the identity) with the fields in place.
+  RecordLayout l;
+  l.cells_x = 4;
+  l.cells_y = 3;
+  l.cell_size_m = 2.5;
+  l.dt_s = 0.1;
+  l.team_size = 2;
+  RecordFrame f;
+  f.step = 7;
+  f.t = 0.7000000000000001;
+  f.uavs = {{1, true, {{2, 3}, 5}, {-1.25, 1.25}, 7.5, {{{3, 3}, 0}, {{4, 3}, 1}}},
+            {2, false, {{1, 1}, 0}, {-3.75, -2.5}, 0, {}}};
+  f.targets = {{1, {4, 1}, true, false}, {2, {1, 2}, true, true}, {3, {2, 2}, false, false}};
+  f.links = {{1, 2}, {1, 9}};
+  f.maintained_links = {{1, 2}};
+  const auto msgs = encode_frame(f, l);
+  ASSERT_GE(msgs.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    const auto j = nlohmann::ordered_json::parse(msgs[i].json);
+    EXPECT_EQ(j.dump(), msgs[i].json) << msgs[i].topic;
+  }
+  const auto scene = nlohmann::ordered_json::parse(msgs[0].json);
+  ASSERT_EQ(scene["entities"].size(), 4u);
+  const auto& u1 = scene["entities"][0];
+  EXPECT_EQ(u1["id"], "uav1");
+  EXPECT_EQ(u1["timestamp"]["nsec"], 700000000);
+  EXPECT_DOUBLE_EQ(u1["arrows"][0]["pose"]["orientation"]["z"].get<double>(), std::sin(5 * M_PI / 8));
+  EXPECT_EQ(u1["lines"][0]["points"].size(), 3u);
+  EXPECT_EQ(u1["cylinders"][0]["size"]["x"], 15.0);
+  const auto& u2 = scene["entities"][1];
+  EXPECT_TRUE(u2["cylinders"].empty());  // no field of view
+  EXPECT_TRUE(u2["lines"].empty());      // no plan
+  EXPECT_EQ(u2["arrows"][0]["color"]["a"], 0.3);
+  EXPECT_EQ(scene["entities"][2]["lines"][0]["points"].size(), 2u);  // the link to an unknown UAV is not drawn
+  EXPECT_EQ(scene["entities"][3]["cubes"][1]["color"]["g"], 0.8);    // confirmed: green
+  const auto uavs = nlohmann::ordered_json::parse(msgs[1].json);
+  EXPECT_EQ(uavs["uavs"][0]["planned"][1], nlohmann::ordered_json::array({4, 3, 1}));
+  EXPECT_EQ(uavs["uavs"][1]["active"], false);
+  EXPECT_EQ(uavs["links"].size(), 2u);
+  EXPECT_EQ(msgs[1].json.substr(0, 32), R"({"step":7,"t":0.7000000000000001)");
+}
+
 TEST(RecordEncode, Base64OfHandComputedBytes) {
   const float one = 1.0f;  // 00 00 80 3f
   EXPECT_EQ(base64_encode(&one, 4), "AACAPw==");
