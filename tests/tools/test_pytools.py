@@ -251,6 +251,29 @@ class McapReaderTest(unittest.TestCase):
         with self.assertRaises(ValueError):
             list(r.messages(topics=["/no/such/topic"]))
 
+    def test_finish_crashed_closes_a_cut_recording(self):
+        # the launcher's crash finisher: a recording cut anywhere becomes a closed file
+        # (summary, footer) holding exactly the steps 0..K-1, K <= the CSVs' steps
+        import finish_crashed
+        data = open(self.zstd, "rb").read()
+        full = McapReader(self.zstd)
+        per_step = full.verify() // 7
+        for cut in (len(data) // 2, len(data) - 30, full.chunk_indexes[1].chunk_start_offset + 3):
+            d = fresh(f"finish{cut}")
+            rec = os.path.join(d, "recording.mcap")
+            open(rec, "wb").write(data[:cut])
+            json.dump({"status": "running", "steps": 5}, open(os.path.join(d, "summary.json"), "w"))
+            self.assertEqual(finish_crashed.main(["finish_crashed.py", d, "137"]), 0)
+            k = json.load(open(os.path.join(d, "summary.json")))["crash"]["recording_steps"]
+            # the last step seen may be cut by a chunk boundary: it is dropped
+            self.assertTrue(0 <= k <= 5 and (k > 0 or cut < len(data) // 2), (cut, k))
+            r = McapReader(rec)
+            self.assertFalse(r.recovered, cut)
+            self.assertEqual(r.verify(), per_step * k, cut)
+            self.assertEqual(sorted({m.sequence for _, m in r.messages()}), list(range(k)), cut)
+            self.assertEqual(r.statistics.message_count, per_step * k)
+            self.assertEqual(r.metadata()["swarmsearch"]["team_size"], "2")
+
     def test_unindexed_and_unchunked_files(self):
         for name, writer in (("nochunks", {"useChunks": False}),
                              ("noindex", {"useChunkIndex": False, "useMessageIndex": False, "useStatistics": False,
