@@ -85,7 +85,6 @@ const char* kUavsSchema =
 
 json timestamp(std::uint64_t ns) { return {{"sec", ns / 1000000000ull}, {"nsec", ns % 1000000000ull}}; }
 json vec3(double x, double y, double z) { return {{"x", x}, {"y", y}, {"z", z}}; }
-json color(double r, double g, double b, double a) { return {{"r", r}, {"g", g}, {"b", b}, {"a", a}}; }
 /// A pose at (x, y, z) turned by `yaw` radians about z.
 json pose(double x, double y, double z, double yaw = 0) {
   return {{"position", vec3(x, y, z)},
