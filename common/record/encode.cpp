@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <map>
@@ -84,19 +85,10 @@ const char* kUavsSchema =
 
 json timestamp(std::uint64_t ns) { return {{"sec", ns / 1000000000ull}, {"nsec", ns % 1000000000ull}}; }
 json vec3(double x, double y, double z) { return {{"x", x}, {"y", y}, {"z", z}}; }
-json color(double r, double g, double b, double a) { return {{"r", r}, {"g", g}, {"b", b}, {"a", a}}; }
 /// A pose at (x, y, z) turned by `yaw` radians about z.
 json pose(double x, double y, double z, double yaw = 0) {
   return {{"position", vec3(x, y, z)},
           {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(yaw / 2)}, {"w", std::cos(yaw / 2)}}}};
-}
-
-json entity(const std::string& id, std::uint64_t ns) {
-  return {{"timestamp", timestamp(ns)}, {"frame_id", "map"},         {"id", id},
-          {"lifetime", timestamp(0)},   {"frame_locked", false},     {"metadata", json::array()},
-          {"arrows", json::array()},    {"cubes", json::array()},    {"spheres", json::array()},
-          {"cylinders", json::array()}, {"lines", json::array()},    {"triangles", json::array()},
-          {"texts", json::array()},     {"models", json::array()}};
 }
 
 constexpr double kPi = 3.14159265358979323846;
@@ -107,102 +99,181 @@ std::pair<double, double> cell_centre(const RecordLayout& l, int m, int n) {
           (n - 0.5) * l.cell_size_m - l.cells_y * l.cell_size_m / 2};
 }
 
-json line(int type, const json& points, const json& c, double thickness) {
-  return {{"type", type},          {"pose", pose(0, 0, 0)},  {"thickness", thickness}, {"scale_invariant", false},
-          {"points", points},      {"color", c},             {"colors", json::array()}, {"indices", json::array()}};
+/// The scene and /uavs JSON written by hand, once per step, in the text nlohmann's dump()
+/// gives (its number formatting, nlohmann::detail::to_chars, "null" for a non-finite
+/// value; keys in insertion order, no spaces): building them as json trees was a fifth
+/// of a recording's CPU (allocations). RecordEncode tests compare with nlohmann.
+class JsonText {
+ public:
+  std::string s;
+  JsonText& raw(std::string_view t) {
+    s.append(t.data(), t.size());
+    return *this;
+  }
+  JsonText& key(std::string_view k) {  // "k": (keys here never need escaping)
+    s += '"';
+    raw(k);
+    return raw("\":");
+  }
+  JsonText& num(double v) {
+    if (!std::isfinite(v)) return raw("null");
+    char buf[64];
+    char* end = nlohmann::detail::to_chars(buf, buf + sizeof buf, v);
+    s.append(buf, static_cast<std::size_t>(end - buf));
+    return *this;
+  }
+  JsonText& integer(long long v) { return raw(std::to_string(v)); }
+  JsonText& boolean(bool v) { return raw(v ? "true" : "false"); }
+  JsonText& str(std::string_view v) {  // plain ASCII names and labels
+    s += '"';
+    raw(v);
+    s += '"';
+    return *this;
+  }
+  JsonText& vec3(double x, double y, double z) {
+    raw("{\"x\":").num(x).raw(",\"y\":").num(y).raw(",\"z\":").num(z);
+    return raw("}");
+  }
+  JsonText& color(double r, double g, double b, double a) {
+    raw("{\"r\":").num(r).raw(",\"g\":").num(g).raw(",\"b\":").num(b).raw(",\"a\":").num(a);
+    return raw("}");
+  }
+  /// A pose at (x, y, z) turned by `yaw` radians about z.
+  JsonText& pose(double x, double y, double z, double yaw = 0) {
+    raw("{\"position\":").vec3(x, y, z).raw(",\"orientation\":{\"x\":").num(0.0).raw(",\"y\":").num(0.0);
+    raw(",\"z\":").num(std::sin(yaw / 2)).raw(",\"w\":").num(std::cos(yaw / 2));
+    return raw("}}");
+  }
+  JsonText& timestamp(std::uint64_t ns) {
+    raw("{\"sec\":").raw(std::to_string(ns / 1000000000ull)).raw(",\"nsec\":").raw(std::to_string(ns % 1000000000ull));
+    return raw("}");
+  }
+};
+
+/// foxglove.SceneEntity up to its "arrows" value: `{"timestamp":...,"arrows":`.
+void entity_head(JsonText& j, const std::string& id, std::uint64_t ns) {
+  j.raw("{").key("timestamp").timestamp(ns).raw(",").key("frame_id").str("map").raw(",").key("id").str(id);
+  j.raw(",").key("lifetime").timestamp(0).raw(",").key("frame_locked").boolean(false).raw(",").key("metadata").raw("[]");
+}
+
+/// A foxglove.LinePrimitive; `points` appends the points' JSON array.
+template <class Points>
+void line(JsonText& j, int type, Points&& points, double r, double g, double b, double a, double thickness) {
+  j.raw("{").key("type").integer(type).raw(",").key("pose").pose(0, 0, 0).raw(",").key("thickness").num(thickness);
+  j.raw(",").key("scale_invariant").boolean(false).raw(",").key("points").raw("[");
+  points();
+  j.raw("],").key("color").color(r, g, b, a).raw(",").key("colors").raw("[],").key("indices").raw("[]}");
 }
 
 std::string scene_json(const RecordFrame& f, const RecordLayout& l, std::uint64_t ns) {
-  json entities = json::array();
+  JsonText j;
+  j.s.reserve(4096);
   const double s = l.cell_size_m;
   std::map<int, std::pair<double, double>> where;  // uav id -> position, for links
+  j.raw("{\"deletions\":[],\"entities\":[");
+  bool first_entity = true;
   for (const auto& u : f.uavs) {
     where[u.id] = {u.position.x, u.position.y};
-    json e = entity("uav" + std::to_string(u.id), ns);
+    if (!first_entity) j.raw(",");
+    first_entity = false;
+    entity_head(j, "uav" + std::to_string(u.id), ns);
     const double yaw = u.pose.heading * kPi / 4;
     const double a = u.active ? 1.0 : 0.3;
-    e["arrows"].push_back({{"pose", pose(u.position.x, u.position.y, 2, yaw)},
-                           {"shaft_length", 0.8 * s},
-                           {"shaft_diameter", 0.25 * s},
-                           {"head_length", 0.6 * s},
-                           {"head_diameter", 0.6 * s},
-                           {"color", color(0.1, 0.3, 0.9, a)}});
-    if (u.fov_radius_m > 0)
-      e["cylinders"].push_back({{"pose", pose(u.position.x, u.position.y, 0.5)},
-                                {"size", vec3(2 * u.fov_radius_m, 2 * u.fov_radius_m, 0.2)},
-                                {"bottom_scale", 1.0},
-                                {"top_scale", 1.0},
-                                {"color", color(0.2, 0.6, 1.0, 0.2 * a)}});
-    if (!u.planned.empty()) {
-      json pts = json::array();
-      pts.push_back(vec3(u.position.x, u.position.y, 1.5));
-      for (const auto& p : u.planned) {
-        const auto [x, y] = cell_centre(l, p.cell.m, p.cell.n);
-        pts.push_back(vec3(x, y, 1.5));
+    j.raw(",\"arrows\":[{").key("pose").pose(u.position.x, u.position.y, 2, yaw);
+    j.raw(",").key("shaft_length").num(0.8 * s).raw(",").key("shaft_diameter").num(0.25 * s);
+    j.raw(",").key("head_length").num(0.6 * s).raw(",").key("head_diameter").num(0.6 * s);
+    j.raw(",").key("color").color(0.1, 0.3, 0.9, a).raw("}],\"cubes\":[],\"spheres\":[],\"cylinders\":[");
+    if (u.fov_radius_m > 0) {
+      j.raw("{").key("pose").pose(u.position.x, u.position.y, 0.5).raw(",").key("size").vec3(2 * u.fov_radius_m, 2 * u.fov_radius_m, 0.2);
+      j.raw(",").key("bottom_scale").num(1.0).raw(",").key("top_scale").num(1.0).raw(",").key("color").color(0.2, 0.6, 1.0, 0.2 * a).raw("}");
+    }
+    j.raw("],\"lines\":[");
+    if (!u.planned.empty())
+      line(j, 0, [&] {
+        j.vec3(u.position.x, u.position.y, 1.5);
+        for (const auto& p : u.planned) {
+          const auto [x, y] = cell_centre(l, p.cell.m, p.cell.n);
+          j.raw(",").vec3(x, y, 1.5);
+        }
+      }, 0.1, 0.3, 0.9, 0.8 * a, 0.15 * s);
+    j.raw("],\"triangles\":[],\"texts\":[{").key("pose").pose(u.position.x, u.position.y, 3);
+    j.raw(",").key("billboard").boolean(true).raw(",").key("font_size").num(14.0).raw(",").key("scale_invariant").boolean(true);
+    j.raw(",").key("color").color(1, 1, 1, 1).raw(",").key("text").str("UAV " + std::to_string(u.id)).raw("}],\"models\":[]}");
+  }
+  auto link_points = [&](const std::vector<std::pair<int, int>>& links) {
+    return [&j, &where, &links] {
+      bool first = true;
+      for (const auto& [a, b] : links) {
+        const auto ia = where.find(a), ib = where.find(b);
+        if (ia == where.end() || ib == where.end()) continue;
+        if (!first) j.raw(",");
+        first = false;
+        j.vec3(ia->second.first, ia->second.second, 1).raw(",").vec3(ib->second.first, ib->second.second, 1);
       }
-      e["lines"].push_back(line(0, pts, color(0.1, 0.3, 0.9, 0.8 * a), 0.15 * s));
-    }
-    e["texts"].push_back({{"pose", pose(u.position.x, u.position.y, 3)},
-                          {"billboard", true},
-                          {"font_size", 14.0},
-                          {"scale_invariant", true},
-                          {"color", color(1, 1, 1, 1)},
-                          {"text", "UAV " + std::to_string(u.id)}});
-    entities.push_back(std::move(e));
-  }
-  auto link_lines = [&](const std::vector<std::pair<int, int>>& links) {
-    json pts = json::array();
-    for (const auto& [a, b] : links) {
-      const auto ia = where.find(a), ib = where.find(b);
-      if (ia == where.end() || ib == where.end()) continue;
-      pts.push_back(vec3(ia->second.first, ia->second.second, 1));
-      pts.push_back(vec3(ib->second.first, ib->second.second, 1));
-    }
-    return pts;
+    };
   };
-  {
-    json e = entity("links", ns);
-    e["lines"].push_back(line(1, link_lines(f.links), color(0.6, 0.6, 0.6, 0.6), 0.1 * s));
-    e["lines"].push_back(line(1, link_lines(f.maintained_links), color(0.1, 0.8, 0.2, 1.0), 0.2 * s));
-    entities.push_back(std::move(e));
+  if (!first_entity) j.raw(",");
+  entity_head(j, "links", ns);
+  j.raw(",\"arrows\":[],\"cubes\":[],\"spheres\":[],\"cylinders\":[],\"lines\":[");
+  line(j, 1, link_points(f.links), 0.6, 0.6, 0.6, 0.6, 0.1 * s);
+  j.raw(",");
+  line(j, 1, link_points(f.maintained_links), 0.1, 0.8, 0.2, 1.0, 0.2 * s);
+  j.raw("],\"triangles\":[],\"texts\":[],\"models\":[]},");
+  entity_head(j, "targets", ns);
+  j.raw(",\"arrows\":[],\"cubes\":[");
+  for (std::size_t i = 0; i < f.targets.size(); ++i) {
+    const auto& t = f.targets[i];
+    const auto [x, y] = cell_centre(l, t.cell.m, t.cell.n);
+    if (i) j.raw(",");
+    j.raw("{").key("pose").pose(x, y, 0.5).raw(",").key("size").vec3(0.8 * s, 0.8 * s, 1).raw(",").key("color");
+    if (t.confirmed)
+      j.color(0.1, 0.8, 0.2, 1);
+    else if (t.detected)
+      j.color(1.0, 0.6, 0.0, 1);
+    else
+      j.color(0.9, 0.1, 0.1, 1);
+    j.raw("}");
   }
-  {
-    json e = entity("targets", ns);
-    for (const auto& t : f.targets) {
-      const auto [x, y] = cell_centre(l, t.cell.m, t.cell.n);
-      const json c = t.confirmed ? color(0.1, 0.8, 0.2, 1) : t.detected ? color(1.0, 0.6, 0.0, 1) : color(0.9, 0.1, 0.1, 1);
-      e["cubes"].push_back({{"pose", pose(x, y, 0.5)}, {"size", vec3(0.8 * s, 0.8 * s, 1)}, {"color", c}});
-    }
-    entities.push_back(std::move(e));
-  }
-  return json{{"deletions", json::array()}, {"entities", std::move(entities)}}.dump();
+  j.raw("],\"spheres\":[],\"cylinders\":[],\"lines\":[],\"triangles\":[],\"texts\":[],\"models\":[]}]}");
+  return std::move(j.s);
 }
 
 std::string uavs_json(const RecordFrame& f) {
-  json uavs = json::array();
-  for (const auto& u : f.uavs) {
-    json planned = json::array();
-    for (const auto& p : u.planned) planned.push_back({p.cell.m, p.cell.n, p.heading});
-    uavs.push_back({{"id", u.id},
-                    {"m", u.pose.cell.m},
-                    {"n", u.pose.cell.n},
-                    {"heading", u.pose.heading},
-                    {"x", u.position.x},
-                    {"y", u.position.y},
-                    {"active", u.active},
-                    {"fov_radius_m", u.fov_radius_m},
-                    {"planned", std::move(planned)}});
+  JsonText j;
+  j.s.reserve(1024);
+  j.raw("{").key("step").integer(f.step).raw(",").key("t").num(f.t).raw(",\"uavs\":[");
+  for (std::size_t i = 0; i < f.uavs.size(); ++i) {
+    const auto& u = f.uavs[i];
+    if (i) j.raw(",");
+    j.raw("{").key("id").integer(u.id).raw(",").key("m").integer(u.pose.cell.m).raw(",").key("n").integer(u.pose.cell.n);
+    j.raw(",").key("heading").integer(u.pose.heading).raw(",").key("x").num(u.position.x).raw(",").key("y").num(u.position.y);
+    j.raw(",").key("active").boolean(u.active).raw(",").key("fov_radius_m").num(u.fov_radius_m).raw(",\"planned\":[");
+    for (std::size_t k = 0; k < u.planned.size(); ++k) {
+      const auto& p = u.planned[k];
+      if (k) j.raw(",");
+      j.raw("[").integer(p.cell.m).raw(",").integer(p.cell.n).raw(",").integer(p.heading).raw("]");
+    }
+    j.raw("]}");
   }
-  json targets = json::array();
-  for (const auto& t : f.targets)
-    targets.push_back(
-        {{"id", t.id}, {"m", t.cell.m}, {"n", t.cell.n}, {"detected", t.detected}, {"confirmed", t.confirmed}});
-  json links = json::array(), kept = json::array();
-  for (const auto& [a, b] : f.links) links.push_back({a, b});
-  for (const auto& [a, b] : f.maintained_links) kept.push_back({a, b});
-  return json{{"step", f.step},       {"t", f.t},          {"uavs", std::move(uavs)}, {"targets", std::move(targets)},
-              {"links", std::move(links)}, {"maintained_links", std::move(kept)}}
-      .dump();
+  j.raw("],\"targets\":[");
+  for (std::size_t i = 0; i < f.targets.size(); ++i) {
+    const auto& t = f.targets[i];
+    if (i) j.raw(",");
+    j.raw("{").key("id").integer(t.id).raw(",").key("m").integer(t.cell.m).raw(",").key("n").integer(t.cell.n);
+    j.raw(",").key("detected").boolean(t.detected).raw(",").key("confirmed").boolean(t.confirmed).raw("}");
+  }
+  auto pairs = [&](const std::vector<std::pair<int, int>>& links) {
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      if (i) j.raw(",");
+      j.raw("[").integer(links[i].first).raw(",").integer(links[i].second).raw("]");
+    }
+  };
+  j.raw("],\"links\":[");
+  pairs(f.links);
+  j.raw("],\"maintained_links\":[");
+  pairs(f.maintained_links);
+  j.raw("]}");
+  return std::move(j.s);
 }
 
 const std::vector<float>& layer_values(const RecordedMaps& m, MapLayer layer) {
@@ -257,17 +328,22 @@ namespace {
 /// Appends the base64 text of `size` bytes to `out` (written in place: the grids are
 /// most of a recording's bytes).
 void append_base64(std::string& out, const void* data, std::size_t size) {
+  // Two output characters per lookup (a 4096-entry table of 12-bit groups): the grids'
+  // base64 is a tenth of a recording's CPU.
+  static const std::array<std::array<char, 2>, 4096> pairs = [] {
+    std::array<std::array<char, 2>, 4096> t{};
+    for (int v = 0; v < 4096; ++v) t[v] = {kAlphabet[v >> 6], kAlphabet[v & 63]};
+    return t;
+  }();
   const auto* p = static_cast<const unsigned char*>(data);
   const std::size_t at = out.size();
   out.resize(at + (size + 2) / 3 * 4);
   char* o = out.data() + at;
   std::size_t i = 0;
-  for (; i + 2 < size; i += 3) {
+  for (; i + 2 < size; i += 3, o += 4) {
     const std::uint32_t v = (p[i] << 16) | (p[i + 1] << 8) | p[i + 2];
-    *o++ = kAlphabet[v >> 18];
-    *o++ = kAlphabet[(v >> 12) & 63];
-    *o++ = kAlphabet[(v >> 6) & 63];
-    *o++ = kAlphabet[v & 63];
+    std::memcpy(o, pairs[v >> 12].data(), 2);
+    std::memcpy(o + 2, pairs[v & 4095].data(), 2);
   }
   if (i < size) {
     std::uint32_t v = p[i] << 16;
@@ -311,18 +387,14 @@ std::string base64_decode(const std::string& text) {
   return out;
 }
 
-std::string encode_grid(const std::vector<float>& values, std::uint32_t step, const RecordLayout& l) {
-  if (values.size() != static_cast<std::size_t>(l.cells_x) * l.cells_y)
-    throw std::invalid_argument("encode_grid: " + std::to_string(values.size()) + " values for a " +
-                                std::to_string(l.cells_x) + " x " + std::to_string(l.cells_y) + " grid");
-  // Little-endian float32 (the only byte order the project builds for is little-endian,
-  // static_assert below), so the bytes are the vector's.
-  static_assert(std::endian::native == std::endian::little, "foxglove.Grid data is little-endian");
-  // Everything but the data through nlohmann (its number texts), the data appended in
-  // place: a json string value would be copied and escape-scanned (the recording's
-  // hottest path).
+namespace {
+
+/// Everything of a foxglove.Grid after its timestamp up to the opening quote of `data`:
+/// the same for every grid of a run, so nlohmann formats it (its number texts) once per
+/// frame, not once per grid (the grids are most of a recording's cost).
+std::string grid_header_tail(const RecordLayout& l) {
   json j;
-  j["timestamp"] = timestamp(log_time_ns(step, l.dt_s));
+  j["timestamp"] = timestamp(0);
   j["frame_id"] = "map";
   j["pose"] = pose(-l.cells_x * l.cell_size_m / 2, -l.cells_y * l.cell_size_m / 2, 0);
   j["column_count"] = l.cells_x;
@@ -331,12 +403,41 @@ std::string encode_grid(const std::vector<float>& values, std::uint32_t step, co
   j["cell_stride"] = 4;
   j["fields"] = json::array({{{"name", "value"}, {"offset", 0}, {"type", 7}}});
   j["data"] = "";
-  std::string out = j.dump();
-  out.resize(out.size() - 2);  // the closing "" of data and the }
-  out.reserve(out.size() + (values.size() * 4 + 2) / 3 * 4 + 2);
+  std::string text = j.dump();
+  const std::string head = R"({"timestamp":{"sec":0,"nsec":0})";
+  if (text.compare(0, head.size(), head) != 0) throw std::logic_error("grid_header_tail: unexpected grid text");
+  text.erase(0, head.size());
+  text.resize(text.size() - 2);  // the closing "" of data and the }
+  return text;
+}
+
+std::string grid_json(const std::vector<float>& values, std::uint32_t step, const RecordLayout& l,
+                      const std::string& tail) {
+  if (values.size() != static_cast<std::size_t>(l.cells_x) * l.cells_y)
+    throw std::invalid_argument("encode_grid: " + std::to_string(values.size()) + " values for a " +
+                                std::to_string(l.cells_x) + " x " + std::to_string(l.cells_y) + " grid");
+  // Little-endian float32 (the only byte order the project builds for is little-endian,
+  // static_assert below), so the bytes are the vector's.
+  static_assert(std::endian::native == std::endian::little, "foxglove.Grid data is little-endian");
+  const std::uint64_t ns = log_time_ns(step, l.dt_s);
+  std::string out;
+  out.reserve(64 + tail.size() + (values.size() * 4 + 2) / 3 * 4 + 2);
+  out += R"({"timestamp":{"sec":)";
+  out += std::to_string(ns / 1000000000ull);
+  out += R"(,"nsec":)";
+  out += std::to_string(ns % 1000000000ull);
+  out += '}';
+  out += tail;
+  // The data appended in place: a json string value would be copied and escape-scanned.
   append_base64(out, values.data(), values.size() * sizeof(float));
   out += "\"}";
   return out;
+}
+
+}  // namespace
+
+std::string encode_grid(const std::vector<float>& values, std::uint32_t step, const RecordLayout& l) {
+  return grid_json(values, step, l, grid_header_tail(l));
 }
 
 std::vector<float> decode_grid(const std::string& text) {
@@ -362,12 +463,13 @@ std::vector<EncodedMessage> encode_frame(const RecordFrame& f, const RecordLayou
   std::vector<const RecordedMaps*> by_id(l.team_size + 1, nullptr);
   for (const auto& m : f.maps)
     if (m.id >= 1 && m.id <= l.team_size) by_id[m.id] = &m;
+  const std::string tail = grid_header_tail(l);
   for (int id = 1; id <= l.team_size; ++id) {
     if (!by_id[id]) continue;
     for (auto layer : l.maps) {
       const auto& v = layer_values(*by_id[id], layer);
       if (v.empty()) continue;
-      out.push_back({map_topic(id, layer), "foxglove.Grid", encode_grid(v, f.step, l)});
+      out.push_back({map_topic(id, layer), "foxglove.Grid", grid_json(v, f.step, l, tail)});
     }
   }
   return out;
