@@ -511,7 +511,7 @@ class FormatTest(unittest.TestCase):
                     (self.check_svg if fmt == "svg" else self.check_pdf)(f)
                 made[(fmt, folder)] = sorted(os.path.basename(f).rsplit(".", 1)[0] for f in files)
         # the same figures in every format, the names of the PNGs
-        self.assertEqual(made[("svg", run)], ["snapshots", "timeseries"])
+        self.assertEqual(made[("svg", run)], ["links_quality", "snapshots", "timeseries"])  # links_quality: radio.csv
         self.assertEqual(made[("svg", exp)], made[("pdf", exp)])
         self.assertEqual(made[("svg", exp)], sorted(os.path.splitext(f)[0] for f in os.listdir(
             os.path.join(ROOT, "docs", "results", "s51_revisit", "plots")) if f.endswith(".png")))
