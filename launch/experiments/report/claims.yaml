@@ -297,3 +297,5 @@ tables:
   s62_jamming: [mission_time_s, coverage_at_30s, coverage_at_60s, final_coverage, deviation_mean, radio_delivered_pct]
   s63_encodings: [mission_time_s, last_confirmation_s, unconfirmed_targets, deviation_mean, final_deviation,
                   false_confirmations]
+  s64_radio_front: [mission_time_s, last_confirmation_s, unconfirmed_targets, deviation_mean, radio_bytes_per_step,
+                    radio_delivered_pct, radio_delay_mean_steps]
