@@ -15,6 +15,7 @@
 
 #include "assembler.hpp"
 #include "dds/convert.hpp"
+#include "dds/options.hpp"
 #include "dds/participant.hpp"
 #include "dds/signals.hpp"
 #include "encode.hpp"
@@ -44,6 +45,7 @@ struct Options {
   int domain = -1;
   std::string world_id;
   std::size_t keep_maps = 300;
+  std::string secure_dir;  ///< --secure DIR: the observer's credentials ("": $SWARM_SECURE_DIR, else plain)
   // replay
   std::string replay;
   double speed = 1;
@@ -261,7 +263,10 @@ class Observer {
 int observe(const Options& opt, Stopper& stopper) {
   int domain = 0;
   try {
-    domain = wire::resolve_domain(opt.domain);
+    // The observer's credentials (`swarm keys`: read-only permissions), checked before any
+    // participant exists, as for the world and the agents.
+    domain = wire::resolve_dds_options({.domain_cli = opt.domain, .world_id = opt.world_id, .secure_dir = opt.secure_dir},
+                                       "observer");
     wire::load_qos_profiles();
   } catch (const std::exception& e) {
     std::cerr << "swarm-view: error: " << e.what() << "\n";
@@ -307,13 +312,16 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet,-q", opt.quiet, "errors only");
   app.add_option("--domain", opt.domain, "observe: DDS domain id (default $SWARM_DOMAIN_ID, else 42)");
   app.add_option("--world-id", opt.world_id, "observe: the world to follow (default: the first mission announced)");
+  auto* secure = app.add_option("--secure", opt.secure_dir,
+                                 "observe: DDS Security with the observer credentials in DIR (`swarm keys DIR`; default "
+                                 "$SWARM_SECURE_DIR, else plain DDS; docs/DEPLOYMENT.md)");
   app.add_option("--keep-maps", opt.keep_maps, "observe: keep the maps of this many latest steps (0: all; default 300)");
   auto* rep = app.add_option("--replay", opt.replay, "replay the recording.mcap of this run folder");
   app.add_option("--speed", opt.speed, "replay: recorded seconds per second of wall clock (default 1)")->needs(rep);
   app.add_flag("--paused", opt.paused, "replay: start paused at the first step")->needs(rep);
   CLI11_PARSE_OR_BAD_INPUT(app, argc, argv);
-  if (!opt.replay.empty() && (opt.domain >= 0 || !opt.world_id.empty())) {
-    std::cerr << "swarm-view: error: --replay plays a file; --domain and --world-id are for observing a live run\n";
+  if (!opt.replay.empty() && (opt.domain >= 0 || !opt.world_id.empty() || secure->count() > 0)) {
+    std::cerr << "swarm-view: error: --replay plays a file; --domain, --world-id and --secure are for observing a live run\n";
     return swarm::kExitBadInput;
   }
   Stopper stopper;

@@ -139,6 +139,12 @@ foreach(_case equivalence intruder agent2 credentials)
                        ENVIRONMENT "${_env}")
   math(EXPR _secure_domain "${_secure_domain} + 1")
 endforeach()
+# ... and the live view follows a secure mission with the observer's credentials only.
+add_test(NAME integration.secure.view
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_test.sh view ${CMAKE_BINARY_DIR} $<TARGET_FILE:swarm-sim>
+          ${_scenarios}/scenario1.yaml 118 ${CMAKE_CURRENT_BINARY_DIR}/secure_view)
+set_tests_properties(integration.secure.view PROPERTIES TIMEOUT 150 LABELS "integration;security;view"
+                     ENVIRONMENT "${_env}")
 # Resource bounds under abuse (docs/DDS.md, "Bad input"): a flood of 10^5 samples on every
 # step topic; single samples of 10^7 elements and raw CDR with false length fields; 400
 # fake writers (allocation limits); an observer started late with --wait-observers. Each compares with an unabused mission.

@@ -18,6 +18,9 @@
 #                DONE it writes as the world is refused by every agent
 #                (status.foreign_participant), its shares / commands claiming agent 3 by the
 #                world (foreign_participant); files == swarm-sim
+#   view         swarm-view --secure (observer credentials) follows a secure mission from its
+#                first step to DONE with the maps; a swarm-view without credentials on the
+#                same domain sees no mission; files == swarm-sim (both views only read)
 #   credentials  expired, not-yet-valid and wrongly signed certificates, wrongly signed
 #                permissions, a missing key and a subject that does not match the grant:
 #                each refused with exit 2 and a message naming the file; an expired
@@ -163,6 +166,68 @@ sys.exit(0 if ok else 1)
 EOF
     check_rejections "$work/logs" '["share.foreign_participant", "command.foreign_participant"]' '["status.foreign_participant"]'
     ;;
+  view)
+    # start_view NAME ARGS...: a swarm-view on the domain, its address in $work/NAME.url.json
+    start_view() {
+      local name=$1
+      shift
+      "$bin/view/swarm-view" --domain "$domain" --port 0 --url-file "$work/$name.url.json" --quiet "$@" \
+        >"$work/$name.out" 2>&1 &
+      pids+=($!)
+      eval "${name}_pid=$!"
+      for ((t = 0; t < 100; t++)); do
+        [[ -f $work/$name.url.json ]] && return 0
+        sleep 0.1
+      done
+      fail "$name: swarm-view did not start serving (see $work/$name.out)"
+    }
+    start_view secure_view --secure "$keys"
+    start_view plain_view
+    # The world waits for one reader of the ground truth: only the secure view can match.
+    SWARM_BIN_DIR=$bin "$root/launch/run_mission.sh" "$scenario" --domain "$domain" --secure "$keys" --out "$work/dds" \
+      --pace 0.002 --wait-observers 1 --quiet
+    rc=$?
+    ((rc == 0)) || fail "run_mission.sh --secure exited with $rc (see $work/dds/world.log)"
+    grep -q "observer(s) matched" "$work/dds/world.log" || fail "the world did not see the secure view"
+    for v in secure_view plain_view; do
+      python3 - "$work/$v.url.json" "$work/$v.json" <<'EOF' || fail "$v: no answer from its server"
+import json, sys, urllib.request
+base = json.load(open(sys.argv[1]))["url"].rstrip("/")
+info = json.load(urllib.request.urlopen(base + "/api/info", timeout=5))
+grid = None
+if info["last"] >= 0:
+    grid = json.load(urllib.request.urlopen(f"{base}/api/step?k={info['last']}&uav=2&layer=uncertainty", timeout=5))
+json.dump({"info": info, "step": grid}, open(sys.argv[2], "w"))
+EOF
+    done
+    python3 - "$work/secure_view.json" "$work/plain_view.json" "$work/dds/summary.json" <<'EOF' || fail "the views saw other than expected"
+import json, sys
+secure, plain, summary = (json.load(open(f)) for f in sys.argv[1:4])
+last = summary["steps"] - 1
+s = secure["info"]
+print(f"secure view: steps {s['steps']} ({s['first']}..{s['last']}), done {s['done']}, maps from {s['maps_from']}; "
+      f"mission's last step {last}")
+print(f"plain view: steps {plain['info']['steps']}, source {plain['info']['source']!r}")
+ok = s["done"] and s["first"] == 0 and s["last"] == last and s["team_size"] == 4 and s["maps_from"] >= 0
+ok &= secure["step"] is not None and secure["step"].get("grid") is not None
+ok &= plain["info"]["steps"] == 0 and plain["info"]["last"] == -1 and "waiting" in plain["info"]["source"]
+sys.exit(0 if ok else 1)
+EOF
+    for v in secure_view plain_view; do
+      pid_var=${v}_pid
+      kill -TERM "${!pid_var}"
+      wait "${!pid_var}"
+      rc=$?
+      ((rc == 130)) || fail "$v stopped with exit code $rc, expected 130 (see $work/$v.out)"
+    done
+    "$sim" "$scenario" --out "$work/sim" --quiet || fail "swarm-sim failed"
+    "$here/../compare_runs.sh" "$work/dds" "$work/sim" || fail "the observed secure run differs from swarm-sim"
+    # the view checks its credentials like every process: a wrong one is exit 2 naming the file
+    out=$("$bin/view/swarm-view" --domain "$domain" --port 0 --secure "$work/nowhere" 2>&1)
+    rc=$?
+    echo "view with a missing credentials folder: exit $rc: $out"
+    ((rc == 2)) && [[ $out == *"$work/nowhere"* ]] || fail "swarm-view --secure with no credentials: exit $rc"
+    ;;
   credentials)
     agent=$bin/agent/swarm-agent
     # expect_refused LABEL FILE_NAMED WORDS KEYS_DIR: swarm-agent --id 2 exits 2 naming the file
@@ -217,6 +282,6 @@ EOF
     ;;
   *) fail "unknown case $case_" ;;
 esac
-left=$(pgrep -f -- "swarm-(agent|world|spoof) .*--domain $domain( |\$)" || true)
+left=$(pgrep -f -- "swarm-(agent|world|spoof|view) .*--domain $domain( |\$)" || true)
 [[ -z $left ]] || fail "processes left behind on domain $domain: $(ps -o pid=,args= -p $left | tr '\n' ';')"
 echo PASS
