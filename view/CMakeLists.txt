@@ -16,11 +16,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(Threads REQUIRED)
 
-add_library(swarm_view feed.cpp server.cpp assembler.cpp view_recorder.cpp ${_page_cpp})
+add_library(swarm_view feed.cpp server.cpp assembler.cpp view_recorder.cpp replay_source.cpp ${_page_cpp})
 add_library(swarm::view ALIAS swarm_view)
 target_include_directories(swarm_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarm_view PUBLIC swarm::record swarm::world Threads::Threads PkgConfig::HTTPLIB PRIVATE nlohmann_json::nlohmann_json)
 
-# swarm-view: the DDS observer and the replay (docs/VIEW.md).
-add_executable(swarm-view view_main.cpp)
-target_link_libraries(swarm-view PRIVATE swarm::view swarm::dds swarm::process CLI11::CLI11 spdlog::spdlog fmt::fmt)
+# swarm-view: the DDS observer and the replay, in the browser or onto DDS (docs/VIEW.md).
+add_executable(swarm-view view_main.cpp replay_dds.cpp)
+target_link_libraries(swarm-view PRIVATE swarm::view swarm::dds swarm::process CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)

@@ -15,6 +15,12 @@ void FrameAssembler::on_command(AgentOutput&& out) {
   commands_[step][id] = std::move(out);
 }
 
+void FrameAssembler::on_maps(std::uint32_t step, int agent, std::vector<Pose>&& planned, RecordedMaps&& maps) {
+  if (static_cast<std::int64_t>(step) <= emitted_) return;
+  maps.id = agent;
+  replayed_[step][agent] = {std::move(planned), std::move(maps)};
+}
+
 void FrameAssembler::on_truth(StepRecord&& rec, std::vector<TargetState>&& targets) {
   const std::uint32_t step = rec.metrics.step;
   if (static_cast<std::int64_t>(step) <= emitted_) return;
@@ -28,15 +34,19 @@ std::vector<RecordFrame> FrameAssembler::take_frames(bool flush) {
     const std::uint32_t step = it->first;
     const auto& [rec, targets] = it->second;
     const auto cmds = commands_.find(step);
+    const auto reps = replayed_.find(step);
     bool complete = true;
     for (const auto& row : rec.trajectory)
-      if (cmds == commands_.end() || !cmds->second.count(row.agent)) complete = false;
+      if ((cmds == commands_.end() || !cmds->second.count(row.agent)) &&
+          (reps == replayed_.end() || !reps->second.count(row.agent)))
+        complete = false;
     const bool overtaken = truths_.rbegin()->first >= step + 2;
     if (!complete && !overtaken && !flush) break;
     out.push_back(frame(rec, targets));
     emitted_ = step;
     truths_.erase(it);
     commands_.erase(commands_.begin(), commands_.upper_bound(step));
+    replayed_.erase(replayed_.begin(), replayed_.upper_bound(step));
   }
   return out;
 }
@@ -55,6 +65,12 @@ RecordFrame FrameAssembler::frame(const StepRecord& rec, const std::vector<Targe
     const auto c = cmds->second.find(id);
     return c == cmds->second.end() ? nullptr : &c->second;
   };
+  const auto reps = replayed_.find(f.step);
+  auto replayed_of = [&](int id) -> const Replayed* {
+    if (reps == replayed_.end()) return nullptr;
+    const auto r = reps->second.find(id);
+    return r == reps->second.end() ? nullptr : &r->second;
+  };
   for (const auto& row : rec.trajectory) {
     RecordedUav u;
     u.id = row.agent;
@@ -62,7 +78,8 @@ RecordFrame FrameAssembler::frame(const StepRecord& rec, const std::vector<Targe
     u.pose = row.pose;
     u.position = grid_.centre(row.pose.cell);
     u.fov_radius_m = cfg_.sensor.radius_m;
-    if (const AgentOutput* c = command_of(row.agent)) u.planned = c->command.planned;
+    if (const Replayed* r = replayed_of(row.agent)) u.planned = r->planned;
+    else if (const AgentOutput* c = command_of(row.agent)) u.planned = c->command.planned;
     f.uavs.push_back(std::move(u));
   }
   for (const auto& t : targets) f.targets.push_back({t.id, t.cell, t.detected, t.confirmed});
@@ -70,6 +87,12 @@ RecordFrame FrameAssembler::frame(const StepRecord& rec, const std::vector<Targe
   f.maintained_links.assign(rec.maintained_edges.begin(), rec.maintained_edges.end());
   const std::size_t cells = static_cast<std::size_t>(grid_.cell_count());
   for (const auto& row : rec.trajectory) {
+    if (const Replayed* rep = replayed_of(row.agent)) {  // as recorded
+      if (!rep->maps.probability.empty() || !rep->maps.uncertainty.empty() || !rep->maps.pheromone.empty() ||
+          !rep->maps.revisit.empty())
+        f.maps.push_back(rep->maps);
+      continue;
+    }
     const AgentOutput* c = command_of(row.agent);
     if (!c || c->telemetry.q.size() != cells) continue;
     const auto& m = c->telemetry;

@@ -22,11 +22,14 @@ class FrameAssembler {
 
   /// A command of the mission (any agent, any step; late ones are dropped).
   void on_command(AgentOutput&& out);
+  /// A UAV's recorded plan and maps of a step (swarm/maps, published by `swarm replay
+  /// --dds`): taken as they are, in place of that UAV's command.
+  void on_maps(std::uint32_t step, int agent, std::vector<Pose>&& planned, RecordedMaps&& maps);
   /// The ground truth of a step (its StepRecord as the world published it: metrics,
   /// trajectory rows, links, maintained links) and the targets' states.
   void on_truth(StepRecord&& rec, std::vector<TargetState>&& targets);
   /// The frames complete by now, in step order: a step's frame is complete when every
-  /// UAV of its trajectory sent its command, or once the truth of a step two later
+  /// UAV of its trajectory sent its command (or its maps sample), or once the truth of a step two later
   /// arrived (a command that never came: the frame goes without that UAV's maps).
   /// `flush`: everything pending (the mission ended).
   std::vector<RecordFrame> take_frames(bool flush = false);
@@ -38,6 +41,11 @@ class FrameAssembler {
   Grid grid_;
   std::int64_t emitted_ = -1;  // the last step whose frame was taken
   std::map<std::uint32_t, std::map<int, AgentOutput>> commands_;  // step -> agent -> output
+  struct Replayed {
+    std::vector<Pose> planned;
+    RecordedMaps maps;
+  };
+  std::map<std::uint32_t, std::map<int, Replayed>> replayed_;  // step -> agent -> swarm/maps sample
   std::map<std::uint32_t, std::pair<StepRecord, std::vector<TargetState>>> truths_;
 };
 

@@ -1,9 +1,12 @@
 // swarm-view: the live view in the browser (docs/VIEW.md).
 //   swarm-view [--domain D] [--world-id ID]      a passive DDS observer of a distributed run
 //   swarm-view --replay RUN_FOLDER [--speed X]   plays recording.mcap back (pause, step, seek)
+//   swarm-view --replay RUN_FOLDER --dds [--domain D] [--speed X]   ... onto DDS instead, as a
+//                                                world publishes it live (replay_dds.hpp)
 // Both serve the page on http://127.0.0.1:PORT/ until SIGINT/SIGTERM. The observer only
 // reads (swarm/mission, swarm/status, swarm/ground_truth, swarm/command): it writes
 // nothing, so starting or stopping it never changes the mission (integration.view.*).
+// It reads the maps of a replay from swarm/maps (docs/DDS.md "Replay onto DDS").
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -20,7 +23,9 @@
 #include "encode.hpp"
 #include "feed.hpp"
 #include "mcap_reader.hpp"
+#include "mcap_recorder.hpp"
 #include "process.hpp"
+#include "replay_dds.hpp"
 #include "run_options.hpp"
 #include "server.hpp"
 #include "view_recorder.hpp"
@@ -44,10 +49,13 @@ struct Options {
   int domain = -1;
   std::string world_id;
   std::size_t keep_maps = 300;
+  std::string record;  // observe: write the frames seen into this MCAP file
   // replay
   std::string replay;
   double speed = 1;
   bool paused = false;
+  bool dds = false;  // replay onto DDS instead of the browser
+  int wait_observers = 0;
 };
 
 /// Stops the process's wait on SIGINT/SIGTERM.
@@ -171,6 +179,7 @@ using MissionReader = wire::Reader<idl::MissionAnnouncement, idl::MissionAnnounc
 using StatusReader = wire::Reader<idl::Status, idl::StatusPubSubType>;
 using TruthReader = wire::Reader<idl::GroundTruth, idl::GroundTruthPubSubType>;
 using CommandReader = wire::Reader<idl::Command, idl::CommandPubSubType>;
+using MapsReader = wire::Reader<idl::UavMaps, idl::UavMapsPubSubType>;
 
 /// Read-only entities on one mission: the state arrives from DDS threads, the frames go
 /// to the feed from here (under m_).
@@ -214,12 +223,23 @@ class Observer {
     feed_.reset(sv::view_info(cfg, "live", "domain " + std::to_string(node_.domain()) + ", world " + world_id_));
     if (!opt_.quiet) std::cerr << "swarm-view: following world " << world_id_ << " (mission " << m.mission_hash() << ")\n";
     node_.set_bounds(swarm::bounds_of(cfg));
+    if (!opt_.record.empty())
+      recorder_ = std::make_unique<swarm::McapRecorder>(
+          opt_.record, layout_,
+          swarm::RecordingInfo{m.mission_hash(), swarm::build_info().version, cfg.recording.every_steps});
     const std::string part = wire::mission_partition(world_id_);
     status_r_ = std::make_unique<StatusReader>(node_, wire::topic::kStatus, wire::profile::kStateReader, part,
         [this](idl::Status&& s, const auto&) {
           std::lock_guard<std::mutex> l(m_);
           if (s.agent() != 0 || s.world_id() != world_id_ || s.state() != "DONE") return;
           done_ = true;
+          drain();
+        });
+    maps_r_ = std::make_unique<MapsReader>(node_, wire::topic::kMaps, wire::profile::kStepReader, part,
+        [this](idl::UavMaps&& m, const auto&) {
+          auto s = wire::from_idl(std::move(m));
+          std::lock_guard<std::mutex> l(m_);
+          assembler_->on_maps(s.step, s.maps.id, std::move(s.planned), std::move(s.maps));
           drain();
         });
     command_r_ = std::make_unique<CommandReader>(node_, wire::topic::kCommand, wire::profile::kStepReader, part,
@@ -239,8 +259,14 @@ class Observer {
   }
 
   void drain() {  // under m_
-    for (auto& f : assembler_->take_frames(done_)) feed_.push(f.step, swarm::encode_frame(f, layout_));
-    if (done_) feed_.finish();
+    for (auto& f : assembler_->take_frames(done_)) {
+      if (recorder_) recorder_->write(f);
+      feed_.push(f.step, swarm::encode_frame(f, layout_));
+    }
+    if (done_) {
+      feed_.finish();
+      if (recorder_) recorder_->close();
+    }
   }
 
   const Options& opt_;
@@ -251,11 +277,13 @@ class Observer {
   std::string world_id_;
   swarm::RecordLayout layout_;
   std::optional<sv::FrameAssembler> assembler_;
+  std::unique_ptr<swarm::McapRecorder> recorder_;  // --record
   wire::Participant node_;
   MissionReader mission_r_;
   std::unique_ptr<StatusReader> status_r_;
   std::unique_ptr<CommandReader> command_r_;
   std::unique_ptr<TruthReader> truth_r_;
+  std::unique_ptr<MapsReader> maps_r_;
 };
 
 int observe(const Options& opt, Stopper& stopper) {
@@ -308,17 +336,48 @@ int main(int argc, char** argv) {
   app.add_option("--domain", opt.domain, "observe: DDS domain id (default $SWARM_DOMAIN_ID, else 42)");
   app.add_option("--world-id", opt.world_id, "observe: the world to follow (default: the first mission announced)");
   app.add_option("--keep-maps", opt.keep_maps, "observe: keep the maps of this many latest steps (0: all; default 300)");
+  app.add_option("--record", opt.record,
+                 "observe: also write the frames shown into this MCAP file (the layout of recording.mcap; "
+                 "/links empty: the ground truth carries no link statistics)");
   auto* rep = app.add_option("--replay", opt.replay, "replay the recording.mcap of this run folder");
-  app.add_option("--speed", opt.speed, "replay: recorded seconds per second of wall clock (default 1)")->needs(rep);
-  app.add_flag("--paused", opt.paused, "replay: start paused at the first step")->needs(rep);
+  app.add_option("--speed", opt.speed,
+                 "replay: recorded seconds per second of wall clock (default 1; with --dds, 0: as fast as possible)")
+      ->needs(rep);
+  auto* paused = app.add_flag("--paused", opt.paused, "replay: start paused at the first step")->needs(rep);
+  auto* dds = app.add_flag("--dds", opt.dds,
+                           "replay: publish the recording onto DDS (swarm/mission, swarm/status, swarm/ground_truth, "
+                           "swarm/maps) instead of serving the page; --domain and --world-id then name where")
+                  ->needs(rep)->excludes(paused);
+  app.add_option("--wait-observers", opt.wait_observers,
+                 "replay --dds: before the first step, wait up to 60 s for this many ground-truth readers")
+      ->needs(dds);
   CLI11_PARSE_OR_BAD_INPUT(app, argc, argv);
-  if (!opt.replay.empty() && (opt.domain >= 0 || !opt.world_id.empty())) {
-    std::cerr << "swarm-view: error: --replay plays a file; --domain and --world-id are for observing a live run\n";
+  if (!opt.replay.empty() && !opt.dds && (opt.domain >= 0 || !opt.world_id.empty())) {
+    std::cerr << "swarm-view: error: --replay plays a file in the browser; --domain and --world-id are for observing "
+                 "a live run, or for --replay with --dds\n";
+    return swarm::kExitBadInput;
+  }
+  if (!opt.record.empty() && !opt.replay.empty()) {
+    std::cerr << "swarm-view: error: --record writes what an observer sees; with --replay the run folder already "
+                 "holds recording.mcap\n";
     return swarm::kExitBadInput;
   }
   Stopper stopper;
   swarm::dds::SignalWatcher signals([&](int) { stopper.request(); });
   try {
+    if (opt.dds) {
+      sv::ReplayDdsOptions ro;
+      ro.dir = opt.replay;
+      ro.domain = opt.domain;
+      ro.world_id = opt.world_id;
+      ro.speed = opt.speed;
+      ro.wait_observers = opt.wait_observers;
+      ro.quiet = opt.quiet;
+      return sv::replay_onto_dds(ro, [&](double t) {
+        std::unique_lock<std::mutex> l(stopper.m);
+        return !stopper.cv.wait_until(l, swarm::at_s(t), [&] { return stopper.stop; });
+      });
+    }
     return opt.replay.empty() ? observe(opt, stopper) : replay(opt, stopper);
   } catch (const std::exception& e) {
     std::cerr << "swarm-view: error: " << e.what() << "\n";

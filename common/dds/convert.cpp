@@ -274,4 +274,30 @@ TruthSample from_idl(const idl::GroundTruth& gt) {
   return out;
 }
 
+idl::UavMaps to_idl(MapsSample&& s) {
+  idl::UavMaps o;
+  o.step(s.step);
+  o.agent(static_cast<std::uint32_t>(s.maps.id));
+  o.planned().reserve(s.planned.size());
+  for (const auto& p : s.planned) o.planned().push_back(to_idl(p));
+  o.probability(std::move(s.maps.probability));
+  o.uncertainty(std::move(s.maps.uncertainty));
+  o.pheromone(std::move(s.maps.pheromone));
+  o.revisit(std::move(s.maps.revisit));
+  return o;
+}
+
+MapsSample from_idl(idl::UavMaps&& m) {
+  MapsSample s;
+  s.step = m.step();
+  s.maps.id = static_cast<int>(m.agent());
+  s.planned.reserve(m.planned().size());
+  for (const auto& p : m.planned()) s.planned.push_back(from_idl(p));
+  s.maps.probability = std::move(m.probability());
+  s.maps.uncertainty = std::move(m.uncertainty());
+  s.maps.pheromone = std::move(m.pheromone());
+  s.maps.revisit = std::move(m.revisit());
+  return s;
+}
+
 }  // namespace swarm::dds

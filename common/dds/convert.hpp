@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "frame.hpp"
 #include "lockstep.hpp"
 #include "swarm/messages.hpp"
 #include "swarm/protocol.hpp"
@@ -48,6 +49,16 @@ struct TruthSample {
   std::vector<TargetState> targets;
 };
 TruthSample from_idl(const idl::GroundTruth& gt);
+
+/// swarm/maps (`swarm replay --dds`, docs/DDS.md "Replay onto DDS"): one UAV's plan and
+/// recorded map layers at one step.
+struct MapsSample {
+  std::uint32_t step = 0;
+  std::vector<Pose> planned;
+  RecordedMaps maps;  ///< maps.id is the agent
+};
+idl::UavMaps to_idl(MapsSample&& s);
+MapsSample from_idl(idl::UavMaps&& m);
 
 /// Copies for callers that keep the original (tests, the spoofing tool).
 template <class T>

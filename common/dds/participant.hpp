@@ -55,6 +55,7 @@ inline constexpr const char* kCommand = "swarm/command";
 inline constexpr const char* kGroundTruth = "swarm/ground_truth";
 inline constexpr const char* kMission = "swarm/mission";
 inline constexpr const char* kStatus = "swarm/status";
+inline constexpr const char* kMaps = "swarm/maps";  ///< recorded plans and maps: `swarm replay --dds` only
 std::string sensor(int agent_id);  ///< swarm/uav/<id>/sensor
 std::string inbox(int agent_id);   ///< swarm/uav/<id>/inbox
 }  // namespace topic

@@ -219,6 +219,12 @@ template <class V> void ground_truth(V& v, const MessageBounds& b) {
   v.array(b.team * (b.team - (b.team > 0 ? 1 : 0)) / 2, 8, 4);  // maintained_links: a subset of links
 }
 
+template <class V> void uav_maps(V& v, const MessageBounds& b) {
+  v.fixed(8, 4);              // step, agent
+  v.array(b.horizon, 12, 4);  // planned
+  for (int layer = 0; layer < 4; ++layer) v.array(b.cells, 4, 4);  // probability, uncertainty, pheromone, revisit
+}
+
 template <class F>
 RejectReason check(const std::uint8_t* data, std::size_t size, F&& visit) {
   Walker w(data, size);
@@ -253,6 +259,7 @@ SWARM_WIRE_TYPE(MapSample, map_sample)
 SWARM_WIRE_TYPE(MissionAnnouncement, mission)
 SWARM_WIRE_TYPE(Status, status)
 SWARM_WIRE_TYPE(GroundTruth, ground_truth)
+SWARM_WIRE_TYPE(UavMaps, uav_maps)
 #undef SWARM_WIRE_TYPE
 
 }  // namespace swarm::dds

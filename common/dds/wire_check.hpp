@@ -45,6 +45,7 @@ SWARM_WIRE_TYPE(MapSample)
 SWARM_WIRE_TYPE(MissionAnnouncement)
 SWARM_WIRE_TYPE(Status)
 SWARM_WIRE_TYPE(GroundTruth)
+SWARM_WIRE_TYPE(UavMaps)
 #undef SWARM_WIRE_TYPE
 
 }  // namespace swarm::dds

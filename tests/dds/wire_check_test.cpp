@@ -79,6 +79,15 @@ idl::MapSample full_map(const MessageBounds& b) {
   m.q().assign(b.cells, 1.0f);
   return m;
 }
+idl::UavMaps full_uav_maps(const MessageBounds& b) {
+  idl::UavMaps m;
+  m.planned().resize(b.horizon);
+  m.probability().assign(b.cells, 0.5f);
+  m.uncertainty().assign(b.cells, 1.0f);
+  m.pheromone().assign(b.cells, 2.0f);
+  m.revisit().assign(b.cells, 1.0f);
+  return m;
+}
 idl::MissionAnnouncement full_mission(const MessageBounds&) {
   idl::MissionAnnouncement m;
   m.config_yaml(text(kMaxMissionTextBytes));
@@ -192,6 +201,11 @@ TEST(WireCheck, EveryTypeAtItsBoundsOverThemTruncatedAndCorrupted) {
       {[](idl::GroundTruth& g) { g.poses().emplace_back(); }, [](idl::GroundTruth& g) { g.targets().emplace_back(); },
        [](idl::GroundTruth& g) { g.links().emplace_back(); },
        [](idl::GroundTruth& g) { g.maintained_links().emplace_back(); }}});
+  check_type(Case<idl::UavMaps, idl::UavMapsPubSubType>{
+      full_uav_maps,
+      {[](idl::UavMaps& m) { m.planned().emplace_back(); }, [](idl::UavMaps& m) { m.probability().push_back(0); },
+       [](idl::UavMaps& m) { m.uncertainty().push_back(0); }, [](idl::UavMaps& m) { m.pheromone().push_back(0); },
+       [](idl::UavMaps& m) { m.revisit().push_back(0); }}});
 }
 
 /// The sample of the independent test: a few bytes claiming 10^7 shares.
