@@ -190,6 +190,25 @@ TEST(Convert, MissionAnnouncementRoundTrip) {
   EXPECT_EQ(back.mission_hash, m.mission_hash);
 }
 
+TEST(Convert, UavMapsRoundTripKeepsThePlanAndEveryLayerBitForBit) {
+  MapsSample m;
+  m.step = 41;
+  m.maps.id = 3;
+  m.planned = {{{4, 5}, 2}, {{5, 5}, 1}};
+  m.maps.probability = {0.1f, std::numeric_limits<float>::denorm_min(), 0.9999999f};
+  m.maps.uncertainty = {1.0f, 0.3f, 1e-30f};
+  m.maps.revisit = {0.0f, 1.0f, 1.0f};  // pheromone not recorded: empty
+  const MapsSample copy = m;
+  const MapsSample back = from_idl(to_idl(MapsSample(m)));
+  EXPECT_EQ(back.step, 41u);
+  EXPECT_EQ(back.maps.id, 3);
+  EXPECT_EQ(back.planned, copy.planned);
+  EXPECT_TRUE(same_bits(back.maps.probability, copy.maps.probability));
+  EXPECT_TRUE(same_bits(back.maps.uncertainty, copy.maps.uncertainty));
+  EXPECT_TRUE(back.maps.pheromone.empty());
+  EXPECT_TRUE(same_bits(back.maps.revisit, copy.maps.revisit));
+}
+
 TEST(Convert, GroundTruthTakesPosesEdgesMetricsAndTargetsFromTheStep) {
   StepRecord rec;
   rec.metrics.step = 12;

@@ -21,3 +21,22 @@ set_tests_properties(integration.view.start_stop integration.view.browser PROPER
   TIMEOUT 90
   LABELS "integration;view"
   ENVIRONMENT "${_view_env}")
+
+# swarm replay --dds (domains 205, 206): a swarm-sim recording replayed onto DDS while
+# swarm-view --record observes it: every message it rebuilt equals the file's, its poses
+# and metrics the CSVs (replay_dds_check.py); SIGINT mid-replay: exit 130, nothing left.
+foreach(_mode equivalence interrupt)
+  if(_mode STREQUAL "equivalence")
+    set(_domain 205)
+  else()
+    set(_domain 206)
+  endif()
+  add_test(NAME integration.replay_dds.${_mode}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_dds_test.sh ${CMAKE_BINARY_DIR} $<TARGET_FILE:swarm-sim>
+            ${PROJECT_SOURCE_DIR}/launch/scenarios/scenario1.yaml ${_domain} ${CMAKE_CURRENT_BINARY_DIR}/replay_dds_${_mode}
+            ${_mode})
+  set_tests_properties(integration.replay_dds.${_mode} PROPERTIES
+    TIMEOUT 90
+    LABELS "integration;view"
+    ENVIRONMENT "${_view_env}")
+endforeach()
