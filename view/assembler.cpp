@@ -18,6 +18,7 @@ void FrameAssembler::on_command(AgentOutput&& out) {
 void FrameAssembler::on_maps(std::uint32_t step, int agent, std::vector<Pose>&& planned, RecordedMaps&& maps) {
   if (static_cast<std::int64_t>(step) <= emitted_) return;
   maps.id = agent;
+  replay_ = true;
   replayed_[step][agent] = {std::move(planned), std::move(maps)};
 }
 
@@ -40,7 +41,7 @@ std::vector<RecordFrame> FrameAssembler::take_frames(bool flush) {
       if ((cmds == commands_.end() || !cmds->second.count(row.agent)) &&
           (reps == replayed_.end() || !reps->second.count(row.agent)))
         complete = false;
-    const bool overtaken = truths_.rbegin()->first >= step + 2;
+    const bool overtaken = truths_.rbegin()->first >= step + (replay_ ? kReplayOvertakeSteps : kOvertakeSteps);
     if (!complete && !overtaken && !flush) break;
     out.push_back(frame(rec, targets));
     emitted_ = step;

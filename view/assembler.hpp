@@ -18,6 +18,14 @@ namespace swarm::view {
 
 class FrameAssembler {
  public:
+  /// A frame whose commands are missing goes without them once the truth of this many
+  /// steps later arrived (a LOST or late agent: its command may never come)...
+  static constexpr std::uint32_t kOvertakeSteps = 2;
+  /// ... and this many once the mission's maps come on swarm/maps (a replay publishes a
+  /// sample for every UAV of every step, before the truth, but the large samples can be
+  /// delivered after later small truths: a missing one is late, not lost).
+  static constexpr std::uint32_t kReplayOvertakeSteps = 32;
+
   explicit FrameAssembler(const MissionConfig& cfg);
 
   /// A command of the mission (any agent, any step; late ones are dropped).
@@ -29,8 +37,9 @@ class FrameAssembler {
   /// trajectory rows, links, maintained links) and the targets' states.
   void on_truth(StepRecord&& rec, std::vector<TargetState>&& targets);
   /// The frames complete by now, in step order: a step's frame is complete when every
-  /// UAV of its trajectory sent its command (or its maps sample), or once the truth of a step two later
-  /// arrived (a command that never came: the frame goes without that UAV's maps).
+  /// UAV of its trajectory sent its command (or its maps sample), or once the truth of a
+  /// step kOvertakeSteps (kReplayOvertakeSteps) later arrived (the frame goes without the
+  /// maps that did not come).
   /// `flush`: everything pending (the mission ended).
   std::vector<RecordFrame> take_frames(bool flush = false);
 
@@ -40,6 +49,7 @@ class FrameAssembler {
   MissionConfig cfg_;
   Grid grid_;
   std::int64_t emitted_ = -1;  // the last step whose frame was taken
+  bool replay_ = false;        // a swarm/maps sample was seen
   std::map<std::uint32_t, std::map<int, AgentOutput>> commands_;  // step -> agent -> output
   struct Replayed {
     std::vector<Pose> planned;

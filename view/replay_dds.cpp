@@ -34,7 +34,10 @@ namespace idl = swarm::idl;
 constexpr std::uint32_t kBatchSteps = 8;
 // Every this many steps, wait until the matched readers acknowledged what was written:
 // the truth writer keeps the last 16 steps and the maps writer 64 samples (swarm_qos.xml),
-// so an unpaced replay never replaces a sample a reader has not received yet.
+// so an unpaced replay never replaces a sample a reader has not received yet, and the
+// maps (tens of KB, fragmented) are never more than this many steps behind the small
+// truths (FrameAssembler::kReplayOvertakeSteps). Waiting per step costs a heartbeat
+// round trip each (~0.1 s a step measured).
 constexpr std::uint32_t kAckEverySteps = 8;
 constexpr double kAckTimeoutS = 5;
 
@@ -65,7 +68,11 @@ int replay_onto_dds(const ReplayDdsOptions& opt, const std::function<bool(double
     return bad_input("no recording.mcap in '" + dir.string() + "' (the run had recording.enabled=false, or is not a run folder)");
   if (!fs::is_regular_file(dir / "config.yaml"))
     return bad_input("--dds: no config.yaml in '" + dir.string() + "' (the mission to announce on swarm/mission)");
-  if (!(opt.speed >= 0)) return bad_input("--speed " + std::to_string(opt.speed) + ": must be >= 0 with --dds (0: as fast as possible)");
+  if (!(opt.speed >= 0)) {
+    std::ostringstream v;
+    v << opt.speed;
+    return bad_input("--speed " + v.str() + ": must be >= 0 with --dds (0: as fast as possible)");
+  }
   if (opt.wait_observers < 0) return bad_input("--wait-observers " + std::to_string(opt.wait_observers) + ": must be >= 0");
 
   std::optional<mcap::Reader> reader;

@@ -93,3 +93,30 @@ TEST(FrameAssembler, AMissingCommandWaitsTwoStepsThenTheFrameGoesWithoutItsMaps)
   EXPECT_EQ(frames[1].step, 5u);
   EXPECT_TRUE(frames[1].maps.empty());
 }
+
+TEST(FrameAssembler, ReplayedMapsStandInForCommandsAndAreWaitedForLonger) {
+  const auto cfg = mission();
+  const std::size_t cells = static_cast<std::size_t>(cfg.grid.cells_x * cfg.grid.cells_y);
+  swarm::view::FrameAssembler a(cfg);
+  swarm::RecordedMaps m;
+  m.probability.assign(cells, 0.25f);
+  m.uncertainty.assign(cells, 0.75f);
+  a.on_maps(3, 1, {{{7, 7}, 2}}, swarm::RecordedMaps(m));
+  for (std::uint32_t k = 3; k < 3 + swarm::view::FrameAssembler::kReplayOvertakeSteps; ++k) a.on_truth(truth(k, {1, 2}), {});
+  EXPECT_TRUE(a.take_frames().empty()) << "UAV 2's maps of step 3 are late, not lost: the frame waits";
+  a.on_maps(3, 2, {}, swarm::RecordedMaps(m));
+  auto frames = a.take_frames();
+  ASSERT_EQ(frames.size(), 1u);
+  ASSERT_EQ(frames[0].maps.size(), 2u);
+  EXPECT_EQ(frames[0].maps[1].id, 2);
+  EXPECT_EQ(frames[0].maps[0].probability, m.probability) << "as recorded, not recomputed";
+  EXPECT_EQ(frames[0].maps[0].uncertainty, m.uncertainty);
+  ASSERT_EQ(frames[0].uavs[0].planned.size(), 1u);
+  EXPECT_EQ(frames[0].uavs[0].planned[0].cell.m, 7);
+  // Step 4 never gets its maps: it goes once the truth kReplayOvertakeSteps later is in.
+  a.on_truth(truth(4 + swarm::view::FrameAssembler::kReplayOvertakeSteps, {1, 2}), {});
+  frames = a.take_frames();
+  ASSERT_FALSE(frames.empty());
+  EXPECT_EQ(frames[0].step, 4u);
+  EXPECT_TRUE(frames[0].maps.empty());
+}
