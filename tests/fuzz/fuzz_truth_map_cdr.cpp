@@ -1,10 +1,12 @@
-// libFuzzer target: the two IDL types that no protocol layer reads. Each record is a
-// GroundTruth sample (what observers read from swarm/ground_truth) or a MapSample (the
-// round-trip benchmark's payload, tests/integration/ddsping_main.cpp) as CDR bytes; they go
+// libFuzzer target: the IDL types that no protocol layer reads. Each record is a
+// GroundTruth sample (what observers read from swarm/ground_truth), a MapSample (the
+// round-trip benchmark's payload, tests/integration/ddsping_main.cpp) or a UavMaps (what
+// observers read from swarm/maps, written by swarm replay --dds) as CDR bytes; they go
 // through the type support every topic registers (BoundedType: check_cdr against the
 // bounds, then the generated decode), under the seed mission's bounds or the config limits
 // (`from` picks). Whatever is accepted must be within the bounds, re-serialize into at
 // most max_cdr_size bytes (the readers' payload size) and decode again to the same bytes.
+#include <cmath>
 #include <cstdlib>
 
 #include "dds/convert.hpp"
@@ -16,7 +18,7 @@ namespace {
 using namespace swarm;
 namespace idl = swarm::idl;
 
-enum Kind : std::uint8_t { kTruth = 0, kMap = 1, kKinds = 2 };
+enum Kind : std::uint8_t { kTruth = 0, kMap = 1, kUavMaps = 2, kKinds = 3 };
 
 void write_seeds(const std::string& dir);
 
@@ -25,6 +27,10 @@ bool within(const idl::GroundTruth& g, const MessageBounds& b) {
   return g.poses().size() <= b.team && g.targets().size() <= b.targets && g.links().size() <= edges;
 }
 bool within(const idl::MapSample& m, const MessageBounds& b) { return m.q().size() <= b.cells; }
+bool within(const idl::UavMaps& m, const MessageBounds& b) {
+  return m.planned().size() <= b.horizon && m.probability().size() <= b.cells && m.uncertainty().size() <= b.cells &&
+         m.pheromone().size() <= b.cells && m.revisit().size() <= b.cells;
+}
 
 template <class T, class PST>
 std::vector<std::uint8_t> serialize(const T& sample) {
@@ -65,6 +71,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (auto m = fuzz::deserialize<idl::MapSample, idl::MapSamplePubSubType>(r, bounds))
           round_trip<idl::MapSample, idl::MapSamplePubSubType>(*m, bounds);
         break;
+      case kUavMaps:
+        if (auto m = fuzz::deserialize<idl::UavMaps, idl::UavMapsPubSubType>(r, bounds))
+          round_trip<idl::UavMaps, idl::UavMapsPubSubType>(*m, bounds);
+        break;
     }
   }
   return 0;
@@ -88,6 +98,13 @@ void write_seeds(const std::string& dir) {
   fuzz::append_sample<idl::MapSample, idl::MapSamplePubSubType>(map, kMap, 0, sample);
   fuzz::append_sample<idl::MapSample, idl::MapSamplePubSubType>(map, kMap, 1, sample);
   fuzz::write_seed(dir, "map_sample", map);
+  std::vector<std::uint8_t> uav_maps;  // agent 1's plan and fused map of step 0 as probability
+  dds::MapsSample ms;
+  ms.maps.id = 1;
+  ms.planned = m.steps[0].commands[0].command.planned;
+  for (const float q : cmd.q()) ms.maps.probability.push_back(1 / (1 + std::exp(q)));
+  fuzz::append_sample<idl::UavMaps, idl::UavMapsPubSubType>(uav_maps, kUavMaps, 0, dds::to_idl(std::move(ms)));
+  fuzz::write_seed(dir, "uav_maps", uav_maps);
 }
 
 }  // namespace
