@@ -223,10 +223,15 @@ class Observer {
     feed_.reset(sv::view_info(cfg, "live", "domain " + std::to_string(node_.domain()) + ", world " + world_id_));
     if (!opt_.quiet) std::cerr << "swarm-view: following world " << world_id_ << " (mission " << m.mission_hash() << ")\n";
     node_.set_bounds(swarm::bounds_of(cfg));
-    if (!opt_.record.empty())
-      recorder_ = std::make_unique<swarm::McapRecorder>(
-          opt_.record, layout_,
-          swarm::RecordingInfo{m.mission_hash(), swarm::build_info().version, cfg.recording.every_steps});
+    if (!opt_.record.empty()) {
+      try {
+        recorder_ = std::make_unique<swarm::McapRecorder>(
+            opt_.record, layout_,
+            swarm::RecordingInfo{m.mission_hash(), swarm::build_info().version, cfg.recording.every_steps});
+      } catch (const std::exception& e) {
+        std::cerr << "swarm-view: error: --record " << opt_.record << ": " << e.what() << " (not recording)\n";
+      }
+    }
     const std::string part = wire::mission_partition(world_id_);
     status_r_ = std::make_unique<StatusReader>(node_, wire::topic::kStatus, wire::profile::kStateReader, part,
         [this](idl::Status&& s, const auto&) {
@@ -258,14 +263,25 @@ class Observer {
         });
   }
 
-  void drain() {  // under m_
+  void drain() {  // under m_, from a DDS thread: nothing may throw out of here
     for (auto& f : assembler_->take_frames(done_)) {
-      if (recorder_) recorder_->write(f);
+      record([&] { recorder_->write(f); });
       feed_.push(f.step, swarm::encode_frame(f, layout_));
     }
     if (done_) {
       feed_.finish();
-      if (recorder_) recorder_->close();
+      record([&] { recorder_->close(); });
+    }
+  }
+  /// --record: a failing file (disk full, ...) is reported once and dropped; the view goes on.
+  template <class F>
+  void record(F&& f) {
+    if (!recorder_) return;
+    try {
+      f();
+    } catch (const std::exception& e) {
+      std::cerr << "swarm-view: error: --record " << opt_.record << ": " << e.what() << " (no longer recording)\n";
+      recorder_.reset();
     }
   }
 
