@@ -35,8 +35,9 @@ foreach(_mode equivalence interrupt)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_dds_test.sh ${CMAKE_BINARY_DIR} $<TARGET_FILE:swarm-sim>
             ${PROJECT_SOURCE_DIR}/launch/scenarios/scenario1.yaml ${_domain} ${CMAKE_CURRENT_BINARY_DIR}/replay_dds_${_mode}
             ${_mode})
+  # ~10 s alone; 23-44 s measured at load average 50-80 on the shared 2 cores.
   set_tests_properties(integration.replay_dds.${_mode} PROPERTIES
-    TIMEOUT 90
+    TIMEOUT 180
     LABELS "integration;view"
     ENVIRONMENT "${_view_env}")
 endforeach()
