@@ -51,6 +51,7 @@ swarm/share            mission  agents        world observer
 swarm/uav/{i}/inbox    mission  world         agent observer
 swarm/command          mission  agents        world observer
 swarm/ground_truth     mission  world         observer
+swarm/maps             mission  world         observer
 EOF
 
 dir=""
