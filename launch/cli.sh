@@ -7,6 +7,10 @@
 cli_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cli_scenarios=$cli_root/launch/scenarios
 cli_prog=${cli_prog:-swarm}
+# The discovery swarm run and run_mission.sh use on one host unless --discovery or
+# $SWARM_DISCOVERY says otherwise (docs/DEPLOYMENT.md "Discovery", measured in
+# docs/PERFORMANCE.md "Discovery and start-up"). The executables' own default is simple.
+cli_default_discovery=peers
 
 cli_die() {  # message...: exit 2 (bad input)
   echo "$cli_prog: error: $*" >&2
@@ -47,12 +51,12 @@ resolve_scenario() {
 }
 
 # parse_run_options ARGS...: sets
-#   opt_scenario (resolved file), opt_agents, opt_domain, opt_secure, opt_wait_observers, opt_out, opt_seed, opt_pace,
+#   opt_scenario (resolved file), opt_agents, opt_domain, opt_secure, opt_discovery, opt_wait_observers, opt_out, opt_seed, opt_pace,
 #   opt_realtime (0/1), opt_quiet (0/1), opt_force (0/1), opt_help (0/1), opt_sets (array of KEY=VALUE),
 #   opt_view (0/1), opt_view_port (--view, --view-port: swarm run / swarm sim, docs/VIEW.md)
 # Bad input: "PROG: error: ..." and exit 2.
 parse_run_options() {
-  opt_scenario="" opt_agents="" opt_domain="" opt_secure="" opt_wait_observers="" opt_out="" opt_seed="" opt_pace=""
+  opt_scenario="" opt_agents="" opt_domain="" opt_secure="" opt_discovery="" opt_wait_observers="" opt_out="" opt_seed="" opt_pace=""
   opt_realtime=0 opt_quiet=0 opt_force=0 opt_help=0 opt_view=0 opt_view_port=""
   opt_sets=()
   local scenario_arg=""
@@ -65,6 +69,8 @@ parse_run_options() {
       --domain=*) opt_domain=${1#*=}; shift ;;
       --secure) (($# >= 2)) || cli_die "--secure needs a folder (made by swarm keys)"; opt_secure=$2; shift 2 ;;
       --secure=*) opt_secure=${1#*=}; shift ;;
+      --discovery) (($# >= 2)) || cli_die "--discovery needs simple, peers or server"; opt_discovery=$2; shift 2 ;;
+      --discovery=*) opt_discovery=${1#*=}; shift ;;
       --wait-observers) (($# >= 2)) || cli_die "--wait-observers needs a value"; opt_wait_observers=$2; shift 2 ;;
       --wait-observers=*) opt_wait_observers=${1#*=}; shift ;;
       --out | -o) (($# >= 2)) || cli_die "$1 needs a value"; opt_out=$2; shift 2 ;;
@@ -110,6 +116,10 @@ parse_run_options() {
   if [[ -n $opt_secure ]]; then
     [[ -d $opt_secure ]] || cli_die "--secure '$opt_secure': not a folder (make one with: swarm keys DIR --agents N)"
   fi
+  if [[ -n $opt_discovery ]]; then
+    [[ $opt_discovery == simple || $opt_discovery == peers || $opt_discovery == server ]] ||
+      cli_die "--discovery '$opt_discovery': expected simple, peers or server (docs/DEPLOYMENT.md \"Discovery\")"
+  fi
   if [[ -n $opt_view_port ]]; then
     [[ $opt_view_port =~ ^[0-9]+$ ]] && ((10#$opt_view_port <= 65535)) || cli_die "--view-port '$opt_view_port': expected a TCP port 0..65535"
   fi
@@ -121,6 +131,11 @@ parse_run_options() {
     check_agents_placement
   fi
   return 0
+}
+
+# The discovery of a distributed run: --discovery, else $SWARM_DISCOVERY, else the default.
+run_discovery() {
+  echo "${opt_discovery:-${SWARM_DISCOVERY:-$cli_default_discovery}}"
 }
 
 # --agents N against a fixed table of start poses (team.placement: table, the default):

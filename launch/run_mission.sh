@@ -12,6 +12,10 @@
 #   --domain D      DDS domain id 0..232 (default $SWARM_DOMAIN_ID, else 42)
 #   --secure DIR    DDS Security with the credentials of `swarm keys DIR --agents N`:
 #                   the world uses DIR/world, agent i DIR/agent-<i> (docs/DEPLOYMENT.md)
+#   --discovery M   simple (SIMPLE, multicast), peers (default: the world is every other
+#                   participant's only initial peer, loopback, no multicast) or server
+#                   (the world is the discovery server, loopback); default
+#                   $SWARM_DISCOVERY, else peers (docs/DEPLOYMENT.md "Discovery")
 #   --wait-observers N  the world waits (up to 60 s) for N swarm/ground_truth readers
 #                   before step 0 (observers started alongside miss no step)
 #   --out, -o DIR   run folder (default runs/<name>-seed<seed>-<time>)
@@ -78,6 +82,9 @@ domain_opts=()
 observer_opts=()
 [[ -n $opt_wait_observers ]] && observer_opts=(--wait-observers "$opt_wait_observers")
 quiet=$opt_quiet
+# Every process started from here (and a swarm-view beside) uses it.
+export SWARM_DISCOVERY
+SWARM_DISCOVERY=$(run_discovery)
 
 world_bin=$(find_bin swarm-world world) || exit 1
 agent_bin=$(find_bin swarm-agent agent) || exit 1

@@ -2,7 +2,7 @@
 # two executables' main files, the only code that includes Fast DDS headers.
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)  # credential checks (security.cpp); Fast DDS links it anyway
-add_library(swarm_dds participant.cpp convert.cpp options.cpp oversize.cpp security.cpp signals.cpp wire_check.cpp)
+add_library(swarm_dds participant.cpp convert.cpp discovery.cpp options.cpp oversize.cpp security.cpp signals.cpp wire_check.cpp)
 add_library(swarm::dds ALIAS swarm_dds)
 target_include_directories(swarm_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(swarm_dds PUBLIC swarm::core swarm::world swarm::idl fastrtps fastcdr Threads::Threads PRIVATE CLI11::CLI11 OpenSSL::Crypto)

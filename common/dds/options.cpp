@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 
+#include "discovery.hpp"
 #include "participant.hpp"
 #include "security.hpp"
 #include "swarm/protocol.hpp"
@@ -17,6 +18,10 @@ void add_dds_options(CLI::App& app, DdsOptions& opt, const std::string& world_id
   app.add_option("--secure", opt.secure_dir,
                  "DDS Security: authenticate, encrypt and access-control with this process's credentials in DIR "
                  "(made by `swarm keys DIR --agents N`; default $SWARM_SECURE_DIR, else plain DDS; docs/DEPLOYMENT.md)");
+  app.add_option("--discovery", opt.discovery,
+                 "how participants find each other: simple (multicast, any network), peers (the world as the only "
+                 "initial peer on loopback, multicast off) or server (the world as discovery server on loopback); "
+                 "default $SWARM_DISCOVERY, else simple (docs/DEPLOYMENT.md \"Discovery\")");
 }
 
 int resolve_dds_options(const DdsOptions& opt, const std::string& process_name) {
@@ -25,6 +30,10 @@ int resolve_dds_options(const DdsOptions& opt, const std::string& process_name) 
   std::string dir = opt.secure_dir;
   if (const char* env = std::getenv("SWARM_SECURE_DIR"); dir.empty() && env) dir = env;  // containers
   if (!dir.empty()) use_credentials(load_credentials(dir, process_name));
+  std::string source = "--discovery", value = opt.discovery;
+  if (const char* env = std::getenv("SWARM_DISCOVERY"); value.empty() && env && *env) source = "SWARM_DISCOVERY", value = env;
+  if (!value.empty()) use_discovery(parse_discovery(source, value), process_name == "world");
+  else use_discovery(DiscoveryMode::Simple, process_name == "world");
   return domain;
 }
 

@@ -1,5 +1,6 @@
 #include "participant.hpp"
 
+#include "discovery.hpp"
 #include "oversize.hpp"
 #include "security.hpp"
 
@@ -139,6 +140,7 @@ Participant::Participant(int domain, const std::string& name, std::size_t shm_se
     throw DdsError(std::string("QoS profile '") + profile::kParticipant + "' not found");
   pqos.name(name);
   set_shm_segment(pqos, shm_segment_bytes);
+  apply_discovery(pqos, domain);
   const auto creds = process_credentials();
   if (creds) set_security_properties(pqos, *creds);
   participant_ = factory->create_participant(domain, pqos);
@@ -146,7 +148,8 @@ Participant::Participant(int domain, const std::string& name, std::size_t shm_se
     throw DdsError("cannot create a secure DomainParticipant on domain " + std::to_string(domain) +
                    ": Fast DDS refused the credentials " + creds->certificate.string() + ", " +
                    creds->permissions.string() + " or " + creds->governance.string() + " (its log above says why)");
-  if (!participant_) throw DdsError("cannot create a DomainParticipant on domain " + std::to_string(domain));
+  if (!participant_)
+    throw DdsError("cannot create a DomainParticipant on domain " + std::to_string(domain) + discovery_failure_hint(domain));
 }
 
 Participant::~Participant() { close(); }

@@ -1,0 +1,102 @@
+#include "discovery.hpp"
+
+#include <cstdlib>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/common/Locator.h>
+#include <fastrtps/utils/IPLocator.h>
+
+namespace swarm::dds {
+
+namespace {
+std::mutex g_m;
+std::optional<std::pair<DiscoveryMode, bool>> g_discovery;
+
+// The world's GUID prefix as discovery server: fixed, so that clients can name it
+// ("swarm" + 7 zero bytes). Unique per host and domain because hub_port is.
+constexpr const char* kServerPrefix = "73.77.61.72.6d.00.00.00.00.00.00.00";
+
+eprosima::fastrtps::rtps::Locator_t loopback(int port) {
+  eprosima::fastrtps::rtps::Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(l, 127, 0, 0, 1);
+  l.port = static_cast<std::uint32_t>(port);  // 0: Fast DDS's well-known port of the participant id
+  return l;
+}
+}  // namespace
+
+DiscoveryMode parse_discovery(const std::string& source, const std::string& value) {
+  if (value == "simple") return DiscoveryMode::Simple;
+  if (value == "peers") return DiscoveryMode::Peers;
+  if (value == "server") return DiscoveryMode::Server;
+  throw std::invalid_argument(source + "=" + value + ": expected simple, peers or server (docs/DEPLOYMENT.md \"Discovery\")");
+}
+
+const char* discovery_name(DiscoveryMode m) {
+  switch (m) {
+    case DiscoveryMode::Simple: return "simple";
+    case DiscoveryMode::Peers: return "peers";
+    case DiscoveryMode::Server: return "server";
+  }
+  return "?";
+}
+
+int hub_port(int domain) { return 7400 + 250 * domain + 2; }
+
+void use_discovery(DiscoveryMode mode, bool hub) {
+  std::lock_guard<std::mutex> l(g_m);
+  g_discovery = {mode, hub};
+}
+
+namespace {
+std::pair<DiscoveryMode, bool> process_discovery() {
+  std::lock_guard<std::mutex> l(g_m);
+  if (g_discovery) return *g_discovery;
+  if (const char* env = std::getenv("SWARM_DISCOVERY"); env && *env) return {parse_discovery("SWARM_DISCOVERY", env), false};
+  return {DiscoveryMode::Simple, false};
+}
+}  // namespace
+
+std::string discovery_failure_hint(int domain) {
+  const auto [mode, hub] = process_discovery();
+  if (mode == DiscoveryMode::Simple || !hub) return "";
+  return std::string("; with --discovery ") + discovery_name(mode) + " the world listens at UDP 127.0.0.1:" +
+         std::to_string(hub_port(domain)) + ": if another world of domain " + std::to_string(domain) +
+         " runs on this host with peers or server discovery, use another --domain";
+}
+
+void apply_discovery(eprosima::fastdds::dds::DomainParticipantQos& pqos, int domain) {
+  const auto [mode, hub] = process_discovery();
+  if (mode == DiscoveryMode::Simple) return;
+  namespace rtps = eprosima::fastrtps::rtps;
+  auto& b = pqos.wire_protocol().builtin;
+  // An explicit unicast list and no multicast list: Fast DDS then opens no multicast
+  // socket and announces only these locators.
+  b.metatrafficMulticastLocatorList.clear();
+  b.metatrafficUnicastLocatorList.clear();
+  b.metatrafficUnicastLocatorList.push_back(loopback(hub ? hub_port(domain) : 0));
+  b.initialPeersList.clear();
+  if (mode == DiscoveryMode::Peers) {
+    b.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SIMPLE;
+    if (!hub) b.initialPeersList.push_back(loopback(hub_port(domain)));
+    return;
+  }
+  if (hub) {
+    b.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SERVER;
+    std::istringstream(kServerPrefix) >> pqos.wire_protocol().prefix;
+  } else {
+    b.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+    rtps::RemoteServerAttributes server;
+    server.ReadguidPrefix(kServerPrefix);
+    server.metatrafficUnicastLocatorList.push_back(loopback(hub_port(domain)));
+    b.discovery_config.m_DiscoveryServers.clear();
+    b.discovery_config.m_DiscoveryServers.push_back(server);
+  }
+}
+
+}  // namespace swarm::dds
