@@ -65,6 +65,52 @@ find_bin() {  # name subdir
   return 1
 }
 
+# The host limits a mission needs (docs/DEPLOYMENT.md "Limits"), checked before any
+# process starts, so that a mission that cannot run names the limit instead of timing out
+# in its handshake. The per-process figures are measured (docs/PERFORMANCE.md
+# "Discovery and start-up": 8 threads, 21-40 open files, about 1 MB of /dev/shm per
+# process at 50x50 up to N = 128) with a margin.
+check_limits() {  # TEAM DOMAIN DISCOVERY
+  local n=$1 d=$2 procs=$(($1 + 2))  # the world, the agents, one observer
+  # Participant p of a domain on a host listens at 7400 + 250 d + 10 + 2p and + 11.
+  local top=$((7400 + 250 * d + 11 + 2 * (procs - 1)))
+  if ((top > 65535)); then
+    echo "$prog: error: $procs participants on domain $d need UDP ports up to $top (7400 + 250 x domain + 11 + 2 x participant), past 65535: use --domain $(((65535 - 7400 - 11 - 2 * (procs - 1)) / 250)) or lower (docs/DEPLOYMENT.md \"Limits\")" >&2
+    return 1
+  fi
+  if ((procs > 120)) && ! ((quiet)); then
+    echo "$prog: note: $procs participants on domain $d use ports up to $top, inside domain $((d + 1))'s range: run no mission on domain $((d + 1)) on this host meanwhile (docs/DEPLOYMENT.md \"Limits\")" >&2
+  fi
+  local need_fd=$((64 + procs)) soft hard
+  soft=$(ulimit -Sn) hard=$(ulimit -Hn)
+  if [[ $soft != unlimited ]] && ((soft < need_fd)); then
+    if [[ $hard == unlimited ]] || ((hard >= need_fd)); then
+      ulimit -Sn "$need_fd"
+    else
+      echo "$prog: error: ulimit -n is $soft (hard limit $hard): a process of a $n-agent mission may open $need_fd files; raise the hard limit (nofile in /etc/security/limits.conf, LimitNOFILE= of a systemd unit, ulimit -n as root; docs/DEPLOYMENT.md \"Limits\")" >&2
+      return 1
+    fi
+  fi
+  # Threads count against ulimit -u per user (not enforced for root).
+  local need_thr=$((procs * 16))
+  soft=$(ulimit -Su) hard=$(ulimit -Hu)
+  if ((EUID != 0)) && [[ $soft != unlimited ]] && ((soft < need_thr)); then
+    if [[ $hard == unlimited ]] || ((hard >= need_thr)); then
+      ulimit -Su "$need_thr"
+    else
+      echo "$prog: error: ulimit -u is $soft (hard limit $hard): $procs processes of 8-16 threads need $need_thr; raise nproc (/etc/security/limits.conf; docs/DEPLOYMENT.md \"Limits\")" >&2
+      return 1
+    fi
+  fi
+  local avail_kb need_kb=$((procs * 2048))
+  avail_kb=$(df -Pk /dev/shm 2>/dev/null | awk 'NR == 2 {print $4}')
+  if [[ $avail_kb =~ ^[0-9]+$ ]] && ((avail_kb < need_kb)); then
+    echo "$prog: error: /dev/shm has $((avail_kb / 1024)) MB free; $procs processes need about $((need_kb / 1024)) MB of Fast DDS shared-memory segments: remove the segments of dead processes (fastdds shm clean) or enlarge it (mount -o remount,size=1G /dev/shm; docs/DEPLOYMENT.md \"Limits\")" >&2
+    return 1
+  fi
+  return 0
+}
+
 parse_run_options "$@"
 ((opt_view == 0)) || cli_die "--view is an option of swarm run (launch/swarm starts swarm-view beside this script)"
 if ((opt_help)); then
@@ -96,6 +142,7 @@ plan=$("$world_bin" "$scenario" "${world_opts[@]}" "${out_opts[@]}" "${domain_op
 team=$(awk '$1 == "team_size" {print $2}' <<<"$plan")
 out=$(awk '$1 == "run_dir" {sub(/^run_dir /, ""); print}' <<<"$plan")
 [[ $team =~ ^[0-9]+$ && -n $out ]] || { echo "$prog: error: unexpected answer from swarm-world --print-plan: $plan" >&2; exit 1; }
+check_limits "$team" "${opt_domain:-${SWARM_DOMAIN_ID:-42}}" "$SWARM_DISCOVERY" || exit 1
 if [[ -n $opt_secure ]]; then
   for ((i = 1; i <= team; i++)); do
     [[ -d $opt_secure/agent-$i ]] || {

@@ -12,6 +12,7 @@
 #include <mutex>
 
 #include "dds/convert.hpp"
+#include "dds/discovery.hpp"
 #include "dds/options.hpp"
 #include "dds/security.hpp"
 #include "dds/participant.hpp"
@@ -300,8 +301,9 @@ int main(int argc, char** argv) {
     swarm::RunRecorder recorder(opt.out_dir, world.config(), world.resolved(), swarm::make_provenance(world.config()));
     world.record_frames(recorder.records_frames());
     log = swarm::make_logger("world", recorder.dir() / "world.log", false, opt.quiet);
-    log->info("scenario {} seed {}: {} agents, domain {}, {} mode, QoS {}", cfg.name, cfg.seed, cfg.team.size, domain,
-              cfg.runtime.realtime ? "realtime" : "lockstep", wire::load_qos_profiles());
+    log->info("scenario {} seed {}: {} agents, domain {}, {} mode, QoS {}, discovery {}", cfg.name, cfg.seed,
+              cfg.team.size, domain, cfg.runtime.realtime ? "realtime" : "lockstep", wire::load_qos_profiles(),
+              wire::process_discovery_name());
     if (const auto c = wire::process_credentials()) log->info("DDS Security on: credentials {}", c->certificate.string());
     const double pace = cfg.runtime.realtime ? std::max(cfg.time.dt_s, opt.pace_s) : opt.pace_s;
     WorldShell shell(world, domain, dds_opt.world_id, {dds_opt.wait_s, pace}, wait_observers, log);

@@ -1,6 +1,8 @@
 #include "discovery.hpp"
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -10,6 +12,11 @@
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/common/Locator.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include "participant.hpp"
 
 namespace swarm::dds {
 
@@ -27,6 +34,23 @@ eprosima::fastrtps::rtps::Locator_t loopback(int port) {
   eprosima::fastrtps::rtps::IPLocator::setIPv4(l, 127, 0, 0, 1);
   l.port = static_cast<std::uint32_t>(port);  // 0: Fast DDS's well-known port of the participant id
   return l;
+}
+// Fast DDS moves a taken listening port on by itself (to the next participant's), so a
+// second hub of the domain would listen where no participant looks for it: refuse it.
+void require_free_port(int port, DiscoveryMode mode, int domain) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return;
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_ANY);
+  const bool taken = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 && errno == EADDRINUSE;
+  ::close(fd);
+  if (taken)
+    throw DdsError(std::string("--discovery ") + discovery_name(mode) + ": UDP port " + std::to_string(port) +
+                   " (the world's discovery port of domain " + std::to_string(domain) +
+                   ") is taken: another world of this domain with peers or server discovery runs on this host; "
+                   "use another --domain (docs/DEPLOYMENT.md \"Discovery\")");
 }
 }  // namespace
 
@@ -62,18 +86,13 @@ std::pair<DiscoveryMode, bool> process_discovery() {
 }
 }  // namespace
 
-std::string discovery_failure_hint(int domain) {
-  const auto [mode, hub] = process_discovery();
-  if (mode == DiscoveryMode::Simple || !hub) return "";
-  return std::string("; with --discovery ") + discovery_name(mode) + " the world listens at UDP 127.0.0.1:" +
-         std::to_string(hub_port(domain)) + ": if another world of domain " + std::to_string(domain) +
-         " runs on this host with peers or server discovery, use another --domain";
-}
+const char* process_discovery_name() { return discovery_name(process_discovery().first); }
 
 void apply_discovery(eprosima::fastdds::dds::DomainParticipantQos& pqos, int domain) {
   const auto [mode, hub] = process_discovery();
   if (mode == DiscoveryMode::Simple) return;
   namespace rtps = eprosima::fastrtps::rtps;
+  if (hub) require_free_port(hub_port(domain), mode, domain);
   auto& b = pqos.wire_protocol().builtin;
   // An explicit unicast list and no multicast list: Fast DDS then opens no multicast
   // socket and announces only these locators.

@@ -39,8 +39,7 @@ void use_discovery(DiscoveryMode mode, bool hub);
 /// unchanged, the profile decides).
 void apply_discovery(eprosima::fastdds::dds::DomainParticipantQos& pqos, int domain);
 
-/// Why creating a participant may have failed because of the discovery (the hub's port
-/// taken by another world of the domain on this host); "" when that cannot be it.
-std::string discovery_failure_hint(int domain);
+/// The discovery this process's participants use (for its log).
+const char* process_discovery_name();
 
 }  // namespace swarm::dds

@@ -148,8 +148,7 @@ Participant::Participant(int domain, const std::string& name, std::size_t shm_se
     throw DdsError("cannot create a secure DomainParticipant on domain " + std::to_string(domain) +
                    ": Fast DDS refused the credentials " + creds->certificate.string() + ", " +
                    creds->permissions.string() + " or " + creds->governance.string() + " (its log above says why)");
-  if (!participant_)
-    throw DdsError("cannot create a DomainParticipant on domain " + std::to_string(domain) + discovery_failure_hint(domain));
+  if (!participant_) throw DdsError("cannot create a DomainParticipant on domain " + std::to_string(domain));
 }
 
 Participant::~Participant() { close(); }

@@ -104,6 +104,12 @@ add_test(NAME integration.spoof
 add_test(NAME integration.two_worlds
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_worlds_test.sh ${CMAKE_BINARY_DIR} $<TARGET_FILE:swarm-sim>
           ${_scenarios}/scenario1.yaml 106 ${CMAKE_CURRENT_BINARY_DIR}/two_worlds)
+# The discovery settings (docs/DEPLOYMENT.md "Discovery"): simple, peers and server each
+# == swarm-sim, each listening where it says; a second peers world on the domain refused.
+add_test(NAME integration.discovery
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/discovery_test.sh ${CMAKE_BINARY_DIR} $<TARGET_FILE:swarm-sim>
+          ${_scenarios}/scenario1.yaml 227 ${CMAKE_CURRENT_BINARY_DIR}/discovery)
+set_tests_properties(integration.discovery PROPERTIES TIMEOUT 180 LABELS integration ENVIRONMENT "${_env}")
 # Range limit over DDS: R_c = 600 m, no connectivity control, 600 steps.
 add_test(NAME integration.range
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/range_test.sh ${_run_mission} $<TARGET_FILE:swarm-sim>

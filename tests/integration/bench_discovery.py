@@ -86,7 +86,10 @@ def run(n, mode, args, work, label):
         cmd += ["--set", "comm.encoding.kind=delta16"]
     shm0 = shm_bytes()
     t0 = time.monotonic()
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    os.makedirs(work, exist_ok=True)
+    err_path = out + ".stderr"  # a file, not a pipe: a failing mission writes more than a pipe holds
+    err_file = open(err_path, "w")
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err_file, text=True)
     cpu = {}
     ready = None
     fds = shm = None
@@ -109,7 +112,8 @@ def run(n, mode, args, work, label):
             break  # start-up figures taken; wait for the end below
         time.sleep(0.05)
     rc = p.wait()
-    err = p.stderr.read()
+    err_file.close()
+    err = open(err_path, errors="replace").read()
     if ready is None:
         cpu_ready = cpu
     row = {"n": n, "mode": mode, "label": label, "rc": rc, "wall_s": time.monotonic() - t0, "fds": fds,
