@@ -187,6 +187,15 @@ world_pid=$!
       >/dev/null 2>>"$out/agent-$1.stderr" &
     ids[$!]=$1
   }
+  # SWARM_START_AGENTS=after-mission: the agents start once the world has published its
+  # mission (all its endpoints exist), at most 60 s later; with-world: at once.
+  if [[ ${SWARM_START_AGENTS:-with-world} == after-mission ]]; then
+    for ((t = 0; t < 1200; t++)); do
+      grep -qs " published (world " "$out/world.log" && break
+      kill -0 "$world_pid" 2>/dev/null || break
+      sleep 0.05
+    done
+  fi
   for ((i = 1; i <= team; i++)); do
     # Simultaneous secure starts make that failure likelier: stagger them.
     [[ -n $opt_secure ]] && sleep 0.15

@@ -4,7 +4,9 @@
 For each N and each discovery setting (alternated per N, so that a setting's figures
 share the machine's load with the others'): one `run_mission.sh` mission of Scenario 1,
 random placement, lock-step, no early end, no recording, on GRIDxGRID. Reported per run:
-exit status, steps, steps/s, all agents READY after (summary.json process.handshake_s),
+exit status, steps, steps/s, launch to all agents READY (wall clock from starting
+run_mission.sh to the world's "READY after" line), mission publication to all READY
+(summary.json process.handshake_s),
 CPU seconds of the world, of agent 1 and of all agents together from their start to the
 moment the world logged "READY after" (sampled from /proc every 50 ms), the world's
 open file descriptors and /dev/shm bytes at that moment, VmHWM of the world and of
@@ -78,7 +80,10 @@ def shm_bytes():
 
 def run(n, mode, args, work, label):
     out = os.path.join(work, f"{label}-n{n}-{mode}")
-    cmd = [RUN_MISSION, SCENARIO, "--domain", str(args.domain), "--out", out, "--quiet", "--discovery", mode,
+    # "peers+after": SWARM_START_AGENTS=after-mission (run_mission.sh starts the agents once
+    # the world published its mission), else the agents start with the world.
+    env = dict(os.environ, SWARM_START_AGENTS="after-mission" if mode.endswith("+after") else "with-world")
+    cmd = [RUN_MISSION, SCENARIO, "--domain", str(args.domain), "--out", out, "--quiet", "--discovery", mode.split("+")[0],
            "--no-recording", "--set", "team.placement=random", "--set", f"team.size={n}",
            "--set", f"time.max_steps={args.steps}", "--set", "mission.stop_uncertainty=1e-9",
            "--set", f"grid.cells_x={args.grid}", "--set", f"grid.cells_y={args.grid}"]
@@ -89,7 +94,7 @@ def run(n, mode, args, work, label):
     os.makedirs(work, exist_ok=True)
     err_path = out + ".stderr"  # a file, not a pipe: a failing mission writes more than a pipe holds
     err_file = open(err_path, "w")
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err_file, text=True)
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err_file, text=True, env=env)
     cpu = {}
     ready = None
     fds = shm = None
@@ -116,7 +121,7 @@ def run(n, mode, args, work, label):
     err = open(err_path, errors="replace").read()
     if ready is None:
         cpu_ready = cpu
-    row = {"n": n, "mode": mode, "label": label, "rc": rc, "wall_s": time.monotonic() - t0, "fds": fds,
+    row = {"n": n, "mode": mode, "label": label, "rc": rc, "wall_s": time.monotonic() - t0, "fds": fds, "ready": ready,
            "shm_mb": None if shm is None else shm / 2**20,
            "world_cpu": cpu_ready.get("world"), "agent1_cpu": cpu_ready.get(1),
            "agents_cpu": sum(v for k, v in cpu_ready.items() if k != "world")}
@@ -151,7 +156,8 @@ def fmt(v, f):
 
 
 def line(r):
-    return (f"| {r['n']} | {r['mode']} | {r['status']} (exit {r['rc']}) | {r['steps']} | {fmt(r.get('handshake'), '.2f')} "
+    return (f"| {r['n']} | {r['mode']} | {r['status']} (exit {r['rc']}) | {r['steps']} | {fmt(r['ready'], '.1f')} "
+            f"| {fmt(r.get('handshake'), '.2f')} "
             f"| {fmt(r.get('sps'), '.2f')} | {fmt(r['world_cpu'], '.2f')} | {fmt(r['agent1_cpu'], '.2f')} "
             f"| {fmt(r['agents_cpu'], '.1f')} | {fmt(r['fds'], 'd')} | {fmt(r['shm_mb'], '.0f')} "
             f"| {fmt(None if r.get('world_hwm') is None else r['world_hwm'] / 1024, '.1f')} "
@@ -194,10 +200,10 @@ def main():
                 f"(1, 5, 15 min) before {' '.join(load0)}, after {' '.join(load1)}. Command: "
                 f"`tests/integration/bench_discovery.py {' '.join(sys.argv[2:])}`; {args.grid}x{args.grid}, "
                 f"{args.steps} steps, lock-step, no recording, delta16 from N = {args.delta16_from}.\n\n")
-        f.write("| N | discovery | status | steps | all READY after s | steps/s | world CPU s to READY | agent 1 CPU s "
+        f.write("| N | discovery | status | steps | launch to all READY s | mission to all READY s | steps/s | world CPU s to READY | agent 1 CPU s "
                 "| all agents CPU s | world fds | /dev/shm MB | world VmHWM MB | agent 1 VmHWM MB "
                 "| agents VmHWM mean / max MB |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         f.write("\n".join(lines) + "\n")
         if reps:
             ok = sum(r["complete"] for r in reps)
