@@ -165,7 +165,12 @@ set -m  # every background job in its own process group
 # -q: the world's log lines (also in DIR/world.log) go to DIR/world.stderr, shown on failure
 world_err=/dev/stderr
 ((quiet)) && world_err=$out/world.stderr
+# The world's handshake wait grows with the team (discovery of N agents on one host,
+# docs/PERFORMANCE.md "Discovery and start-up"): 60 s up to 60 agents, then 1 s per agent;
+# $SWARM_WAIT_TIMEOUT sets it.
+world_wait=${SWARM_WAIT_TIMEOUT:-$((team > 60 ? team : 60))}
 "$world_bin" "$scenario" "${world_opts[@]}" --force --out "$out" "${domain_opts[@]}" "${observer_opts[@]}" --world-id "$world_id" \
+  --wait-timeout "$world_wait" \
   2>"$world_err" &
 world_pid=$!
 
@@ -187,15 +192,6 @@ world_pid=$!
       >/dev/null 2>>"$out/agent-$1.stderr" &
     ids[$!]=$1
   }
-  # SWARM_START_AGENTS=after-mission: the agents start once the world has published its
-  # mission (all its endpoints exist), at most 60 s later; with-world: at once.
-  if [[ ${SWARM_START_AGENTS:-with-world} == after-mission ]]; then
-    for ((t = 0; t < 1200; t++)); do
-      grep -qs " published (world " "$out/world.log" && break
-      kill -0 "$world_pid" 2>/dev/null || break
-      sleep 0.05
-    done
-  fi
   for ((i = 1; i <= team; i++)); do
     # Simultaneous secure starts make that failure likelier: stagger them.
     [[ -n $opt_secure ]] && sleep 0.15

@@ -80,10 +80,7 @@ def shm_bytes():
 
 def run(n, mode, args, work, label):
     out = os.path.join(work, f"{label}-n{n}-{mode}")
-    # "peers+after": SWARM_START_AGENTS=after-mission (run_mission.sh starts the agents once
-    # the world published its mission), else the agents start with the world.
-    env = dict(os.environ, SWARM_START_AGENTS="after-mission" if mode.endswith("+after") else "with-world")
-    cmd = [RUN_MISSION, SCENARIO, "--domain", str(args.domain), "--out", out, "--quiet", "--discovery", mode.split("+")[0],
+    cmd = [RUN_MISSION, SCENARIO, "--domain", str(args.domain), "--out", out, "--quiet", "--discovery", mode,
            "--no-recording", "--set", "team.placement=random", "--set", f"team.size={n}",
            "--set", f"time.max_steps={args.steps}", "--set", "mission.stop_uncertainty=1e-9",
            "--set", f"grid.cells_x={args.grid}", "--set", f"grid.cells_y={args.grid}"]
@@ -94,7 +91,7 @@ def run(n, mode, args, work, label):
     os.makedirs(work, exist_ok=True)
     err_path = out + ".stderr"  # a file, not a pipe: a failing mission writes more than a pipe holds
     err_file = open(err_path, "w")
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err_file, text=True, env=env)
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err_file, text=True)
     cpu = {}
     ready = None
     fds = shm = None
