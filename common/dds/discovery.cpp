@@ -11,6 +11,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/common/Locator.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -26,6 +27,8 @@ std::optional<std::pair<DiscoveryMode, bool>> g_discovery;
 
 // The world's GUID prefix as discovery server: fixed, so that clients can name it
 // ("swarm" + 7 zero bytes). Unique per host and domain because hub_port is.
+constexpr std::uint32_t kHubSocketBuffer = 8u << 20;
+constexpr std::uint32_t kSpokeSocketBuffer = 1u << 20;
 constexpr const char* kServerPrefix = "73.77.61.72.6d.00.00.00.00.00.00.00";
 
 eprosima::fastrtps::rtps::Locator_t loopback(int port) {
@@ -100,6 +103,16 @@ void apply_discovery(eprosima::fastdds::dds::DomainParticipantQos& pqos, int dom
   b.metatrafficUnicastLocatorList.clear();
   b.metatrafficUnicastLocatorList.push_back(loopback(hub ? hub_port(domain) : 0));
   b.initialPeersList.clear();
+  // Every participant's discovery traffic arrives at the world's one UDP socket: with
+  // the default 208 KB buffer the kernel dropped thousands of datagrams at N = 64..128
+  // (UdpRcvbufErrors) and the reliable discovery never caught up. The kernel caps the
+  // request at net.core.rmem_max (docs/DEPLOYMENT.md "Limits").
+  const std::uint32_t buffer = hub ? kHubSocketBuffer : kSpokeSocketBuffer;
+  auto& t = pqos.transport();
+  if (t.listen_socket_buffer_size == 0) t.listen_socket_buffer_size = buffer;
+  for (auto& d : t.user_transports)
+    if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(d); udp && udp->receiveBufferSize == 0)
+      udp->receiveBufferSize = buffer;
   if (mode == DiscoveryMode::Peers) {
     b.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SIMPLE;
     if (!hub) b.initialPeersList.push_back(loopback(hub_port(domain)));
