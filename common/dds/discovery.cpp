@@ -24,6 +24,7 @@ namespace swarm::dds {
 namespace {
 std::mutex g_m;
 std::optional<std::pair<DiscoveryMode, bool>> g_discovery;
+int g_participant_id = -1;
 
 // The world's GUID prefix as discovery server: fixed, so that clients can name it
 // ("swarm" + 7 zero bytes). Unique per host and domain because hub_port is.
@@ -75,9 +76,10 @@ const char* discovery_name(DiscoveryMode m) {
 
 int hub_port(int domain) { return 7400 + 250 * domain + 2; }
 
-void use_discovery(DiscoveryMode mode, bool hub) {
+void use_discovery(DiscoveryMode mode, bool hub, int participant_id) {
   std::lock_guard<std::mutex> l(g_m);
   g_discovery = {mode, hub};
+  g_participant_id = participant_id;
 }
 
 namespace {
@@ -96,6 +98,10 @@ void apply_discovery(eprosima::fastdds::dds::DomainParticipantQos& pqos, int dom
   if (mode == DiscoveryMode::Simple) return;
   namespace rtps = eprosima::fastrtps::rtps;
   if (hub) require_free_port(hub_port(domain), mode, domain);
+  {
+    std::lock_guard<std::mutex> l(g_m);
+    if (g_participant_id >= 0 && g_discovery) pqos.wire_protocol().participant_id = g_participant_id;
+  }
   auto& b = pqos.wire_protocol().builtin;
   // An explicit unicast list and no multicast list: Fast DDS then opens no multicast
   // socket and announces only these locators.

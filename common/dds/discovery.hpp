@@ -33,7 +33,10 @@ int hub_port(int domain);
 /// The discovery of every participant this process creates from now on; `hub`: this
 /// process is the one the others find (the world). Set once by resolve_dds_options.
 /// Unset, a process uses $SWARM_DISCOVERY (else simple) as a non-hub (swarm-view).
-void use_discovery(DiscoveryMode mode, bool hub);
+/// `participant_id` >= 0 (the agent's id; the world 0): with peers/server the participant
+/// takes that RTPS participant id instead of probing for one (Fast DDS tries 100 ports,
+/// so the 101st participant of a domain on one host found none).
+void use_discovery(DiscoveryMode mode, bool hub, int participant_id = -1);
 
 /// Rewrites the discovery part of a participant QoS for the process's mode (simple:
 /// unchanged, the profile decides).

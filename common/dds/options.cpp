@@ -32,8 +32,10 @@ int resolve_dds_options(const DdsOptions& opt, const std::string& process_name) 
   if (!dir.empty()) use_credentials(load_credentials(dir, process_name));
   std::string source = "--discovery", value = opt.discovery;
   if (const char* env = std::getenv("SWARM_DISCOVERY"); value.empty() && env && *env) source = "SWARM_DISCOVERY", value = env;
-  if (!value.empty()) use_discovery(parse_discovery(source, value), process_name == "world");
-  else use_discovery(DiscoveryMode::Simple, process_name == "world");
+  const bool world = process_name == "world";
+  int id = world ? 0 : -1;
+  if (process_name.rfind("agent-", 0) == 0) id = std::atoi(process_name.c_str() + 6);
+  use_discovery(value.empty() ? DiscoveryMode::Simple : parse_discovery(source, value), world, id);
   return domain;
 }
 
