@@ -68,7 +68,7 @@ find_bin() {  # name subdir
 # The host limits a mission needs (docs/DEPLOYMENT.md "Limits"), checked before any
 # process starts, so that a mission that cannot run names the limit instead of timing out
 # in its handshake. The per-process figures are measured (docs/PERFORMANCE.md
-# "Discovery and start-up": 8 threads, 21-40 open files, about 1 MB of /dev/shm per
+# "Discovery and start-up": 8 threads, 21-23 open files, 1-4.4 MB of /dev/shm per
 # process at 50x50 up to N = 128) with a margin.
 check_limits() {  # TEAM DOMAIN DISCOVERY
   local n=$1 d=$2 procs=$(($1 + 2))  # the world, the agents, one observer
@@ -102,7 +102,7 @@ check_limits() {  # TEAM DOMAIN DISCOVERY
       return 1
     fi
   fi
-  local avail_kb need_kb=$((procs * 2048))
+  local avail_kb need_kb=$((procs * 6144))
   avail_kb=$(df -Pk /dev/shm 2>/dev/null | awk 'NR == 2 {print $4}')
   if [[ $avail_kb =~ ^[0-9]+$ ]] && ((avail_kb < need_kb)); then
     echo "$prog: error: /dev/shm has $((avail_kb / 1024)) MB free; $procs processes need about $((need_kb / 1024)) MB of Fast DDS shared-memory segments: remove the segments of dead processes (fastdds shm clean) or enlarge it (mount -o remount,size=1G /dev/shm; docs/DEPLOYMENT.md \"Limits\")" >&2
