@@ -12,6 +12,10 @@
 #   --domain D      DDS domain id 0..232 (default $SWARM_DOMAIN_ID, else 42)
 #   --secure DIR    DDS Security with the credentials of `swarm keys DIR --agents N`:
 #                   the world uses DIR/world, agent i DIR/agent-<i> (docs/DEPLOYMENT.md)
+#   --discovery M   simple (SIMPLE, multicast), peers (default: the world is every other
+#                   participant's only initial peer, loopback, no multicast) or server
+#                   (the world is the discovery server, loopback); default
+#                   $SWARM_DISCOVERY, else peers (docs/DEPLOYMENT.md "Discovery")
 #   --wait-observers N  the world waits (up to 60 s) for N swarm/ground_truth readers
 #                   before step 0 (observers started alongside miss no step)
 #   --out, -o DIR   run folder (default runs/<name>-seed<seed>-<time>)
@@ -61,6 +65,52 @@ find_bin() {  # name subdir
   return 1
 }
 
+# The host limits a mission needs (docs/DEPLOYMENT.md "Limits"), checked before any
+# process starts, so that a mission that cannot run names the limit instead of timing out
+# in its handshake. The per-process figures are measured (docs/PERFORMANCE.md
+# "Discovery and start-up": 8 threads, 21-23 open files, 1-4.4 MB of /dev/shm per
+# process at 50x50 up to N = 128) with a margin.
+check_limits() {  # TEAM DOMAIN DISCOVERY
+  local n=$1 d=$2 procs=$(($1 + 2))  # the world, the agents, one observer
+  # Participant p of a domain on a host listens at 7400 + 250 d + 10 + 2p and + 11.
+  local top=$((7400 + 250 * d + 11 + 2 * (procs - 1)))
+  if ((top > 65535)); then
+    echo "$prog: error: $procs participants on domain $d need UDP ports up to $top (7400 + 250 x domain + 11 + 2 x participant), past 65535: use --domain $(((65535 - 7400 - 11 - 2 * (procs - 1)) / 250)) or lower (docs/DEPLOYMENT.md \"Limits\")" >&2
+    return 1
+  fi
+  if ((procs > 120)) && ! ((quiet)); then
+    echo "$prog: note: $procs participants on domain $d use ports up to $top, inside domain $((d + 1))'s range: run no mission on domain $((d + 1)) on this host meanwhile (docs/DEPLOYMENT.md \"Limits\")" >&2
+  fi
+  local need_fd=$((64 + procs)) soft hard
+  soft=$(ulimit -Sn) hard=$(ulimit -Hn)
+  if [[ $soft != unlimited ]] && ((soft < need_fd)); then
+    if [[ $hard == unlimited ]] || ((hard >= need_fd)); then
+      ulimit -Sn "$need_fd"
+    else
+      echo "$prog: error: ulimit -n is $soft (hard limit $hard): a process of a $n-agent mission may open $need_fd files; raise the hard limit (nofile in /etc/security/limits.conf, LimitNOFILE= of a systemd unit, ulimit -n as root; docs/DEPLOYMENT.md \"Limits\")" >&2
+      return 1
+    fi
+  fi
+  # Threads count against ulimit -u per user (not enforced for root).
+  local need_thr=$((procs * 16))
+  soft=$(ulimit -Su) hard=$(ulimit -Hu)
+  if ((EUID != 0)) && [[ $soft != unlimited ]] && ((soft < need_thr)); then
+    if [[ $hard == unlimited ]] || ((hard >= need_thr)); then
+      ulimit -Su "$need_thr"
+    else
+      echo "$prog: error: ulimit -u is $soft (hard limit $hard): $procs processes of 8-16 threads need $need_thr; raise nproc (/etc/security/limits.conf; docs/DEPLOYMENT.md \"Limits\")" >&2
+      return 1
+    fi
+  fi
+  local avail_kb need_kb=$((procs * 6144))
+  avail_kb=$(df -Pk /dev/shm 2>/dev/null | awk 'NR == 2 {print $4}')
+  if [[ $avail_kb =~ ^[0-9]+$ ]] && ((avail_kb < need_kb)); then
+    echo "$prog: error: /dev/shm has $((avail_kb / 1024)) MB free; $procs processes need about $((need_kb / 1024)) MB of Fast DDS shared-memory segments: remove the segments of dead processes (fastdds shm clean) or enlarge it (mount -o remount,size=1G /dev/shm; docs/DEPLOYMENT.md \"Limits\")" >&2
+    return 1
+  fi
+  return 0
+}
+
 parse_run_options "$@"
 ((opt_view == 0)) || cli_die "--view is an option of swarm run (launch/swarm starts swarm-view beside this script)"
 if ((opt_help)); then
@@ -78,6 +128,9 @@ domain_opts=()
 observer_opts=()
 [[ -n $opt_wait_observers ]] && observer_opts=(--wait-observers "$opt_wait_observers")
 quiet=$opt_quiet
+# Every process started from here (and a swarm-view beside) uses it.
+export SWARM_DISCOVERY
+SWARM_DISCOVERY=$(run_discovery)
 
 world_bin=$(find_bin swarm-world world) || exit 1
 agent_bin=$(find_bin swarm-agent agent) || exit 1
@@ -89,6 +142,7 @@ plan=$("$world_bin" "$scenario" "${world_opts[@]}" "${out_opts[@]}" "${domain_op
 team=$(awk '$1 == "team_size" {print $2}' <<<"$plan")
 out=$(awk '$1 == "run_dir" {sub(/^run_dir /, ""); print}' <<<"$plan")
 [[ $team =~ ^[0-9]+$ && -n $out ]] || { echo "$prog: error: unexpected answer from swarm-world --print-plan: $plan" >&2; exit 1; }
+check_limits "$team" "${opt_domain:-${SWARM_DOMAIN_ID:-42}}" "$SWARM_DISCOVERY" || exit 1
 if [[ -n $opt_secure ]]; then
   for ((i = 1; i <= team; i++)); do
     [[ -d $opt_secure/agent-$i ]] || {
@@ -111,7 +165,12 @@ set -m  # every background job in its own process group
 # -q: the world's log lines (also in DIR/world.log) go to DIR/world.stderr, shown on failure
 world_err=/dev/stderr
 ((quiet)) && world_err=$out/world.stderr
+# The world's handshake wait grows with the team (discovery of N agents on one host,
+# docs/PERFORMANCE.md "Discovery and start-up"): 60 s up to 60 agents, then 1 s per agent;
+# $SWARM_WAIT_TIMEOUT sets it.
+world_wait=${SWARM_WAIT_TIMEOUT:-$((team > 60 ? team : 60))}
 "$world_bin" "$scenario" "${world_opts[@]}" --force --out "$out" "${domain_opts[@]}" "${observer_opts[@]}" --world-id "$world_id" \
+  --wait-timeout "$world_wait" \
   2>"$world_err" &
 world_pid=$!
 
