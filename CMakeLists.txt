@@ -20,6 +20,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(zstd REQUIRED)  # recording.mcap chunks (Debian libzstd-dev)
+find_package(Protobuf REQUIRED)  # recording.mcap grids, foxglove.Grid (Debian libprotobuf-dev, protobuf-compiler)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 include(cmake/SwarmHardening.cmake)

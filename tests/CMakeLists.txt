@@ -21,7 +21,7 @@ add_executable(swarm_unit_tests
   unit/step_driver_test.cpp
   unit/mcap_test.cpp
 )
-target_link_libraries(swarm_unit_tests PRIVATE swarm::engine swarm::record nlohmann_json::nlohmann_json GTest::gtest_main GTest::gmock)
+target_link_libraries(swarm_unit_tests PRIVATE swarm::engine swarm::record protobuf::libprotobuf nlohmann_json::nlohmann_json GTest::gtest_main GTest::gmock)
 target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/launch/scenarios")
 gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 

@@ -34,11 +34,11 @@ void ViewFeed::push(std::uint32_t step, std::vector<EncodedMessage> messages) {
   h.step = step;
   for (auto& msg : messages) {
     if (msg.topic == "/uavs") {
-      h.uavs = std::move(msg.json);
+      h.uavs = std::move(msg.data);
     } else if (msg.topic == "/metrics") {
-      h.metrics = std::move(msg.json);
+      h.metrics = std::move(msg.data);
     } else if (msg.topic.rfind("/uav", 0) == 0 && msg.topic.find('/', 1) != std::string::npos) {
-      h.grids.emplace(std::move(msg.topic), std::move(msg.json));
+      h.grids.emplace(std::move(msg.topic), std::move(msg.data));
     }  // /scene and /links: the page draws from /uavs, so they are not kept
   }
   if (h.uavs.empty()) throw std::invalid_argument("view: step " + std::to_string(step) + " has no /uavs message");
@@ -110,14 +110,15 @@ std::optional<std::string> ViewFeed::step_json(std::int64_t step, int uav, MapLa
   if (step < 0) step = info_.mode == "replay" ? playback_.cursor : static_cast<std::int64_t>(held_.back().step);
   const std::size_t i = index_at_or_below(step);
   const Held& h = held_[i];
-  // The messages are spliced in as they are: the page reads the recording's own JSON.
+  // The JSON messages are spliced in as they are; the grid (the file's protobuf bytes) is
+  // turned into its JSON form for the page (grid_view_json), only the one asked for.
   std::string out = "{\"step\":" + std::to_string(h.step) + ",\"uavs\":" + h.uavs +
                     ",\"metrics\":" + (h.metrics.empty() ? "null" : h.metrics) + ",\"grid\":";
   const auto g = h.grids.find(map_topic(uav, layer));
   if (g != h.grids.end()) {
-    out += g->second;
+    out += grid_view_json(g->second);
   } else if (auto read = grid_source_ ? grid_source_(h.step, map_topic(uav, layer)) : std::nullopt) {
-    out += *read;
+    out += grid_view_json(*read);
   } else {
     out += "null";
   }
@@ -197,7 +198,7 @@ std::vector<EncodedMessage> ViewFeed::messages_at_cursor() const {
   const Held& h = held_[index_at_or_below(playback_.cursor)];
   out.push_back({"/uavs", "swarmsearch.Uavs", h.uavs});
   if (!h.metrics.empty()) out.push_back({"/metrics", "swarmsearch.Metrics", h.metrics});
-  for (const auto& [topic, json] : h.grids) out.push_back({topic, "foxglove.Grid", json});
+  for (const auto& [topic, bytes] : h.grids) out.push_back({topic, "foxglove.Grid", bytes});
   return out;
 }
 

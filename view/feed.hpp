@@ -1,6 +1,7 @@
 // What the view serves (docs/VIEW.md): the recording's own messages per step, as the
-// MCAP file holds them (foxglove.Grid, swarmsearch.Uavs, swarmsearch.Metrics JSON), so
-// the live view, the embedded one and the replay show the same thing. Thread-safe: the
+// MCAP file holds them (protobuf foxglove.Grid, swarmsearch.Uavs and swarmsearch.Metrics
+// JSON), so the live view, the embedded one and the replay show the same thing; a grid
+// goes to the page as JSON (grid_view_json). Thread-safe: the
 // producer (DDS observer, engine, replay loader) pushes steps, the HTTP threads read.
 // No transport, no HTTP here.
 #pragma once
@@ -45,7 +46,7 @@ class ViewFeed {
   /// The mission ended (no more steps).
   void finish();
   /// Replay: where a grid not held comes from (the recording, read on demand); returns
-  /// the foxglove.Grid JSON of `topic` at `step`, or nullopt.
+  /// the message bytes (serialized foxglove.Grid) of `topic` at `step`, or nullopt.
   using GridSource = std::function<std::optional<std::string>(std::uint32_t step, const std::string& topic)>;
   void set_grid_source(GridSource source);
   /// Forgets every step (a new mission on the observed domain), with its shape.
@@ -54,8 +55,8 @@ class ViewFeed {
   /// /api/info: the info, the steps held (first, last, maps_from), playback, done.
   std::string info_json() const;
   /// /api/step: the held step nearest to `step` at or below it (-1: the cursor in
-  /// replay, the last step live): {"step", "uavs", "metrics", "grid" (the uav's layer,
-  /// null when not held), "trail" {id: [[m, n], ...] the last `trail` steps}}.
+  /// replay, the last step live): {"step", "uavs", "metrics", "grid" (the uav's layer as
+  /// grid_view_json, null when not held), "trail" {id: [[m, n], ...] the last `trail` steps}}.
   /// nullopt when no step is held.
   std::optional<std::string> step_json(std::int64_t step, int uav, MapLayer layer, int trail = 30) const;
   /// /api/metrics: {"rows": [the metrics messages of steps >= from]}.
@@ -82,7 +83,7 @@ class ViewFeed {
     std::uint32_t step = 0;
     std::string uavs, metrics;
     std::vector<std::pair<int, std::pair<int, int>>> cells;  // (id, (m, n)) of the active UAVs
-    std::map<std::string, std::string> grids;               // topic -> foxglove.Grid JSON
+    std::map<std::string, std::string> grids;               // topic -> serialized foxglove.Grid
   };
   std::size_t index_at_or_below(std::int64_t step) const;  // held_ must not be empty
 

@@ -1,11 +1,17 @@
 #include "encode.hpp"
 
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/descriptor.pb.h>
 #include <nlohmann/json.hpp>
+
+#include "foxglove/Grid.pb.h"
 
 #include <array>
 #include <bit>
 #include <cmath>
+#include <functional>
 #include <map>
+#include <set>
 #include <cstring>
 #include <stdexcept>
 
@@ -15,9 +21,9 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-// The JSON schemas. foxglove.* follow Foxglove's published schemas (field names, types
-// and nesting of @foxglove/schemas' jsonschema), trimmed of descriptions; Foxglove and
-// Lichtblick pick the panel by the schema name, not by this text.
+// The JSON schemas. foxglove.SceneUpdate follows Foxglove's published schema (field
+// names, types and nesting of @foxglove/schemas' jsonschema), trimmed of descriptions;
+// Foxglove and Lichtblick pick the panel by the schema name, not by this text.
 const char* kTime =
     R"({"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}}})";
 const char* kVec3 =
@@ -29,15 +35,6 @@ const char* kColor =
 
 std::string pose_schema() {
   return std::string(R"({"type":"object","properties":{"position":)") + kVec3 + R"(,"orientation":)" + kQuat + "}}";
-}
-
-std::string grid_schema() {
-  return std::string(R"({"title":"foxglove.Grid","type":"object","properties":{"timestamp":)") + kTime +
-         R"(,"frame_id":{"type":"string"},"pose":)" + pose_schema() +
-         R"(,"column_count":{"type":"integer","minimum":0},"cell_size":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"}}},)"
-         R"("row_stride":{"type":"integer","minimum":0},"cell_stride":{"type":"integer","minimum":0},)"
-         R"("fields":{"type":"array","items":{"type":"object","properties":{"name":{"type":"string"},"offset":{"type":"integer","minimum":0},"type":{"type":"integer"}}}},)"
-         R"("data":{"type":"string","contentEncoding":"base64"}}})";
 }
 
 std::string scene_update_schema() {
@@ -83,13 +80,7 @@ const char* kUavsSchema =
     R"("targets":{"type":"array","items":{"type":"object","properties":{"id":{"type":"integer"},"m":{"type":"integer"},"n":{"type":"integer"},"detected":{"type":"boolean"},"confirmed":{"type":"boolean"}}}},)"
     R"("links":{"type":"array","items":{"type":"array","items":{"type":"integer"}}},"maintained_links":{"type":"array","items":{"type":"array","items":{"type":"integer"}}}}})";
 
-json timestamp(std::uint64_t ns) { return {{"sec", ns / 1000000000ull}, {"nsec", ns % 1000000000ull}}; }
 json vec3(double x, double y, double z) { return {{"x", x}, {"y", y}, {"z", z}}; }
-/// A pose at (x, y, z) turned by `yaw` radians about z.
-json pose(double x, double y, double z, double yaw = 0) {
-  return {{"position", vec3(x, y, z)},
-          {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(yaw / 2)}, {"w", std::cos(yaw / 2)}}}};
-}
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -298,7 +289,7 @@ const std::vector<MapLayer>& all_map_layers() {
 
 const std::vector<RecordSchema>& record_schemas() {
   static const std::vector<RecordSchema> schemas = {
-      {"foxglove.Grid", "jsonschema", grid_schema()},
+      {"foxglove.Grid", "protobuf", grid_descriptor_set()},
       {"foxglove.SceneUpdate", "jsonschema", scene_update_schema()},
       {"swarmsearch.Metrics", "jsonschema", kMetricsSchema},
       {"swarmsearch.LinkStats", "jsonschema", kLinkStatsSchema},
@@ -310,12 +301,12 @@ const std::vector<RecordSchema>& record_schemas() {
 std::string map_topic(int id, MapLayer layer) { return "/uav" + std::to_string(id) + "/" + to_string(layer); }
 
 std::vector<RecordChannel> record_channels(const RecordLayout& layout) {
-  std::vector<RecordChannel> out = {{"/scene", "foxglove.SceneUpdate"},
-                                    {"/uavs", "swarmsearch.Uavs"},
-                                    {"/metrics", "swarmsearch.Metrics"},
-                                    {"/links", "swarmsearch.LinkStats"}};
+  std::vector<RecordChannel> out = {{"/scene", "foxglove.SceneUpdate", "json"},
+                                    {"/uavs", "swarmsearch.Uavs", "json"},
+                                    {"/metrics", "swarmsearch.Metrics", "json"},
+                                    {"/links", "swarmsearch.LinkStats", "json"}};
   for (int id = 1; id <= layout.team_size; ++id)
-    for (auto layer : layout.maps) out.push_back({map_topic(id, layer), "foxglove.Grid"});
+    for (auto layer : layout.maps) out.push_back({map_topic(id, layer), "foxglove.Grid", "protobuf"});
   return out;
 }
 
@@ -387,32 +378,51 @@ std::string base64_decode(const std::string& text) {
   return out;
 }
 
-namespace {
-
-/// Everything of a foxglove.Grid after its timestamp up to the opening quote of `data`:
-/// the same for every grid of a run, so nlohmann formats it (its number texts) once per
-/// frame, not once per grid (the grids are most of a recording's cost).
-std::string grid_header_tail(const RecordLayout& l) {
-  json j;
-  j["timestamp"] = timestamp(0);
-  j["frame_id"] = "map";
-  j["pose"] = pose(-l.cells_x * l.cell_size_m / 2, -l.cells_y * l.cell_size_m / 2, 0);
-  j["column_count"] = l.cells_x;
-  j["cell_size"] = {{"x", l.cell_size_m}, {"y", l.cell_size_m}};
-  j["row_stride"] = 4 * l.cells_x;
-  j["cell_stride"] = 4;
-  j["fields"] = json::array({{{"name", "value"}, {"offset", 0}, {"type", 7}}});
-  j["data"] = "";
-  std::string text = j.dump();
-  const std::string head = R"({"timestamp":{"sec":0,"nsec":0})";
-  if (text.compare(0, head.size(), head) != 0) throw std::logic_error("grid_header_tail: unexpected grid text");
-  text.erase(0, head.size());
-  text.resize(text.size() - 2);  // the closing "" of data and the }
-  return text;
+const std::string& grid_descriptor_set() {
+  static const std::string bytes = [] {
+    google::protobuf::FileDescriptorSet set;
+    std::set<std::string> added;
+    std::function<void(const google::protobuf::FileDescriptor*)> add = [&](const google::protobuf::FileDescriptor* f) {
+      if (!added.insert(f->name()).second) return;
+      for (int i = 0; i < f->dependency_count(); ++i) add(f->dependency(i));
+      f->CopyTo(set.add_file());
+    };
+    add(foxglove::Grid::descriptor()->file());
+    std::string out;
+    if (!set.SerializeToString(&out)) throw std::logic_error("grid_descriptor_set: cannot serialize");
+    return out;
+  }();
+  return bytes;
 }
 
-std::string grid_json(const std::vector<float>& values, std::uint32_t step, const RecordLayout& l,
-                      const std::string& tail) {
+namespace {
+
+/// A foxglove.Grid with everything but the timestamp and the data: the same for every
+/// grid of a run.
+foxglove::Grid grid_prototype(const RecordLayout& l) {
+  foxglove::Grid g;
+  g.set_frame_id("map");
+  auto* pose = g.mutable_pose();
+  pose->mutable_position()->set_x(-l.cells_x * l.cell_size_m / 2);
+  pose->mutable_position()->set_y(-l.cells_y * l.cell_size_m / 2);
+  pose->mutable_position()->set_z(0);
+  pose->mutable_orientation()->set_w(1);
+  g.set_column_count(static_cast<std::uint32_t>(l.cells_x));
+  g.mutable_cell_size()->set_x(l.cell_size_m);
+  g.mutable_cell_size()->set_y(l.cell_size_m);
+  g.set_row_stride(static_cast<std::uint32_t>(4 * l.cells_x));
+  g.set_cell_stride(4);
+  auto* f = g.add_fields();
+  f->set_name("value");
+  f->set_offset(0);
+  f->set_type(foxglove::PackedElementField::FLOAT32);
+  return g;
+}
+
+/// `g` (a grid_prototype) with this map's timestamp and data, serialized. The bytes of a
+/// message depend only on its fields (protobuf writes fields in number order; Grid has
+/// no map fields), so the embedded and the distributed run write the same file.
+std::string grid_bytes(foxglove::Grid& g, const std::vector<float>& values, std::uint32_t step, const RecordLayout& l) {
   if (values.size() != static_cast<std::size_t>(l.cells_x) * l.cells_y)
     throw std::invalid_argument("encode_grid: " + std::to_string(values.size()) + " values for a " +
                                 std::to_string(l.cells_x) + " x " + std::to_string(l.cells_y) + " grid");
@@ -420,35 +430,64 @@ std::string grid_json(const std::vector<float>& values, std::uint32_t step, cons
   // static_assert below), so the bytes are the vector's.
   static_assert(std::endian::native == std::endian::little, "foxglove.Grid data is little-endian");
   const std::uint64_t ns = log_time_ns(step, l.dt_s);
+  g.mutable_timestamp()->set_seconds(static_cast<std::int64_t>(ns / 1000000000ull));
+  g.mutable_timestamp()->set_nanos(static_cast<std::int32_t>(ns % 1000000000ull));
+  g.set_data(values.data(), values.size() * sizeof(float));
   std::string out;
-  out.reserve(64 + tail.size() + (values.size() * 4 + 2) / 3 * 4 + 2);
-  out += R"({"timestamp":{"sec":)";
-  out += std::to_string(ns / 1000000000ull);
-  out += R"(,"nsec":)";
-  out += std::to_string(ns % 1000000000ull);
-  out += '}';
-  out += tail;
-  // The data appended in place: a json string value would be copied and escape-scanned.
-  append_base64(out, values.data(), values.size() * sizeof(float));
-  out += "\"}";
+  if (!g.SerializeToString(&out)) throw std::logic_error("encode_grid: cannot serialize");
   return out;
+}
+
+foxglove::Grid parse_grid(const std::string& message) {
+  foxglove::Grid g;
+  if (!g.ParseFromString(message))
+    throw std::invalid_argument("decode_grid: " + std::to_string(message.size()) + " bytes are not a foxglove.Grid");
+  if (g.cell_stride() != 4 || g.fields_size() != 1 || g.fields(0).offset() != 0 ||
+      g.fields(0).type() != foxglove::PackedElementField::FLOAT32 || g.column_count() == 0 ||
+      g.row_stride() != 4 * g.column_count())
+    throw std::invalid_argument("decode_grid: not a one-field FLOAT32 grid (cell_stride " + std::to_string(g.cell_stride()) +
+                                ", row_stride " + std::to_string(g.row_stride()) + ", column_count " +
+                                std::to_string(g.column_count()) + ", fields " + std::to_string(g.fields_size()) + ")");
+  if (g.data().size() % g.row_stride() != 0)
+    throw std::invalid_argument("decode_grid: data of " + std::to_string(g.data().size()) + " bytes is not whole rows of " +
+                                std::to_string(g.column_count()) + " float32");
+  return g;
 }
 
 }  // namespace
 
 std::string encode_grid(const std::vector<float>& values, std::uint32_t step, const RecordLayout& l) {
-  return grid_json(values, step, l, grid_header_tail(l));
+  auto g = grid_prototype(l);
+  return grid_bytes(g, values, step, l);
 }
 
-std::vector<float> decode_grid(const std::string& text) {
-  const auto j = json::parse(text);
-  if (j.at("cell_stride").get<int>() != 4 || j.at("fields").size() != 1 || j.at("fields")[0].at("type").get<int>() != 7)
-    throw std::invalid_argument("decode_grid: not a one-field FLOAT32 grid");
-  const auto bytes = base64_decode(j.at("data").get<std::string>());
-  if (bytes.size() % 4 != 0) throw std::invalid_argument("decode_grid: data is not whole float32 values");
-  std::vector<float> out(bytes.size() / 4);
-  std::memcpy(out.data(), bytes.data(), bytes.size());
+std::vector<float> decode_grid(const std::string& message) {
+  const auto g = parse_grid(message);
+  std::vector<float> out(g.data().size() / 4);
+  std::memcpy(out.data(), g.data().data(), g.data().size());
   return out;
+}
+
+std::string grid_view_json(const std::string& message) {
+  const auto g = parse_grid(message);
+  const auto& p = g.pose();
+  json j;
+  j["timestamp"] = {{"sec", g.timestamp().seconds()}, {"nsec", g.timestamp().nanos()}};
+  j["frame_id"] = g.frame_id();
+  j["pose"] = {{"position", vec3(p.position().x(), p.position().y(), p.position().z())},
+               {"orientation",
+                {{"x", p.orientation().x()}, {"y", p.orientation().y()}, {"z", p.orientation().z()}, {"w", p.orientation().w()}}}};
+  j["column_count"] = g.column_count();
+  j["cell_size"] = {{"x", g.cell_size().x()}, {"y", g.cell_size().y()}};
+  j["row_stride"] = g.row_stride();
+  j["cell_stride"] = g.cell_stride();
+  j["fields"] = json::array({{{"name", g.fields(0).name()}, {"offset", g.fields(0).offset()}, {"type", static_cast<int>(g.fields(0).type())}}});
+  j["data"] = "";
+  std::string text = j.dump();
+  text.resize(text.size() - 2);  // the closing "" of data and the }: the base64 goes in place
+  append_base64(text, g.data().data(), g.data().size());
+  text += "\"}";
+  return text;
 }
 
 std::vector<EncodedMessage> encode_frame(const RecordFrame& f, const RecordLayout& l) {
@@ -463,13 +502,13 @@ std::vector<EncodedMessage> encode_frame(const RecordFrame& f, const RecordLayou
   std::vector<const RecordedMaps*> by_id(l.team_size + 1, nullptr);
   for (const auto& m : f.maps)
     if (m.id >= 1 && m.id <= l.team_size) by_id[m.id] = &m;
-  const std::string tail = grid_header_tail(l);
+  auto grid = grid_prototype(l);
   for (int id = 1; id <= l.team_size; ++id) {
     if (!by_id[id]) continue;
     for (auto layer : l.maps) {
       const auto& v = layer_values(*by_id[id], layer);
       if (v.empty()) continue;
-      out.push_back({map_topic(id, layer), "foxglove.Grid", grid_json(v, f.step, l, tail)});
+      out.push_back({map_topic(id, layer), "foxglove.Grid", grid_bytes(grid, v, f.step, l)});
     }
   }
   return out;

@@ -1,6 +1,8 @@
 // RecordFrame -> the messages of a recording (docs/RECORDING.md): one (topic, schema,
-// JSON) per channel and frame. The MCAP recorder writes them; the live view streams the
-// same text, so a file and the view never disagree. No transport, no files.
+// bytes) per channel and frame: protobuf foxglove.Grid for the maps, JSON for the other
+// channels. The MCAP recorder writes them; the live view holds the same bytes (and turns
+// the one grid a page asks for into JSON, grid_view_json), so a file and the view never
+// disagree. No transport, no files.
 #pragma once
 
 #include <cstdint>
@@ -25,28 +27,37 @@ struct RecordLayout {
   std::vector<MapLayer> maps = all_map_layers();
 };
 
-/// A schema of the recording: name, encoding ("jsonschema") and the schema text.
+/// A schema of the recording: name, encoding ("protobuf": data is a serialized
+/// google.protobuf.FileDescriptorSet; "jsonschema": the schema text) and its data.
 struct RecordSchema {
   std::string name;
   std::string encoding;
   std::string data;
 };
 
-/// A channel: topic and the name of its schema.
+/// A channel: topic, the name of its schema and its message encoding ("protobuf", "json").
 struct RecordChannel {
   std::string topic;
   std::string schema;
+  std::string message_encoding;
 };
 
+/// One message: the bytes of its channel's message encoding (a serialized foxglove.Grid
+/// for the map channels, JSON text for the others).
 struct EncodedMessage {
   std::string topic;
   std::string schema;
-  std::string json;
+  std::string data;
 };
 
-/// foxglove.Grid, foxglove.SceneUpdate, swarmsearch.Metrics, swarmsearch.LinkStats,
-/// swarmsearch.Uavs, in this order.
+/// foxglove.Grid (protobuf), foxglove.SceneUpdate, swarmsearch.Metrics,
+/// swarmsearch.LinkStats, swarmsearch.Uavs (jsonschema), in this order.
 const std::vector<RecordSchema>& record_schemas();
+
+/// The schema data of foxglove.Grid: a serialized FileDescriptorSet of foxglove/Grid.proto
+/// and its imports (dependencies before the files that import them), from the descriptors
+/// protoc generated into this build.
+const std::string& grid_descriptor_set();
 
 /// Every channel of a run, in channel-id order: /scene, /uavs, /metrics, /links, then
 /// per UAV i = 1..team_size its map layers `/uav<i>/<layer>` in `layout.maps` order.
@@ -63,12 +74,20 @@ std::uint64_t log_time_ns(std::uint32_t step, double dt_s);
 /// map whose size is not cells_x * cells_y.
 std::vector<EncodedMessage> encode_frame(const RecordFrame& frame, const RecordLayout& layout);
 
-/// foxglove.Grid JSON of one map (values in storage-index order).
+/// The serialized protobuf foxglove.Grid of one map (values in storage-index order, data =
+/// their little-endian float32 bytes). Throws std::invalid_argument on a wrong size.
 std::string encode_grid(const std::vector<float>& values, std::uint32_t step, const RecordLayout& layout);
 
-/// The values of a foxglove.Grid message written by encode_grid (the inverse; for
-/// readers: replay, tests). Throws std::invalid_argument on a malformed grid.
-std::vector<float> decode_grid(const std::string& json);
+/// The values of a serialized foxglove.Grid (a map channel's message bytes, as
+/// encode_grid writes them; for readers: replay, tests). Throws std::invalid_argument on
+/// bytes that do not parse or a grid that is not one FLOAT32 field of whole rows.
+std::vector<float> decode_grid(const std::string& message);
+
+/// The browser's form of a serialized foxglove.Grid (the live view and replay page,
+/// docs/VIEW.md): the same message as JSON, `{"timestamp":{"sec","nsec"},"frame_id",
+/// "pose","column_count","cell_size","row_stride","cell_stride","fields":[{"name",
+/// "offset","type"}],"data":"<base64>"}`. Throws as decode_grid.
+std::string grid_view_json(const std::string& message);
 
 std::string base64_encode(const void* data, std::size_t size);
 /// Throws std::invalid_argument on a character outside the alphabet or a bad length.

@@ -21,7 +21,7 @@ McapRecorder::McapRecorder(const std::filesystem::path& path, const RecordLayout
     : layout_(layout), writer_(path, options(info)) {
   std::map<std::string, std::uint16_t> schema;
   for (const auto& s : record_schemas()) schema[s.name] = writer_.add_schema(s.name, s.encoding, s.data);
-  for (const auto& c : record_channels(layout_)) channel_[c.topic] = writer_.add_channel(schema.at(c.schema), c.topic, "json");
+  for (const auto& c : record_channels(layout_)) channel_[c.topic] = writer_.add_channel(schema.at(c.schema), c.topic, c.message_encoding);
   // %.9g as every figure of the run folder (format_number), so the text is the same in
   // the embedded and the distributed run.
   writer_.add_metadata("swarmsearch", {{"mission_hash", info.mission_hash},
@@ -87,7 +87,7 @@ void McapRecorder::encode(const RecordFrame& frame) {
   for (const auto& m : encode_frame(frame, layout_)) {
     const auto it = channel_.find(m.topic);
     if (it == channel_.end()) throw std::logic_error("McapRecorder: no channel " + m.topic);
-    writer_.write_message(it->second, frame.step, ns, ns, m.json);
+    writer_.write_message(it->second, frame.step, ns, ns, m.data);
   }
 }
 

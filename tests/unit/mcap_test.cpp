@@ -1,6 +1,8 @@
 // The MCAP writer and reader (common/record/) and the frame encoder: round trips, the
 // file layout of docs/RECORDING.md, hand-computed encodings, and corrupt files refused
 // with the offset and record named.
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/descriptor.pb.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +11,7 @@
 #include <limits>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <chrono>
 #include <thread>
 
@@ -208,10 +211,10 @@ TEST(RecordEncode, SceneAndUavsTextIsNlohmannsOwnDump) {
   const auto msgs = encode_frame(f, l);
   ASSERT_GE(msgs.size(), 2u);
   for (int i = 0; i < 2; ++i) {
-    const auto j = nlohmann::ordered_json::parse(msgs[i].json);
-    EXPECT_EQ(j.dump(), msgs[i].json) << msgs[i].topic;
+    const auto j = nlohmann::ordered_json::parse(msgs[i].data);
+    EXPECT_EQ(j.dump(), msgs[i].data) << msgs[i].topic;
   }
-  const auto scene = nlohmann::ordered_json::parse(msgs[0].json);
+  const auto scene = nlohmann::ordered_json::parse(msgs[0].data);
   ASSERT_EQ(scene["entities"].size(), 4u);
   const auto& u1 = scene["entities"][0];
   EXPECT_EQ(u1["id"], "uav1");
@@ -225,11 +228,11 @@ TEST(RecordEncode, SceneAndUavsTextIsNlohmannsOwnDump) {
   EXPECT_EQ(u2["arrows"][0]["color"]["a"], 0.3);
   EXPECT_EQ(scene["entities"][2]["lines"][0]["points"].size(), 2u);  // the link to an unknown UAV is not drawn
   EXPECT_EQ(scene["entities"][3]["cubes"][1]["color"]["g"], 0.8);    // confirmed: green
-  const auto uavs = nlohmann::ordered_json::parse(msgs[1].json);
+  const auto uavs = nlohmann::ordered_json::parse(msgs[1].data);
   EXPECT_EQ(uavs["uavs"][0]["planned"][1], nlohmann::ordered_json::array({4, 3, 1}));
   EXPECT_EQ(uavs["uavs"][1]["active"], false);
   EXPECT_EQ(uavs["links"].size(), 2u);
-  EXPECT_EQ(msgs[1].json.substr(0, 32), R"({"step":7,"t":0.7000000000000001)");
+  EXPECT_EQ(msgs[1].data.substr(0, 32), R"({"step":7,"t":0.7000000000000001)");
 }
 
 TEST(RecordEncode, Base64OfHandComputedBytes) {
@@ -249,7 +252,14 @@ TEST(RecordEncode, LogTimeIsRoundedNanoseconds) {
   EXPECT_EQ(log_time_ns(7, 2.5), 17500000000u);
 }
 
-TEST(RecordEncode, GridFollowsTheFoxgloveLayout) {
+std::string hex_bytes(const std::string& hex) {  // "0a 02 ..." -> bytes
+  std::string out;
+  std::istringstream in(hex);
+  for (std::string b; in >> b;) out += static_cast<char>(std::stoi(b, nullptr, 16));
+  return out;
+}
+
+TEST(RecordEncode, GridIsTheProtobufFoxgloveGridOfHandComputedBytes) {
   RecordLayout l;
   l.cells_x = 2;
   l.cells_y = 3;
@@ -257,7 +267,43 @@ TEST(RecordEncode, GridFollowsTheFoxgloveLayout) {
   l.dt_s = 2;
   l.team_size = 1;
   const std::vector<float> v = {1, 0, 0, 0, 0, 0.5f};  // (1,1) = 1, (2,3) = 0.5
-  const auto j = nlohmann::json::parse(encode_grid(v, 3, l));
+  // The protobuf wire format of foxglove.Grid (foxglove/Grid.proto) worked out by hand:
+  // fields in number order, proto3 zeros left out (pose z, orientation x y z, offset 0).
+  const std::string want = hex_bytes(
+      "0a 02 08 06"                                    // 1 timestamp {seconds: 6} (step 3 x 2 s)
+      " 12 03 6d 61 70"                                // 2 frame_id "map"
+      " 1a 1f 0a 12 09 00 00 00 00 00 00 44 c0"        // 3 pose {position {x: -40
+      " 11 00 00 00 00 00 00 4e c0"                    //   y: -60}
+      " 12 09 21 00 00 00 00 00 00 f0 3f"              //   orientation {w: 1}}
+      " 25 02 00 00 00"                                // 4 column_count (fixed32) 2
+      " 2a 12 09 00 00 00 00 00 00 44 40 11 00 00 00 00 00 00 44 40"  // 5 cell_size {40, 40}
+      " 35 08 00 00 00"                                // 6 row_stride 8
+      " 3d 04 00 00 00"                                // 7 cell_stride 4
+      " 42 09 0a 05 76 61 6c 75 65 18 07"              // 8 fields [{name "value", type FLOAT32}]
+      " 4a 18 00 00 80 3f 00 00 00 00 00 00 00 00 00 00 00 00 00 00 00 00 00 00 00 3f");  // 9 data
+  const std::string got = encode_grid(v, 3, l);
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(decode_grid(got), v);
+  EXPECT_THROW(encode_grid({1, 2}, 0, l), std::invalid_argument);
+  EXPECT_THROW(decode_grid("not a grid"), std::invalid_argument);
+  // A grid of two fields per cell, or data that is not whole rows, is not one of ours.
+  std::string two_fields = got;
+  two_fields += hex_bytes("42 09 0a 05 76 61 6c 75 65 18 07");
+  EXPECT_THROW(decode_grid(two_fields), std::invalid_argument);
+  EXPECT_THROW(decode_grid(got.substr(0, got.size() - 28) + hex_bytes("4a 04 00 00 80 3f")), std::invalid_argument);
+}
+
+TEST(RecordEncode, GridViewJsonIsTheSameGridForTheBrowser) {
+  RecordLayout l;
+  l.cells_x = 2;
+  l.cells_y = 3;
+  l.cell_size_m = 40;
+  l.dt_s = 2;
+  l.team_size = 1;
+  const std::vector<float> v = {1, 0, 0, 0, 0, 0.5f};
+  const auto text = grid_view_json(encode_grid(v, 3, l));
+  const auto j = nlohmann::ordered_json::parse(text);
+  EXPECT_EQ(j.dump(), text);
   EXPECT_EQ(j["timestamp"]["sec"], 6);
   EXPECT_EQ(j["timestamp"]["nsec"], 0);
   EXPECT_EQ(j["frame_id"], "map");
@@ -272,8 +318,29 @@ TEST(RecordEncode, GridFollowsTheFoxgloveLayout) {
   EXPECT_EQ(j["fields"][0]["type"], 7);
   // 1.0f, 0 x 4, 0.5f (00 00 00 3f): 24 bytes.
   EXPECT_EQ(j["data"], "AACAPwAAAAAAAAAAAAAAAAAAAAAAAAA/");
-  EXPECT_EQ(decode_grid(j.dump()), v);
-  EXPECT_THROW(encode_grid({1, 2}, 0, l), std::invalid_argument);
+  EXPECT_THROW(grid_view_json("not a grid"), std::invalid_argument);
+}
+
+TEST(RecordEncode, GridSchemaIsTheDescriptorSetOfGridAndItsImports) {
+  EXPECT_EQ(record_schemas()[0].name, "foxglove.Grid");
+  EXPECT_EQ(record_schemas()[0].encoding, "protobuf");
+  EXPECT_EQ(record_schemas()[0].data, grid_descriptor_set());
+  google::protobuf::FileDescriptorSet set;
+  ASSERT_TRUE(set.ParseFromString(grid_descriptor_set()));
+  std::vector<std::string> names;
+  for (const auto& f : set.file()) names.push_back(f.name());
+  // Every file after the files it imports, Grid.proto last (a pool can add them in order).
+  EXPECT_EQ(names, (std::vector<std::string>{"foxglove/PackedElementField.proto", "foxglove/Quaternion.proto",
+                                             "foxglove/Vector3.proto", "foxglove/Pose.proto", "foxglove/Vector2.proto",
+                                             "google/protobuf/timestamp.proto", "foxglove/Grid.proto"}));
+  google::protobuf::DescriptorPool pool;  // empty: everything must come from the set
+  for (const auto& f : set.file()) ASSERT_NE(pool.BuildFile(f), nullptr) << f.name();
+  const auto* grid = pool.FindMessageTypeByName("foxglove.Grid");
+  ASSERT_NE(grid, nullptr);
+  EXPECT_EQ(grid->FindFieldByName("data")->number(), 9);
+  EXPECT_EQ(grid->FindFieldByName("data")->type(), google::protobuf::FieldDescriptor::TYPE_BYTES);
+  EXPECT_EQ(grid->FindFieldByName("column_count")->type(), google::protobuf::FieldDescriptor::TYPE_FIXED32);
+  EXPECT_EQ(grid->FindFieldByName("timestamp")->message_type()->full_name(), "google.protobuf.Timestamp");
 }
 
 TEST(RecordEncode, FrameGivesTheContractChannelsInOrder) {
@@ -293,6 +360,8 @@ TEST(RecordEncode, FrameGivesTheContractChannelsInOrder) {
   EXPECT_EQ(channels[5].topic, "/uav1/revisit");
   EXPECT_EQ(channels[7].topic, "/uav2/revisit");
   EXPECT_EQ(channels[7].schema, "foxglove.Grid");
+  EXPECT_EQ(channels[7].message_encoding, "protobuf");
+  EXPECT_EQ(channels[0].message_encoding, "json");
 
   RecordFrame f;
   f.step = 4;
@@ -314,16 +383,16 @@ TEST(RecordEncode, FrameGivesTheContractChannelsInOrder) {
   f.maps = {m};
   const auto out = encode_frame(f, l);
   ASSERT_EQ(out.size(), 5u);  // scene, uavs, metrics, links, uav1/probability
-  EXPECT_EQ(out[2].json, f.metrics_json);
-  EXPECT_EQ(out[3].json, R"({"step":4,"links":[{"src":1,"dst":2}]})");
+  EXPECT_EQ(out[2].data, f.metrics_json);
+  EXPECT_EQ(out[3].data, R"({"step":4,"links":[{"src":1,"dst":2}]})");
   EXPECT_EQ(out[4].topic, "/uav1/probability");
-  const auto uavs = nlohmann::json::parse(out[1].json);
+  const auto uavs = nlohmann::json::parse(out[1].data);
   EXPECT_EQ(uavs["uavs"][0]["m"], 2);
   EXPECT_EQ(uavs["uavs"][0]["heading"], 2);
   EXPECT_EQ(uavs["uavs"][0]["planned"][0], nlohmann::json({2, 2, 2}));
   EXPECT_EQ(uavs["targets"][0]["detected"], true);
   EXPECT_EQ(uavs["links"][0], nlohmann::json({1, 2}));
-  const auto scene = nlohmann::json::parse(out[0].json);
+  const auto scene = nlohmann::json::parse(out[0].data);
   const auto& arrow = scene["entities"][0]["arrows"][0];
   // Heading 2 = north: yaw 90 degrees, quaternion (0, 0, sin 45, cos 45).
   EXPECT_NEAR(arrow["pose"]["orientation"]["z"].get<double>(), std::sqrt(0.5), 1e-12);

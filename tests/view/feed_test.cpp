@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <nlohmann/json.hpp>
+
+#include <cstring>
 #include <thread>
 
 #include "feed.hpp"
@@ -27,6 +29,19 @@ sv::ViewInfo info(const std::string& mode = "live") {
   return i;
 }
 
+// The grid of UAV `uav` at step k as the file has it (serialized foxglove.Grid, 2 x 1 cells
+// holding uav and k), and the JSON the page gets for it.
+std::string grid_of(int uav, std::uint32_t k) {
+  swarm::RecordLayout l;
+  l.cells_x = 2;
+  l.cells_y = 1;
+  l.cell_size_m = 10;
+  l.dt_s = 0.5;
+  l.team_size = 2;
+  return swarm::encode_grid({static_cast<float>(uav), static_cast<float>(k)}, k, l);
+}
+json view_grid(int uav, std::uint32_t k) { return json::parse(swarm::grid_view_json(grid_of(uav, k))); }
+
 // One step as the recording has it: /uavs (two UAVs at (k+1, 1) and (1, 2)), /metrics, a grid per UAV.
 std::vector<swarm::EncodedMessage> step_messages(std::uint32_t k) {
   json u = {{"step", k}, {"t", k * 0.5},
@@ -36,8 +51,8 @@ std::vector<swarm::EncodedMessage> step_messages(std::uint32_t k) {
   return {{"/scene", "foxglove.SceneUpdate", "{}"},
           {"/uavs", "swarmsearch.Uavs", u.dump()},
           {"/metrics", "swarmsearch.Metrics", json{{"step", k}, {"coverage", 0.1 * k}}.dump()},
-          {"/uav1/probability", "foxglove.Grid", "{\"g\":\"1-" + std::to_string(k) + "\"}"},
-          {"/uav2/probability", "foxglove.Grid", "{\"g\":\"2-" + std::to_string(k) + "\"}"}};
+          {"/uav1/probability", "foxglove.Grid", grid_of(1, k)},
+          {"/uav2/probability", "foxglove.Grid", grid_of(2, k)}};
 }
 
 }  // namespace
@@ -52,7 +67,14 @@ TEST(ViewFeed, StepsTrailAndGrids) {
   EXPECT_EQ(i["maps_from"], 2);
   auto s = json::parse(*feed.step_json(-1, 2, swarm::MapLayer::Probability));  // live: the last step
   EXPECT_EQ(s["step"], 3);
-  EXPECT_EQ(s["grid"]["g"], "2-3");
+  EXPECT_EQ(s["grid"], view_grid(2, 3));
+  // The page's data: base64 of the float32 values 2 (the UAV) and 3 (the step).
+  const std::string raw = swarm::base64_decode(s["grid"]["data"].get<std::string>());
+  ASSERT_EQ(raw.size(), 8u);
+  float vals[2];
+  std::memcpy(vals, raw.data(), 8);
+  EXPECT_EQ(vals[0], 2.0f);
+  EXPECT_EQ(vals[1], 3.0f);
   EXPECT_EQ(s["metrics"]["coverage"], json(0.1 * 3));
   // Trail: UAV 1 at (1,1) (2,1) (3,1) (4,1); UAV 2 is inactive at step 2, so not in it.
   EXPECT_EQ(s["trail"]["1"], json::parse("[[1,1],[2,1],[3,1],[4,1]]"));
@@ -92,7 +114,7 @@ TEST(ViewFeed, RepeatedStepReplacesInPlace) {
   feed.push(0, step_messages(0));
   feed.push(1, step_messages(1));
   auto again = step_messages(0);
-  again[2].json = json{{"step", 0}, {"coverage", 42}}.dump();
+  again[2].data = json{{"step", 0}, {"coverage", 42}}.dump();
   feed.push(0, again);
   EXPECT_EQ(json::parse(feed.info_json())["steps"], 2);
   EXPECT_EQ(json::parse(*feed.step_json(0, 1, swarm::MapLayer::Probability))["metrics"]["coverage"], 42);
@@ -112,7 +134,7 @@ TEST(ViewServer, ServesPageAndApiAndRefusesABoundPort) {
   EXPECT_EQ(page->body.find("http"), std::string::npos) << "the page must load nothing from elsewhere";
   auto s = c.Get("/api/step?k=1&uav=2&layer=probability");
   ASSERT_TRUE(s);
-  EXPECT_EQ(json::parse(s->body)["grid"]["g"], "2-1");
+  EXPECT_EQ(json::parse(s->body)["grid"], view_grid(2, 1));
   EXPECT_EQ(c.Get("/api/step?k=1&uav=3")->status, 400);
   EXPECT_EQ(c.Get("/api/step?layer=heat")->status, 400);
   EXPECT_EQ(c.Get("/api/step?k=x")->status, 400);
