@@ -1,7 +1,10 @@
 // The independent reader check of a recording (docs/RECORDING.md): reads recording.mcap
 // with the official @mcap/core (npm, installed into build/npm by `swarm test`), both
 // through its indexed reader (summary, chunk indexes) and its stream reader (every
-// record, every CRC), and checks it against what the run says it recorded.
+// record, every CRC), and checks it against what the run says it recorded. The map
+// channels are protobuf foxglove.Grid: decoded with protobufjs (npm) from the
+// FileDescriptorSet the file carries as their schema, and that schema's layout is checked
+// against Foxglove's own definition of Grid (@foxglove/schemas).
 //
 // usage: node check_mcap.mjs RECORDING.mcap [--expect EXPECT.json] [--dump MAPS.bin --step K]
 //   EXPECT.json: {"team_size":N,"steps":[k...] (the recorded steps),"layers":[...],
@@ -20,6 +23,36 @@ if (!npmDir) throw new Error("SWARM_NPM_DIR (the build/npm folder) is not set");
 const require = createRequire(path.join(path.resolve(npmDir), "package.json"));
 const { McapIndexedReader, McapStreamReader } = await import(require.resolve("@mcap/core"));
 const { loadDecompressHandlers } = await import(require.resolve("@mcap/support"));
+const protobuf = require("protobufjs");
+const descriptor = require("protobufjs/ext/descriptor");
+const foxglove = require("@foxglove/schemas/internal");
+
+// Foxglove's definition of a message type (@foxglove/schemas' generateProto text, parsed by
+// protobufjs) next to the one the file's descriptor set gives: the same fields (name,
+// number, type, repeated) in Grid and every message type it uses.
+function foxgloveRoot() {
+  const root = new protobuf.Root();
+  root.addJSON(protobuf.common["google/protobuf/timestamp.proto"].nested);
+  const enums = Object.values(foxglove.foxgloveEnumSchemas);
+  for (const n of ["Vector3", "Quaternion", "Pose", "Vector2", "PackedElementField", "Grid"])
+    protobuf.parse(foxglove.generateProto(foxglove.foxgloveMessageSchemas[n], enums.filter((e) => e.parentSchemaName === n)),
+                   root, { keepCase: true });
+  root.resolveAll();
+  return root;
+}
+function layoutDiff(ours, theirs, name, seen = new Set()) {
+  if (seen.has(name)) return null;
+  seen.add(name);
+  const a = ours.lookupType(name), b = theirs.lookupType(name);
+  const f = (t) => t.fieldsArray.map((x) => `${x.name}=${x.id}:${x.resolvedType ? x.resolvedType.fullName : x.type}${x.repeated ? "[]" : ""}`).join(" ");
+  if (f(a) !== f(b)) return `${name}: file {${f(a)}}, Foxglove {${f(b)}}`;
+  for (const x of a.fieldsArray)
+    if (x.resolvedType instanceof protobuf.Type) {
+      const d = layoutDiff(ours, theirs, x.resolvedType.fullName.slice(1), seen);
+      if (d) return d;
+    }
+  return null;
+}
 
 const args = process.argv.slice(2);
 const file = args[0];
@@ -73,6 +106,16 @@ try {
   out.profile = reader.header.profile;
   out.library = reader.header.library;
   out.schemas = [...reader.schemasById.values()].map((s) => ({ id: s.id, name: s.name, encoding: s.encoding }));
+  const gridSchema = [...reader.schemasById.values()].find((s) => s.name === "foxglove.Grid");
+  let Grid;
+  if (gridSchema) {
+    check(gridSchema.encoding === "protobuf", "foxglove.Grid schema encoding is protobuf");
+    const ours = protobuf.Root.fromDescriptor(descriptor.FileDescriptorSet.decode(gridSchema.data), { keepCase: true });
+    ours.resolveAll();
+    Grid = ours.lookupType("foxglove.Grid");
+    const diff = layoutDiff(ours, foxgloveRoot(), "foxglove.Grid");
+    check(diff === null, diff ?? "foxglove.Grid and every type it uses have Foxglove's fields (name, number, type)");
+  }
   out.channels = [...reader.channelsById.values()].map((c) => ({
     id: c.id, topic: c.topic, schema: reader.schemasById.get(c.schemaId)?.name, encoding: c.messageEncoding,
   }));
@@ -108,7 +151,8 @@ try {
     for (let i = 1; i <= e.team_size; ++i) for (const l of e.layers) want[`/uav${i}/${l}`] = "foxglove.Grid";
     check(Object.keys(schemaOf).length === Object.keys(want).length, `exactly ${Object.keys(want).length} channels`);
     for (const [t, s] of Object.entries(want)) check(schemaOf[t] === s, `channel ${t} has schema ${s}`);
-    check(out.schemas.every((s) => s.encoding === "jsonschema") && out.channels.every((c) => c.encoding === "json"), "json messages, jsonschema schemas");
+    check(out.schemas.every((s) => s.encoding === (s.name === "foxglove.Grid" ? "protobuf" : "jsonschema")), "foxglove.Grid protobuf, the other schemas jsonschema");
+    check(out.channels.every((c) => c.encoding === (c.schema === "foxglove.Grid" ? "protobuf" : "json")), "map channels protobuf, the others json");
     const steps = e.steps.length;
     for (const t of ["/scene", "/uavs", "/metrics", "/links"]) check(counts[t] === steps, `${t}: one message per recorded step (${steps})`);
     for (const l of e.layers) {
@@ -129,9 +173,12 @@ try {
         for (const l of e.layers) {
           const m = byTopicStep.get(`/uav${i}/${l}@${k}`);
           check(m !== undefined, `/uav${i}/${l} has step ${k}`);
-          const g = JSON.parse(new TextDecoder().decode(m.data));
-          check(g.column_count === e.cells_x && g.row_stride === 4 * e.cells_x && g.cell_stride === 4 && g.fields[0].type === 7, `/uav${i}/${l} grid layout`);
-          const b = Buffer.from(g.data, "base64");
+          const g = Grid.toObject(Grid.decode(m.data), { defaults: true });
+          check(g.column_count === e.cells_x && g.row_stride === 4 * e.cells_x && g.cell_stride === 4 && g.fields.length === 1 &&
+                g.fields[0].type === 7 && g.fields[0].offset === 0 && g.frame_id === "map", `/uav${i}/${l} grid layout`);
+          const ns = BigInt(m.logTime);
+          check(BigInt(g.timestamp.seconds.toString()) * 1000000000n + BigInt(g.timestamp.nanos) === ns, `/uav${i}/${l} grid timestamp = log time`);
+          const b = Buffer.from(g.data);
           const v = new Float32Array(b.buffer.slice(b.byteOffset, b.byteOffset + b.length));
           check(v.length === cells, `/uav${i}/${l} has ${cells} cells`);
           for (let c = 0; c < cells; ++c)

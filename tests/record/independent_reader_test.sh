@@ -15,7 +15,7 @@ fail() {
   exit 1
 }
 [[ -d $npm_dir/node_modules/@mcap/core ]] ||
-  fail "no @mcap/core in $npm_dir: launch/swarm test installs it (or: npm install --prefix $npm_dir @mcap/core@2.2.2 @mcap/support@1.1.0 @foxglove/crc@0.0.3)"
+  fail "no @mcap/core in $npm_dir: launch/swarm test installs it (or: npm install --prefix $npm_dir @mcap/core@2.2.2 @mcap/support@1.1.0 @foxglove/crc@0.0.3 protobufjs@8.8.1 @foxglove/schemas@2.1.0)"
 export SWARM_NPM_DIR=$npm_dir
 rm -rf "$work"
 mkdir -p "$work"
