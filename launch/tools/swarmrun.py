@@ -19,7 +19,6 @@ run.maps is empty, the CSVs still load. run.maps reads a layer when it is first 
 frames x UAVs x cells x 4 bytes each. A map missing for a UAV at a recorded step (the
 UAV was not active) is NaN.
 """
-import base64
 import glob
 import json
 import os
@@ -38,23 +37,42 @@ RECORDING = "recording.mcap"
 _MAP_TOPIC = re.compile(r"^/uav([1-9][0-9]*)/(" + "|".join(LAYERS) + r")$")
 
 
-def decode_grid(data, cells_x=None):
-    """The values of one foxglove.Grid JSON message (one float32 field "value" at offset 0,
-    cell_stride 4, row_stride 4 * column_count) as a float32 array (rows, column_count):
-    element [n-1, m-1] is cell (m, n), storage index (m-1) + (n-1) * cells_x. A grid of
-    another layout is a ValueError."""
-    g = json.loads(data)
-    cols = int(g["column_count"])
-    fields = g.get("fields") or []
-    if (cells_x is not None and cols != cells_x) or int(g.get("cell_stride", 0)) != 4 \
-            or int(g.get("row_stride", 0)) != 4 * cols or len(fields) != 1 \
-            or int(fields[0].get("offset", -1)) != 0 or int(fields[0].get("type", 0)) != 7:
+def grid_class(schema):
+    """The foxglove.Grid message class of a recording's schema record (encoding "protobuf",
+    data a serialized google.protobuf.FileDescriptorSet), built with Debian's
+    python3-protobuf from the descriptors the file carries. A schema of another encoding or
+    without foxglove.Grid is a ValueError."""
+    from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+    if schema.encoding != "protobuf":
+        raise ValueError(f"schema {schema.name}: encoding '{schema.encoding}', not protobuf")
+    files = descriptor_pb2.FileDescriptorSet.FromString(bytes(schema.data))
+    pool = descriptor_pool.DescriptorPool()
+    for f in files.file:
+        pool.Add(f)
+    try:
+        desc = pool.FindMessageTypeByName("foxglove.Grid")
+    except KeyError as e:
+        raise ValueError(f"schema {schema.name}: no foxglove.Grid in its descriptor set") from e
+    if hasattr(message_factory, "GetMessageClass"):
+        return message_factory.GetMessageClass(desc)
+    return message_factory.MessageFactory(pool).GetPrototype(desc)  # python3-protobuf 3.x
+
+
+def decode_grid(data, grid, cells_x=None):
+    """The values of one serialized foxglove.Grid (`grid`: its message class, grid_class())
+    with one float32 field "value" at offset 0, cell_stride 4, row_stride 4 * column_count,
+    as a float32 array (rows, column_count): element [n-1, m-1] is cell (m, n), storage index
+    (m-1) + (n-1) * cells_x. A grid of another layout is a ValueError."""
+    g = grid.FromString(bytes(data))
+    cols = int(g.column_count)
+    fields = [(f.name, f.offset, f.type) for f in g.fields]
+    if cols == 0 or (cells_x is not None and cols != cells_x) or g.cell_stride != 4 \
+            or g.row_stride != 4 * cols or len(fields) != 1 or fields[0][1] != 0 or fields[0][2] != 7:
         raise ValueError(f"grid layout not the recording's (column_count {cols}, cell_stride "
-                         f"{g.get('cell_stride')}, row_stride {g.get('row_stride')}, fields {fields})")
-    raw = base64.b64decode(g["data"])
-    if len(raw) % (4 * cols):
-        raise ValueError(f"grid data of {len(raw)} bytes is not whole rows of {cols} float32")
-    return np.frombuffer(raw, dtype="<f4").astype(np.float32).reshape(-1, cols)
+                         f"{g.cell_stride}, row_stride {g.row_stride}, fields {fields})")
+    if len(g.data) % (4 * cols):
+        raise ValueError(f"grid data of {len(g.data)} bytes is not whole rows of {cols} float32")
+    return np.frombuffer(g.data, dtype="<f4").astype(np.float32).reshape(-1, cols)
 
 
 class Maps(Mapping):
@@ -95,8 +113,11 @@ class Maps(Mapping):
             slot = {u: i for i, u in enumerate(self.uavs)}
             out = np.full((len(steps), len(self.uavs), self._cy, self._cx), np.nan, dtype=np.float32)
             by_topic = {t: u for (u, lay), t in self.topics.items() if lay == layer}
+            classes = {}  # schema id -> its foxglove.Grid class
             for ch, msg in self._reader.messages(topics=list(by_topic)):
-                grid = decode_grid(msg.data, self._cx)
+                if ch.schema_id not in classes:
+                    classes[ch.schema_id] = grid_class(self._reader.schemas[ch.schema_id])
+                grid = decode_grid(msg.data, classes[ch.schema_id], self._cx)
                 if grid.shape != (self._cy, self._cx):
                     raise ValueError(f"{ch.topic} step {msg.sequence}: grid {grid.shape[1]} x {grid.shape[0]}, "
                                      f"the run's is {self._cx} x {self._cy}")
@@ -212,4 +233,4 @@ def load_run(folder):
     return Run(folder)
 
 
-__all__ = ["load_run", "Run", "Maps", "decode_grid", "LAYERS", "McapError"]
+__all__ = ["load_run", "Run", "Maps", "decode_grid", "grid_class", "LAYERS", "McapError"]

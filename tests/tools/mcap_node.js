@@ -5,8 +5,10 @@
 //
 //   mcap_node.js NPM_DIR write OUT.mcap JSON_OPTIONS
 //       writes a fixture with the layout of recording.mcap (the contract of issue 11):
-//       /uav<i>/{probability,uncertainty,pheromone,revisit} as foxglove.Grid, /uavs,
-//       /metrics, /links, /scene, the "swarmsearch" metadata record. Options (JSON):
+//       /uav<i>/{probability,uncertainty,pheromone,revisit} as protobuf foxglove.Grid
+//       (schema: a FileDescriptorSet that protobufjs builds from Foxglove's own definitions,
+//       @foxglove/schemas; all foxglove types in one file, not the project's layout), /uavs,
+//       /metrics, /links, /scene (JSON), the "swarmsearch" metadata record. Options (JSON):
 //       cells_x, cells_y, cell_size, dt, uavs, steps, every, compression ("zstd" | ""),
 //       chunk_size (bytes), writer (extra McapWriter options, e.g. {"useChunks": false}). Map value of layer L (0..3 in the order above), UAV u, step k,
 //       storage index i: (L*16 + u)*256 + k%256 + i/1024 (exact in float32 for i < 1024;
@@ -14,12 +16,16 @@
 //   mcap_node.js NPM_DIR dump FILE.mcap [TOPIC...]
 //       reads FILE with McapIndexedReader and prints JSON: header, metadata, channels with
 //       their schema and message count, and the messages of the given topics
-//       ([sequence, log_time, base64 data]) in the order the library yields them.
+//       ([sequence, log_time, base64 data, and for a protobuf foxglove.Grid its float32
+//       values decoded by protobufjs from the file's own schema]) in the order the library
+//       yields them.
 "use strict";
 const path = require("path");
 const fs = require("fs");
 const npmRequire = require("module").createRequire(path.join(path.resolve(process.argv[2]), "node_modules", "x.js"));
 const { McapWriter, McapIndexedReader } = npmRequire("@mcap/core");
+const protobuf = npmRequire("protobufjs");
+const descriptor = npmRequire("protobufjs/ext/descriptor");
 const LAYERS = ["probability", "uncertainty", "pheromone", "revisit"];
 
 class MemoryWritable {
@@ -31,6 +37,25 @@ class MemoryWritable {
 
 function mapValue(layer, uav, step, index) {
   return (layer * 16 + uav) * 256 + (step % 256) + index / 1024;
+}
+
+// foxglove.Grid and the FileDescriptorSet of its schema, from @foxglove/schemas.
+function foxgloveGrid() {
+  const fx = npmRequire("@foxglove/schemas/internal");
+  const root = new protobuf.Root();
+  root.addJSON(protobuf.common["google/protobuf/timestamp.proto"].nested);
+  const enums = Object.values(fx.foxgloveEnumSchemas);
+  for (const n of ["Vector3", "Quaternion", "Pose", "Vector2", "PackedElementField", "Grid"])
+    protobuf.parse(fx.generateProto(fx.foxgloveMessageSchemas[n], enums.filter((e) => e.parentSchemaName === n)),
+                   root, { keepCase: true });
+  root.resolveAll();
+  const set = root.toDescriptor("proto3");  // one file per package
+  for (const f of set.file) {
+    if (f.package === "google.protobuf") f.name = "google/protobuf/timestamp.proto";
+    else { f.name = "foxglove/Grid.proto"; f.dependency = ["google/protobuf/timestamp.proto"]; }
+  }
+  set.file.sort((a, b) => (a.package === "google.protobuf" ? -1 : 1) - (b.package === "google.protobuf" ? -1 : 1));
+  return { Grid: root.lookupType("foxglove.Grid"), schema: descriptor.FileDescriptorSet.encode(set).finish() };
 }
 
 function grid(o, layer, uav, k, t) {
@@ -48,7 +73,7 @@ function grid(o, layer, uav, k, t) {
     row_stride: 4 * o.cells_x,
     cell_stride: 4,
     fields: [{ name: "value", offset: 0, type: 7 }],
-    data: bytes.toString("base64"),
+    data: bytes,
   };
 }
 
@@ -81,12 +106,13 @@ async function write(out, o) {
   await writer.start({ profile: "", library: "swarmsearch fixture (@mcap/core)" });
   const enc = (x) => new TextEncoder().encode(typeof x === "string" ? x : JSON.stringify(x));
   const schema = async (name) => writer.registerSchema({ name, encoding: "jsonschema", data: enc({ type: "object", title: name }) });
-  const gridSchema = await schema("foxglove.Grid");
+  const { Grid, schema: gridDescriptors } = foxgloveGrid();
+  const gridSchema = await writer.registerSchema({ name: "foxglove.Grid", encoding: "protobuf", data: gridDescriptors });
   const channels = {};
   for (let u = 1; u <= o.uavs; u++)
     for (const l of LAYERS)
       channels[`/uav${u}/${l}`] = await writer.registerChannel(
-        { schemaId: gridSchema, topic: `/uav${u}/${l}`, messageEncoding: "json", metadata: new Map() });
+        { schemaId: gridSchema, topic: `/uav${u}/${l}`, messageEncoding: "protobuf", metadata: new Map() });
   for (const [topic, name] of [["/scene", "foxglove.SceneUpdate"], ["/uavs", "swarmsearch.Uavs"],
                                ["/metrics", "swarmsearch.Metrics"], ["/links", "swarmsearch.LinkStats"]])
     channels[topic] = await writer.registerChannel(
@@ -99,9 +125,10 @@ async function write(out, o) {
     const t = k * o.dt;
     const ns = BigInt(Math.round(t * 1e9));
     const add = (topic, obj) => writer.addMessage(
-      { channelId: channels[topic], sequence: k, logTime: ns, publishTime: ns, data: enc(obj) });
+      { channelId: channels[topic], sequence: k, logTime: ns, publishTime: ns, data: obj instanceof Uint8Array ? obj : enc(obj) });
     for (let u = 1; u <= o.uavs; u++)
-      for (let l = 0; l < LAYERS.length; l++) await add(`/uav${u}/${LAYERS[l]}`, grid(o, l, u, k, t));
+      for (let l = 0; l < LAYERS.length; l++)
+        await add(`/uav${u}/${LAYERS[l]}`, Grid.encode(Grid.fromObject(grid(o, l, u, k, t))).finish());
     await add("/scene", { deletions: [], entities: [] });
     await add("/uavs", uavsMessage(o, k, t));
     await add("/metrics", { step: k, t_s: t, avg_uncertainty: 1 / (k + 1) });
@@ -135,8 +162,18 @@ async function dump(file, topics) {
   for (const t of topics) out.messages[t] = [];
   if (topics.length) {
     const idToTopic = new Map([...reader.channelsById].map(([id, ch]) => [id, ch.topic]));
+    const grids = new Map();  // schema id -> foxglove.Grid type of the file's descriptor set
     for await (const m of reader.readMessages({ topics })) {
-      out.messages[idToTopic.get(m.channelId)].push([m.sequence, Number(m.logTime), Buffer.from(m.data).toString("base64")]);
+      const ch = reader.channelsById.get(m.channelId), s = reader.schemasById.get(ch.schemaId);
+      const row = [m.sequence, Number(m.logTime), Buffer.from(m.data).toString("base64")];
+      if (s && s.name === "foxglove.Grid" && s.encoding === "protobuf" && ch.messageEncoding === "protobuf") {
+        if (!grids.has(s.id))
+          grids.set(s.id, protobuf.Root.fromDescriptor(descriptor.FileDescriptorSet.decode(s.data), { keepCase: true }).lookupType("foxglove.Grid"));
+        const g = grids.get(s.id).decode(m.data);
+        const f = new Float32Array(g.data.buffer.slice(g.data.byteOffset, g.data.byteOffset + g.data.byteLength));
+        row.push(Array.from(f));
+      }
+      out.messages[idToTopic.get(m.channelId)].push(row);
     }
   }
   process.stdout.write(JSON.stringify(out));

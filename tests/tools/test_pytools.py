@@ -124,6 +124,8 @@ class McapReaderTest(unittest.TestCase):
             self.assertEqual(r.schemas[topics["/uav2/pheromone"].schema_id].name, "foxglove.Grid")
             self.assertEqual(r.schemas[topics["/scene"].schema_id].name, "foxglove.SceneUpdate")
             self.assertEqual(r.schemas[topics["/uavs"].schema_id].encoding, "jsonschema")
+            self.assertEqual(r.schemas[topics["/uav1/probability"].schema_id].encoding, "protobuf")
+            self.assertEqual(topics["/uav1/probability"].message_encoding, "protobuf")
             self.assertEqual(topics["/metrics"].message_encoding, "json")
             self.assertEqual(r.statistics.message_count, 7 * 12)
             self.assertEqual(set(r.statistics.channel_message_counts.values()), {7})
@@ -136,9 +138,19 @@ class McapReaderTest(unittest.TestCase):
         got = list(r.messages(topics=["/uav2/uncertainty"]))
         self.assertEqual([m.sequence for _, m in got], list(range(7)))
         self.assertEqual([m.log_time for _, m in got], [round(k * 0.5 * 1e9) for k in range(7)])
+        grid = swarmrun.grid_class(r.schemas[got[0][0].schema_id])
         for ch, m in got:
             self.assertEqual(ch.topic, "/uav2/uncertainty")
-            np.testing.assert_array_equal(swarmrun.decode_grid(m.data, 6), expected_map(self.o, "uncertainty", 2, m.sequence))
+            np.testing.assert_array_equal(swarmrun.decode_grid(m.data, grid, 6), expected_map(self.o, "uncertainty", 2, m.sequence))
+        # a grid of another layout, and a schema that is not protobuf, are refused
+        g = grid.FromString(bytes(got[0][1].data))
+        g.cell_stride = 8
+        with self.assertRaises(ValueError):
+            swarmrun.decode_grid(g.SerializeToString(), grid)
+        with self.assertRaises(ValueError):
+            swarmrun.decode_grid(got[0][1].data, grid, 7)  # not the run's cells_x
+        with self.assertRaises(ValueError):
+            swarmrun.grid_class(r.schemas[r.topics()["/uavs"].schema_id])
 
     def test_same_messages_as_the_official_reader(self):
         topics = ["/uav1/probability", "/uavs", "/metrics"]
@@ -150,7 +162,11 @@ class McapReaderTest(unittest.TestCase):
         self.assertEqual(doc["metadata"], r.metadata())
         for t in topics:
             ours = [[m.sequence, m.log_time, base64.b64encode(m.data).decode()] for _, m in r.messages(topics=[t])]
-            self.assertEqual(ours, doc["messages"][t], t)
+            self.assertEqual(ours, [row[:3] for row in doc["messages"][t]], t)
+        # the grids load_run-style decoding gives are the floats protobufjs decodes
+        grid = swarmrun.grid_class(r.schemas[r.topics()["/uav1/probability"].schema_id])
+        for (_, m), row in zip(r.messages(topics=["/uav1/probability"]), doc["messages"]["/uav1/probability"]):
+            np.testing.assert_array_equal(swarmrun.decode_grid(m.data, grid).ravel(), np.array(row[3], dtype=np.float32))
         # all topics at once: in log_time order
         times = [m.log_time for _, m in r.messages()]
         self.assertEqual(times, sorted(times))
@@ -284,7 +300,8 @@ class McapReaderTest(unittest.TestCase):
             self.assertEqual(r.chunk_indexes, [], name)
             got = list(r.messages(topics=["/uav1/revisit"]))
             self.assertEqual([m.sequence for _, m in got], list(range(7)), name)
-            np.testing.assert_array_equal(swarmrun.decode_grid(got[3][1].data), expected_map(o, "revisit", 1, 3))
+            grid = swarmrun.grid_class(r.schemas[got[3][0].schema_id])
+            np.testing.assert_array_equal(swarmrun.decode_grid(got[3][1].data, grid), expected_map(o, "revisit", 1, 3))
             self.assertEqual(r.metadata()["swarmsearch"]["team_size"], "2", name)
             self.assertEqual(r.verify(), 84, name)
 
@@ -378,13 +395,13 @@ class LoadRunTest(unittest.TestCase):
         self.assertEqual(run.map_uavs, [1, 2])
         self.assertEqual(len(run.map_steps), n_steps)
         self.assertEqual(run.recording.verify(), run.recording.statistics.message_count)
-        # the maps equal what @mcap/core decodes
+        # the maps equal what @mcap/core reads and protobufjs decodes (from the file's schema)
         topics = ["/uav1/uncertainty", "/uav2/probability"]
         doc = json.loads(node("dump", os.path.join(d, "recording.mcap"), *topics))
         for t, (u, layer) in zip(topics, ((1, "uncertainty"), (2, "probability"))):
             self.assertEqual(len(doc["messages"][t]), n_steps, t)
-            for seq, _, data in doc["messages"][t]:
-                official = swarmrun.decode_grid(base64.b64decode(data), 12)
+            for seq, _, _, values in doc["messages"][t]:
+                official = np.array(values, dtype=np.float32).reshape(-1, 12)
                 np.testing.assert_array_equal(run.map(layer, u, seq), official)
         # and they are the maps the run used: the global average uncertainty (33) of
         # metrics.csv is the mean of the recorded eta over the UAVs and cells
