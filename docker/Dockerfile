@@ -15,6 +15,7 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       ca-certificates cmake ninja-build g++ \
       libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev libzstd-dev zlib1g-dev libcpp-httplib-dev \
+      libprotobuf-dev protobuf-compiler \
       libfastrtps-dev libfastcdr-dev fastddsgen \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
@@ -41,7 +42,7 @@ LABEL swarmsearch.stage=build
 FROM ${BASE_IMAGE} AS runtime
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libfastrtps2.9 libfastcdr1 libyaml-cpp0.7 libspdlog1.10 libfmt9 libzstd1 zlib1g libcpp-httplib0.11 \
+      libfastrtps2.9 libfastcdr1 libyaml-cpp0.7 libspdlog1.10 libfmt9 libzstd1 zlib1g libcpp-httplib0.11 libprotobuf32 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --create-home --uid 1000 --user-group --shell /usr/sbin/nologin swarm \
  && mkdir -p /results && chown swarm:swarm /results
