@@ -114,9 +114,9 @@ ReplayedStep replayed_step(std::uint32_t step, const std::vector<EncodedMessage>
   if (!metrics_msg) bad(step, "/metrics", "no message at this step");
   ReplayedStep out;
   out.step = step;
-  out.record.metrics = metrics_of(parse(metrics_msg->json, step, "/metrics"), step);
+  out.record.metrics = metrics_of(parse(metrics_msg->data, step, "/metrics"), step);
 
-  const json u = parse(uavs_msg->json, step, "/uavs");
+  const json u = parse(uavs_msg->data, step, "/uavs");
   if (field<std::uint32_t>(u, "step", step, "/uavs") != step) bad(step, "/uavs", "holds another step");
   const auto uav_list = u.find("uavs");
   if (uav_list == u.end() || !uav_list->is_array()) bad(step, "/uavs", "no array \"uavs\"");
@@ -163,7 +163,7 @@ ReplayedStep replayed_step(std::uint32_t step, const std::vector<EncodedMessage>
     if (it == index.end()) bad(step, m.topic, "a grid of a UAV that is not active in /uavs");
     std::vector<float> values;
     try {
-      values = decode_grid(m.json);
+      values = decode_grid(m.data);
     } catch (const std::exception& e) {
       bad(step, m.topic, e.what());
     }

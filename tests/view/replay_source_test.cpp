@@ -27,7 +27,7 @@ swarm::MissionConfig mission() {
 
 std::map<std::string, std::string> by_topic(const std::vector<swarm::EncodedMessage>& msgs) {
   std::map<std::string, std::string> out;
-  for (const auto& m : msgs) out[m.topic] = m.json;
+  for (const auto& m : msgs) out[m.topic] = m.data;
   return out;
 }
 
@@ -121,18 +121,18 @@ TEST(ReplaySource, MalformedStepsNameTheStepTopicAndField) {
   expect_error(without("/uavs"), "step 0, /uavs: no message at this step");
   auto m = msgs;
   for (auto& x : m)
-    if (x.topic == "/metrics") x.json = "{\"step\":0}";
+    if (x.topic == "/metrics") x.data = "{\"step\":0}";
   expect_error(m, "step 0, /metrics: no field \"t_s\"");
   m = msgs;
   for (auto& x : m)
-    if (x.topic == "/uav1/probability") x.json = swarm::encode_grid(std::vector<float>(cells, 0.5f), 0, layout) + "x";
+    if (x.topic == "/uav1/probability") x.data = swarm::encode_grid(std::vector<float>(cells, 0.5f), 0, layout) + "x";
   expect_error(m, "step 0, /uav1/probability:");
   m = msgs;
   m.push_back({"/uav9/probability", "", swarm::encode_grid(std::vector<float>(cells, 0.5f), 0, layout)});
   expect_error(m, "step 0, /uav9/probability: a grid of a UAV that is not active in /uavs");
   m = msgs;
   for (auto& x : m)
-    if (x.topic == "/metrics") x.json = swarm::metrics_json(rec.metrics);
+    if (x.topic == "/metrics") x.data = swarm::metrics_json(rec.metrics);
   EXPECT_EQ(swarm::view::replayed_step(0, m, cells).uavs.size(), 4u);
   try {
     swarm::view::replayed_step(1, msgs, cells);
