@@ -26,7 +26,12 @@ function(swarm_fuzz_target name)
 endfunction()
 
 swarm_fuzz_target(fuzz_config swarm::core)
-swarm_fuzz_target(fuzz_set swarm::core)
+swarm_fuzz_target(fuzz_set swarm::core yaml-cpp)
+# The config targets' seed writers read the repository's scenario files.
+foreach(t fuzz_config fuzz_set)
+  target_compile_definitions(${t} PRIVATE SWARM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/launch/scenarios"
+                             SWARM_TEST_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/tests/integration/scenarios")
+endforeach()
 swarm_fuzz_target(fuzz_world_cdr swarm::dds swarm::engine)
 swarm_fuzz_target(fuzz_agent_cdr swarm::dds swarm::engine)
 swarm_fuzz_target(fuzz_truth_map_cdr swarm::dds swarm::engine)

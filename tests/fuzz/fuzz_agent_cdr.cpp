@@ -98,24 +98,35 @@ namespace {
 
 // A real mission as the world announces it, then the world's readings and inboxes for
 // agent 1 over three steps, with the DONE that ends it.
+// The world's announcement alone, then (for each share encoding: the announced mission
+// decides it) WAITING, RUNNING, 3 steps of agent 1's readings and inboxes, DONE.
 void write_seeds(const std::string& dir) {
-  const auto m = fuzz::run_seed_mission(3);
-  std::vector<std::uint8_t> all, mission_only;
-  fuzz::append_sample<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>(all, kMission, 0,
-                                                                                    dds::to_idl(m.announcement));
-  mission_only = all;
-  fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(m.waiting));
-  fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(m.running));
-  for (const auto& st : m.steps) {
-    for (const auto& rd : st.readings)
-      if (rd.agent == 1) fuzz::append_sample<idl::SensorReading, idl::SensorReadingPubSubType>(all, kReading, 0, dds::to_idl_copy(rd));
-    for (const auto& b : st.inboxes)
-      if (b.dst == 1) fuzz::append_sample<idl::Inbox, idl::InboxPubSubType>(all, kInbox, 0, dds::to_idl_copy(b));
-    fuzz::append_action(all, kTick);
+  const struct {
+    const char* name;
+    ShareEncoding kind;
+    FusionMode fusion;
+  } kinds[] = {{"three_steps_done", ShareEncoding::Float32, FusionMode::Consensus},
+               {"three_steps_int8", ShareEncoding::Int8, FusionMode::Consensus},
+               {"three_steps_delta16", ShareEncoding::Delta16, FusionMode::Evidence},
+               {"three_steps_observations", ShareEncoding::Observations, FusionMode::Evidence}};
+  for (const auto& k : kinds) {
+    const auto m = fuzz::run_seed_mission(3, mission(k.kind, k.fusion));
+    std::vector<std::uint8_t> all;
+    fuzz::append_sample<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>(all, kMission, 0,
+                                                                                      dds::to_idl(m.announcement));
+    if (k.kind == ShareEncoding::Float32) fuzz::write_seed(dir, "mission_only", all);
+    fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(m.waiting));
+    fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(m.running));
+    for (const auto& st : m.steps) {
+      for (const auto& rd : st.readings)
+        if (rd.agent == 1) fuzz::append_sample<idl::SensorReading, idl::SensorReadingPubSubType>(all, kReading, 0, dds::to_idl_copy(rd));
+      for (const auto& b : st.inboxes)
+        if (b.dst == 1) fuzz::append_sample<idl::Inbox, idl::InboxPubSubType>(all, kInbox, 0, dds::to_idl_copy(b));
+      fuzz::append_action(all, kTick);
+    }
+    fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(m.done));
+    fuzz::write_seed(dir, k.name, all);
   }
-  fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(m.done));
-  fuzz::write_seed(dir, "mission_only", mission_only);
-  fuzz::write_seed(dir, "three_steps_done", all);
 }
 
 }  // namespace

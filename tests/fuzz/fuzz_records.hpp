@@ -12,6 +12,7 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "agent.hpp"
+#include "fuzz_seeds.hpp"
 #include "dds/type_support.hpp"
 #include "lockstep.hpp"
 #include "world.hpp"
@@ -77,9 +78,15 @@ inline PeerKey peer(std::uint8_t b) {
   return k;
 }
 
-/// The mission of the CDR targets: 2 agents on an 8x6 grid, one target, 50 steps.
-inline MissionConfig mission() {
+/// The mission of the CDR targets: 2 agents on an 8x6 grid, one target, 50 steps; its
+/// shares in `encoding` (the agent target's seeds carry each kind: the mission comes in
+/// the announcement there), fused with `fusion`.
+inline MissionConfig mission(ShareEncoding encoding = ShareEncoding::Float32,
+                             FusionMode fusion = FusionMode::Consensus) {
   MissionConfig cfg;
+  cfg.comm.encoding.kind = encoding;
+  cfg.comm.encoding.keyframe_every = 2;  // a keyframe and a delta within the seed's 3 steps
+  cfg.maps.fusion = fusion;
   cfg.name = "fuzz";
   cfg.grid = {8, 6, 40.0};
   cfg.team.size = 2;
@@ -93,7 +100,7 @@ inline MissionConfig mission() {
   return cfg;
 }
 
-// ---- seed corpus writing (SWARM_FUZZ_WRITE_SEEDS=DIR, see write_seeds_if_asked) ----
+// ---- seed corpus writing (SWARM_FUZZ_WRITE_SEEDS=DIR, see write_seeds_if_asked in fuzz_seeds.hpp) ----
 
 /// Everything the processes of a real mission() wrote, step by step, as plain structs:
 /// world "w1", agent i's process peer(i), run through LockstepCoordinator and two Agents
@@ -112,9 +119,9 @@ struct SeedMission {
   std::vector<Step> steps;
 };
 
-inline SeedMission run_seed_mission(int steps) {
+inline SeedMission run_seed_mission(int steps, const MissionConfig& cfg = mission()) {
   SeedMission m;
-  World world(mission());
+  World world(cfg);
   LockstepCoordinator co(world, "w1", {10.0, 0.0}, [](int, const PeerKey&) { return true; });
   Agent a1(world.config(), 1), a2(world.config(), 2);
   m.announcement = co.announcement();
@@ -161,21 +168,6 @@ void append_sample(std::vector<std::uint8_t>& out, std::uint8_t kind, std::uint8
 
 inline void append_action(std::vector<std::uint8_t>& out, std::uint8_t kind) {
   out.insert(out.end(), {kind, 0, 0, 0});
-}
-
-inline void write_seed(const std::string& dir, const std::string& name, const std::vector<std::uint8_t>& bytes) {
-  std::ofstream f(dir + "/" + name, std::ios::binary);
-  f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!f) throw std::runtime_error("cannot write " + dir + "/" + name);
-}
-
-/// For LLVMFuzzerInitialize: with SWARM_FUZZ_WRITE_SEEDS=DIR, writes the target's seed
-/// corpus into DIR and exits; otherwise nothing.
-inline void write_seeds_if_asked(void (*write_seeds)(const std::string& dir)) {
-  if (const char* dir = std::getenv("SWARM_FUZZ_WRITE_SEEDS")) {
-    write_seeds(dir);
-    std::exit(0);
-  }
 }
 
 }  // namespace swarm::fuzz
