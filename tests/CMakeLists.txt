@@ -39,7 +39,7 @@ gtest_discover_tests(swarm_property_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOU
 
 # The DDS shells' conversions between the IDL and the core message structs.
 add_executable(swarm_dds_unit_tests dds/convert_test.cpp dds/wire_check_test.cpp dds/type_support_test.cpp
-               dds/oversize_test.cpp)
+               dds/oversize_test.cpp dds/timed_mutex_test.cpp)
 target_link_libraries(swarm_dds_unit_tests PRIVATE swarm::dds GTest::gtest_main)
 gtest_discover_tests(swarm_dds_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 

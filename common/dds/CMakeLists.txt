@@ -16,3 +16,10 @@ if(SWARM_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_sources(swarm_dds INTERFACE ${PROJECT_SOURCE_DIR}/tests/sanitizers/fastdds_delete_mismatch.cpp)
   target_link_libraries(swarm_dds PUBLIC ${CMAKE_DL_LIBS})
 endif()
+# TSan build: Fast DDS's timed lock (pthread_mutex_clocklock), which TSan does not
+# intercept, made visible to it in every executable that links Fast DDS
+# (tests/sanitizers/tsan_clocklock.cpp says why).
+if(SWARM_SANITIZE STREQUAL "thread")
+  target_sources(swarm_dds INTERFACE ${PROJECT_SOURCE_DIR}/tests/sanitizers/tsan_clocklock.cpp)
+  target_link_libraries(swarm_dds PUBLIC ${CMAKE_DL_LIBS})
+endif()

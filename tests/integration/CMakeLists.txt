@@ -62,9 +62,15 @@ swarm_equivalence_test(n32 ${_scenarios}/scenario1.yaml 171 --set team.size=32 -
 # 33 processes: alone, so that the others' step deadlines do not starve (a parallel
 # integration.rejoin lost all its agents at once while this ran beside it).
 set_tests_properties(integration.equivalence.n32 PROPERTIES RUN_SERIAL TRUE)
-# The sanitizer stage's DDS test (launch/swarm test, build-asan/: docs/HARDENING.md): a
-# short mission, world + agents under ASan/UBSan, equal to the embedded engine.
-if(SWARM_SANITIZE)
+# The sanitizer stages' DDS tests (launch/swarm test, docs/HARDENING.md): a short mission,
+# world + agents, equal to the embedded engine. build-asan/: under ASan/UBSan (domain 116).
+# build-tsan/: under TSan (domain 210), the agents' listener threads and the world's loop
+# with its recording writer thread; a report ends the process (halt_on_error) and fails it.
+if(SWARM_SANITIZE STREQUAL "thread")
+  swarm_equivalence_test(tsan ${_scenarios}/scenario1.yaml 210 --set time.max_steps=60 --set comm.range_m=1000
+                         --set runtime.step_timeout_s=10)
+  set_tests_properties(integration.equivalence.tsan PROPERTIES LABELS "integration;tsan")
+elseif(SWARM_SANITIZE)
   swarm_equivalence_test(sanitized ${_scenarios}/scenario1.yaml 116 --set time.max_steps=150)
   set_tests_properties(integration.equivalence.sanitized PROPERTIES LABELS "integration;sanitizer")
 endif()
