@@ -125,7 +125,15 @@ void ReplayClock::run() {
     const double wall = std::chrono::duration<double>(now - last).count();
     last = now;
     auto pb = feed_.playback();
-    if (pb.cursor != seen) t_rec = static_cast<double>(pb.cursor) * dt;  // moved by a seek or step
+    if (pb.cursor != seen) {
+      t_rec = static_cast<double>(pb.cursor) * dt;  // moved by a seek or step
+      // Reported before the clock moves on: a late first tick (a loaded machine) must
+      // not skip the step playing starts from.
+      if (pb.cursor >= 0) {
+        seen = pb.cursor;
+        if (on_step_) on_step_(seen);
+      }
+    }
     if (pb.playing && pb.cursor >= 0) {
       t_rec += wall * pb.speed;
       if (!feed_.advance_to_time(t_rec)) feed_.play(false);  // the end: stay on the last step
