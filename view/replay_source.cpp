@@ -49,23 +49,8 @@ std::vector<Edge> edges_of(const json& uavs, const char* key, std::uint32_t step
 MetricsRow metrics_of(const json& j, std::uint32_t step) {
   const std::string topic = "/metrics";
   MetricsRow m;
-  m.step = field<std::uint32_t>(j, "step", step, topic);
+  for_each_field(m, [&](const char* name, auto& v) { v = field<std::decay_t<decltype(v)>>(j, name, step, topic); });
   if (m.step != step) bad(step, topic, "holds step " + std::to_string(m.step));
-  m.t = field<double>(j, "t_s", step, topic);
-  m.avg_uncertainty = field<double>(j, "avg_uncertainty", step, topic);
-  m.deviation = field<double>(j, "deviation", step, topic);
-  m.deviation_literal = field<double>(j, "deviation_literal", step, topic);
-  m.coverage = field<double>(j, "coverage", step, topic);
-  m.revisited_rate = field<double>(j, "revisited_rate", step, topic);
-  m.lambda2 = field<double>(j, "lambda2", step, topic);
-  m.lambda2_maintained = field<double>(j, "lambda2_maintained", step, topic);
-  m.min_distance = field<double>(j, "min_distance_m", step, topic);
-  m.links = field<int>(j, "links", step, topic);
-  m.maintained_links = field<int>(j, "maintained_links", step, topic);
-  m.active_agents = field<int>(j, "active_agents", step, topic);
-  m.targets_confirmed = field<int>(j, "targets_confirmed", step, topic);
-  m.messages_sent = field<std::uint64_t>(j, "messages_sent", step, topic);
-  m.messages_dropped = field<std::uint64_t>(j, "messages_dropped", step, topic);
   return m;
 }
 

@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace swarm {
 
@@ -87,9 +88,10 @@ RunRecorder::RunRecorder(const std::filesystem::path& dir, const MissionConfig& 
   events_ = open_or_throw(dir_ / "events.csv");
   links_ = open_or_throw(dir_ / "links.csv");
   radio_ = open_or_throw(dir_ / "radio.csv");
-  metrics_ << "step,t_s,avg_uncertainty,deviation,deviation_literal,coverage,revisited_rate,lambda2,"
-              "lambda2_maintained,min_distance_m,links,maintained_links,active_agents,targets_confirmed,"
-              "messages_sent,messages_dropped\n";
+  const char* sep = "";
+  const MetricsRow columns;
+  for_each_field(columns, [&](const char* name, const auto&) { metrics_ << std::exchange(sep, ",") << name; });
+  metrics_ << '\n';
   trajectories_ << "step,t_s,agent,m,n,cell_id,x_m,y_m,heading_deg,turn,plan_status\n";
   events_ << "step,t_s,event,agent,other,m,n,cell_id,detail\n";
   links_ << "step,a,b,maintained\n";
@@ -129,12 +131,15 @@ RunRecorder::~RunRecorder() {
 
 void RunRecorder::record(const StepRecord& rec) {
   const auto& m = rec.metrics;
-  metrics_ << m.step << ',' << format_number(m.t) << ',' << format_number(m.avg_uncertainty) << ','
-           << format_number(m.deviation) << ',' << format_number(m.deviation_literal) << ','
-           << format_number(m.coverage) << ',' << format_number(m.revisited_rate) << ',' << format_number(m.lambda2)
-           << ',' << format_number(m.lambda2_maintained) << ',' << format_number(m.min_distance) << ',' << m.links << ','
-           << m.maintained_links << ',' << m.active_agents << ',' << m.targets_confirmed << ',' << m.messages_sent
-           << ',' << m.messages_dropped << '\n';
+  const char* sep = "";
+  for_each_field(m, [&](const char*, const auto& v) {
+    metrics_ << std::exchange(sep, ",");
+    if constexpr (std::is_floating_point_v<std::decay_t<decltype(v)>>)
+      metrics_ << format_number(v);
+    else
+      metrics_ << v;
+  });
+  metrics_ << '\n';
   // The communication graph of the step (4) and which of its links both ends kept, as the
   // world computed them for the metrics: plots draw these instead of recomputing them.
   for (const auto& [a, b] : rec.edges) {
@@ -231,15 +236,17 @@ std::string json_number(double v) { return std::isfinite(v) ? format_number(v) :
 }  // namespace
 
 std::string metrics_json(const MetricsRow& m) {
-  return fmt::format(
-      "{{\"step\":{},\"t_s\":{},\"avg_uncertainty\":{},\"deviation\":{},\"deviation_literal\":{},\"coverage\":{},"
-      "\"revisited_rate\":{},\"lambda2\":{},\"lambda2_maintained\":{},\"min_distance_m\":{},\"links\":{},"
-      "\"maintained_links\":{},\"active_agents\":{},\"targets_confirmed\":{},\"messages_sent\":{},"
-      "\"messages_dropped\":{}}}",
-      m.step, json_number(m.t), json_number(m.avg_uncertainty), json_number(m.deviation),
-      json_number(m.deviation_literal), json_number(m.coverage), json_number(m.revisited_rate), json_number(m.lambda2),
-      json_number(m.lambda2_maintained), json_number(m.min_distance), m.links, m.maintained_links, m.active_agents,
-      m.targets_confirmed, m.messages_sent, m.messages_dropped);
+  std::string out;
+  char sep = '{';
+  for_each_field(m, [&](const char* name, const auto& v) {
+    out += std::exchange(sep, ',');
+    out += fmt::format("\"{}\":", name);
+    if constexpr (std::is_floating_point_v<std::decay_t<decltype(v)>>)
+      out += json_number(v);
+    else
+      out += std::to_string(v);
+  });
+  return out + '}';
 }
 
 std::string link_stats_json(const std::vector<LinkStat>& stats) {

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "frame.hpp"
@@ -68,6 +69,21 @@ struct MetricsRow {
   std::uint64_t messages_sent = 0;     ///< shares offered for relay to in-range receivers
   std::uint64_t messages_dropped = 0;  ///< of those: out of range, lost, or rejected
 };
+
+/// Every MetricsRow field as (name, value), in metrics.csv's column order: the one list
+/// that metrics.csv, the recording's /metrics channel and the replay's reader of it use.
+/// `Row` is MetricsRow or const MetricsRow (a reader assigns through the references).
+template <class Row, class Visit>
+  requires std::is_same_v<std::remove_const_t<Row>, MetricsRow>
+void for_each_field(Row& m, Visit&& visit) {
+  visit("step", m.step), visit("t_s", m.t), visit("avg_uncertainty", m.avg_uncertainty);
+  visit("deviation", m.deviation), visit("deviation_literal", m.deviation_literal), visit("coverage", m.coverage);
+  visit("revisited_rate", m.revisited_rate), visit("lambda2", m.lambda2);
+  visit("lambda2_maintained", m.lambda2_maintained), visit("min_distance_m", m.min_distance);
+  visit("links", m.links), visit("maintained_links", m.maintained_links), visit("active_agents", m.active_agents);
+  visit("targets_confirmed", m.targets_confirmed), visit("messages_sent", m.messages_sent);
+  visit("messages_dropped", m.messages_dropped);
+}
 
 struct TrajectoryRow {
   std::uint32_t step;
