@@ -7,10 +7,15 @@
 cli_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cli_scenarios=$cli_root/launch/scenarios
 cli_prog=${cli_prog:-swarm}
-# The discovery swarm run and run_mission.sh use on one host unless --discovery or
-# $SWARM_DISCOVERY says otherwise (docs/DEPLOYMENT.md "Discovery", measured in
-# docs/PERFORMANCE.md "Discovery and start-up"). The executables' own default is simple.
-cli_default_discovery=peers
+# The discovery swarm run and run_mission.sh use unless --discovery or $SWARM_DISCOVERY
+# says otherwise (docs/DEPLOYMENT.md "Discovery", measured in docs/PERFORMANCE.md
+# "Discovery and start-up"): the executables' own default, so that observers and DDS
+# tools of one's own see every topic.
+cli_default_discovery=simple
+# Above this many agents a run without --discovery / $SWARM_DISCOVERY uses peers: SIMPLE on
+# one host then starts slowly (every participant discovers every other) and, past ~100
+# participants of a domain, leaves some without a port (docs/DEPLOYMENT.md "Discovery").
+cli_auto_peers_above=64
 
 cli_die() {  # message...: exit 2 (bad input)
   echo "$cli_prog: error: $*" >&2
@@ -133,9 +138,17 @@ parse_run_options() {
   return 0
 }
 
-# The discovery of a distributed run: --discovery, else $SWARM_DISCOVERY, else the default.
+# The discovery of a distributed run: --discovery, else $SWARM_DISCOVERY, else simple, or
+# peers for a team above cli_auto_peers_above (run_discovery TEAM; without TEAM: simple).
 run_discovery() {
-  echo "${opt_discovery:-${SWARM_DISCOVERY:-$cli_default_discovery}}"
+  local chosen=${opt_discovery:-${SWARM_DISCOVERY:-}}
+  if [[ -n $chosen ]]; then
+    echo "$chosen"
+  elif [[ -n ${1:-} ]] && (($1 > cli_auto_peers_above)); then
+    echo peers
+  else
+    echo "$cli_default_discovery"
+  fi
 }
 
 # --agents N against a fixed table of start poses (team.placement: table, the default):

@@ -12,10 +12,11 @@
 #   --domain D      DDS domain id 0..232 (default $SWARM_DOMAIN_ID, else 42)
 #   --secure DIR    DDS Security with the credentials of `swarm keys DIR --agents N`:
 #                   the world uses DIR/world, agent i DIR/agent-<i> (docs/DEPLOYMENT.md)
-#   --discovery M   simple (SIMPLE, multicast), peers (default: the world is every other
+#   --discovery M   simple (SIMPLE, multicast), peers (the world is every other
 #                   participant's only initial peer, loopback, no multicast) or server
 #                   (the world is the discovery server, loopback); default
-#                   $SWARM_DISCOVERY, else peers (docs/DEPLOYMENT.md "Discovery")
+#                   $SWARM_DISCOVERY, else simple, or peers above 64 agents
+#                   (docs/DEPLOYMENT.md "Discovery")
 #   --wait-observers N  the world waits (up to 60 s) for N swarm/ground_truth readers
 #                   before step 0 (observers started alongside miss no step)
 #   --out, -o DIR   run folder (default runs/<name>-seed<seed>-<time>)
@@ -129,6 +130,7 @@ observer_opts=()
 [[ -n $opt_wait_observers ]] && observer_opts=(--wait-observers "$opt_wait_observers")
 quiet=$opt_quiet
 # Every process started from here (and a swarm-view beside) uses it.
+explicit_discovery=${opt_discovery:-${SWARM_DISCOVERY:-}}
 export SWARM_DISCOVERY
 SWARM_DISCOVERY=$(run_discovery)
 
@@ -142,6 +144,10 @@ plan=$("$world_bin" "$scenario" "${world_opts[@]}" "${out_opts[@]}" "${domain_op
 team=$(awk '$1 == "team_size" {print $2}' <<<"$plan")
 out=$(awk '$1 == "run_dir" {sub(/^run_dir /, ""); print}' <<<"$plan")
 [[ $team =~ ^[0-9]+$ && -n $out ]] || { echo "$prog: error: unexpected answer from swarm-world --print-plan: $plan" >&2; exit 1; }
+if [[ -z $explicit_discovery && $(run_discovery "$team") != "$SWARM_DISCOVERY" ]]; then
+  SWARM_DISCOVERY=$(run_discovery "$team")
+  ((quiet)) || echo "$prog: $team agents: --discovery $SWARM_DISCOVERY (SIMPLE starts slowly above $cli_auto_peers_above on one host; an observer then sees only the world's topics; --discovery simple keeps SIMPLE)" >&2
+fi
 check_limits "$team" "${opt_domain:-${SWARM_DOMAIN_ID:-42}}" "$SWARM_DISCOVERY" || exit 1
 if [[ -n $opt_secure ]]; then
   for ((i = 1; i <= team; i++)); do

@@ -74,6 +74,13 @@ rc=$?
 out=$(SWARM_BIN_DIR=$bin "$root/launch/run_mission.sh" "$scenario" --discovery none --domain "$domain" 2>&1)
 rc=$?
 ((rc == 2)) && [[ $out == *"--discovery 'none': expected simple, peers or server"* ]] || fail "run_mission bad value: exit $rc, '$out'"
+# The launcher's default (launch/cli.sh run_discovery): simple, peers above 64 agents,
+# whatever --discovery or $SWARM_DISCOVERY says before either.
+got=$(bash -c 'source "$1/launch/cli.sh"; unset SWARM_DISCOVERY; opt_discovery=""
+  echo "$(run_discovery) $(run_discovery 4) $(run_discovery 64) $(run_discovery 65)"
+  SWARM_DISCOVERY=server; echo "$(run_discovery 65)"; opt_discovery=simple; echo "$(run_discovery 128)"' _ "$root")
+[[ $got == "simple simple simple peers"$'\n'"server"$'\n'"simple" ]] || fail "run_discovery defaults: '$got'"
+echo "run_discovery: none/4/64/65 agents -> simple simple simple peers; SWARM_DISCOVERY and --discovery win"
 left=$(pgrep -f -- "swarm-(agent|world) .*--domain $domain( |\$)" || true)
 [[ -z $left ]] || fail "processes left behind on domain $domain"
 echo "PASS"

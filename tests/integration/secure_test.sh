@@ -167,8 +167,6 @@ EOF
     check_rejections "$work/logs" '["share.foreign_participant", "command.foreign_participant"]' '["status.foreign_participant"]'
     ;;
   view)
-    # The views find the world as run_mission.sh's processes do (its default: peers).
-    export SWARM_DISCOVERY=${SWARM_DISCOVERY:-peers}
     # start_view NAME ARGS...: a swarm-view on the domain, its address in $work/NAME.url.json
     start_view() {
       local name=$1

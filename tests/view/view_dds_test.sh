@@ -23,8 +23,6 @@ source "$here/../integration/lib.sh"
 # check switches UAV and expects another heat map).
 sets=(--set comm.range_m=1000 --set time.max_steps=400)
 wid="view-test-$$-$(date +%s%N)"
-# The view must find the world as run_mission.sh's processes do (its default: peers).
-export SWARM_DISCOVERY=${SWARM_DISCOVERY:-peers}
 
 # start_view NAME: a view on the domain, its address in $work/NAME.url.json.
 start_view() {
