@@ -144,8 +144,9 @@ plan=$("$world_bin" "$scenario" "${world_opts[@]}" "${out_opts[@]}" "${domain_op
 team=$(awk '$1 == "team_size" {print $2}' <<<"$plan")
 out=$(awk '$1 == "run_dir" {sub(/^run_dir /, ""); print}' <<<"$plan")
 [[ $team =~ ^[0-9]+$ && -n $out ]] || { echo "$prog: error: unexpected answer from swarm-world --print-plan: $plan" >&2; exit 1; }
-if [[ -z $explicit_discovery && $(run_discovery "$team") != "$SWARM_DISCOVERY" ]]; then
-  SWARM_DISCOVERY=$(run_discovery "$team")
+# (run_discovery without the value exported above: that one stood for "not chosen")
+if [[ -z $explicit_discovery && $(SWARM_DISCOVERY="" run_discovery "$team") != "$SWARM_DISCOVERY" ]]; then
+  SWARM_DISCOVERY=$(SWARM_DISCOVERY="" run_discovery "$team")
   ((quiet)) || echo "$prog: $team agents: --discovery $SWARM_DISCOVERY (SIMPLE starts slowly above $cli_auto_peers_above on one host; an observer then sees only the world's topics; --discovery simple keeps SIMPLE)" >&2
 fi
 check_limits "$team" "${opt_domain:-${SWARM_DOMAIN_ID:-42}}" "$SWARM_DISCOVERY" || exit 1
