@@ -17,6 +17,7 @@ import { createRequire } from "node:module";
 import { readFileSync } from "node:fs";
 import { open } from "node:fs/promises";
 import path from "node:path";
+import { fileURLToPath } from "node:url";
 
 const npmDir = process.env.SWARM_NPM_DIR;
 if (!npmDir) throw new Error("SWARM_NPM_DIR (the build/npm folder) is not set");
@@ -27,19 +28,10 @@ const protobuf = require("protobufjs");
 const descriptor = require("protobufjs/ext/descriptor");
 const foxglove = require("@foxglove/schemas/internal");
 
-// Foxglove's definition of a message type (@foxglove/schemas' generateProto text, parsed by
-// protobufjs) next to the one the file's descriptor set gives: the same fields (name,
-// number, type, repeated) in Grid and every message type it uses.
-function foxgloveRoot() {
-  const root = new protobuf.Root();
-  root.addJSON(protobuf.common["google/protobuf/timestamp.proto"].nested);
-  const enums = Object.values(foxglove.foxgloveEnumSchemas);
-  for (const n of ["Vector3", "Quaternion", "Pose", "Vector2", "PackedElementField", "Grid"])
-    protobuf.parse(foxglove.generateProto(foxglove.foxgloveMessageSchemas[n], enums.filter((e) => e.parentSchemaName === n)),
-                   root, { keepCase: true });
-  root.resolveAll();
-  return root;
-}
+// Foxglove's definition of a message type next to the one the file's descriptor set gives:
+// the same fields (name, number, type, repeated) in Grid and every message type it uses.
+const { foxgloveRoot } = require(path.join(path.dirname(fileURLToPath(import.meta.url)), "foxglove_grid.cjs"));
+
 function layoutDiff(ours, theirs, name, seen = new Set()) {
   if (seen.has(name)) return null;
   seen.add(name);
@@ -113,7 +105,7 @@ try {
     const ours = protobuf.Root.fromDescriptor(descriptor.FileDescriptorSet.decode(gridSchema.data), { keepCase: true });
     ours.resolveAll();
     Grid = ours.lookupType("foxglove.Grid");
-    const diff = layoutDiff(ours, foxgloveRoot(), "foxglove.Grid");
+    const diff = layoutDiff(ours, foxgloveRoot(protobuf, foxglove), "foxglove.Grid");
     check(diff === null, diff ?? "foxglove.Grid and every type it uses have Foxglove's fields (name, number, type)");
   }
   out.channels = [...reader.channelsById.values()].map((c) => ({

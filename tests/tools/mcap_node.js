@@ -41,14 +41,8 @@ function mapValue(layer, uav, step, index) {
 
 // foxglove.Grid and the FileDescriptorSet of its schema, from @foxglove/schemas.
 function foxgloveGrid() {
-  const fx = npmRequire("@foxglove/schemas/internal");
-  const root = new protobuf.Root();
-  root.addJSON(protobuf.common["google/protobuf/timestamp.proto"].nested);
-  const enums = Object.values(fx.foxgloveEnumSchemas);
-  for (const n of ["Vector3", "Quaternion", "Pose", "Vector2", "PackedElementField", "Grid"])
-    protobuf.parse(fx.generateProto(fx.foxgloveMessageSchemas[n], enums.filter((e) => e.parentSchemaName === n)),
-                   root, { keepCase: true });
-  root.resolveAll();
+  const { foxgloveRoot } = require(path.join(__dirname, "..", "record", "foxglove_grid.cjs"));
+  const root = foxgloveRoot(protobuf, npmRequire("@foxglove/schemas/internal"));
   const set = root.toDescriptor("proto3");  // one file per package
   for (const f of set.file) {
     if (f.package === "google.protobuf") f.name = "google/protobuf/timestamp.proto";
