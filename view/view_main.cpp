@@ -215,8 +215,12 @@ class Observer {
     if (!following_ && !mission_) mission_ = std::move(m);
   }
 
+  /// The state the callbacks use is set up under m_, the readers are created without it:
+  /// Fast DDS adds a new reader to the participant's receiver under an exclusive lock
+  /// that a receive thread holds (shared) while it runs a listener, so a listener
+  /// waiting for m_ and a creation holding m_ deadlock (docs/DDS.md "Threads").
   void follow(const idl::MissionAnnouncement& m) {
-    std::lock_guard<std::mutex> l(m_);  // the readers' callbacks wait until all exist
+    std::unique_lock<std::mutex> l(m_);
     swarm::MissionConfig cfg = swarm::load_mission_yaml(m.config_yaml(), "mission of world " + m.world_id());
     following_ = true;
     world_id_ = m.world_id();
@@ -235,6 +239,7 @@ class Observer {
       }
     }
     const std::string part = wire::mission_partition(world_id_);
+    l.unlock();
     status_r_ = std::make_unique<StatusReader>(node_, wire::topic::kStatus, wire::profile::kStateReader, part,
         [this](idl::Status&& s, const auto&) {
           std::lock_guard<std::mutex> l(m_);
@@ -309,7 +314,7 @@ int observe(const Options& opt, Stopper& stopper) {
   try {
     // The observer's credentials (`swarm keys`: read-only permissions), checked before any
     // participant exists, as for the world and the agents.
-    domain = wire::resolve_dds_options({.domain_cli = opt.domain, .world_id = opt.world_id, .secure_dir = opt.secure_dir},
+    domain = wire::resolve_dds_options({.domain_cli = opt.domain, .world_id = opt.world_id, .secure_dir = opt.secure_dir, .discovery = {}},
                                        "observer");
     wire::load_qos_profiles();
   } catch (const std::exception& e) {

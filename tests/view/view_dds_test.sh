@@ -24,9 +24,18 @@ source "$here/../integration/lib.sh"
 sets=(--set comm.range_m=1000 --set time.max_steps=400)
 wid="view-test-$$-$(date +%s%N)"
 
+# diagnose WHAT: fails with the world's log and the views' output (a view that never
+# matched or never exited says why there: "following world ...", its errors).
+diagnose() {
+  local f
+  for f in "$work/dds/world.log" "$work"/view*.out; do
+    [[ -f $f ]] && { echo "--- $f (tail)" >&2; tail -n 15 "$f" >&2; }
+  done
+  fail "$1"
+}
 # start_view NAME: a view on the domain, its address in $work/NAME.url.json.
 start_view() {
-  "$view" --domain "$domain" --world-id "$wid" --port 0 --url-file "$work/$1.url.json" --quiet \
+  "$view" --domain "$domain" --world-id "$wid" --port 0 --url-file "$work/$1.url.json" \
     >"$work/$1.out" 2>&1 &
   view_pid=$!
   pids+=("$view_pid")
@@ -37,11 +46,21 @@ start_view() {
   fail "$1: swarm-view did not start serving (see $work/$1.out)"
 }
 url_of() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["url"])' "$work/$1.url.json"; }
+# stop_view: SIGTERM; the view must exit 130 within 10 s (a deadlocked view does not).
 stop_view() {
+  local t
   kill -TERM "$view_pid"
+  for ((t = 0; t < 100; t++)); do
+    kill -0 "$view_pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  if kill -0 "$view_pid" 2>/dev/null; then
+    kill -KILL "$view_pid"
+    diagnose "swarm-view $view_pid did not exit within 10 s of SIGTERM"
+  fi
   wait "$view_pid"
   local rc=$?
-  ((rc == 130)) || fail "swarm-view stopped with exit code $rc, expected 130 (see $work/*.out)"
+  ((rc == 130)) || diagnose "swarm-view stopped with exit code $rc, expected 130"
 }
 
 echo "== view 1 started before the mission (the world waits for it: --wait-observers 1)"
@@ -50,22 +69,27 @@ SWARM_WORLD_ID=$wid "$run_mission" "$scenario" --domain "$domain" --out "$work/d
   --wait-observers 1 "${sets[@]}" &
 mission=$!
 pids+=("$mission")
-wait_for 30 "$work/dds/world.log" "observer(s) matched" || fail "the world did not see the view"
+wait_for 60 "$work/dds/world.log" "observer(s) matched" || diagnose "the world did not see the view within 60 s"
 if [[ $browser == browser ]]; then
   /usr/bin/python3 "$here/browser_check.py" live "$(url_of view1)" "$work/browser" || fail "the live view in the browser"
 else
   sleep 2
 fi
-echo "== view 1 stopped mid-mission, view 2 started and stopped"
+echo "== view 1 stopped mid-mission; views 2-5 join the running mission and are stopped"
 kill -0 "$mission" 2>/dev/null || fail "the mission ended before the view was stopped (not a mid-mission stop)"
 stop_view
-start_view view2
-sleep 1
-stop_view
-kill -0 "$mission" 2>/dev/null || echo "   (the mission ended while view 2 ran)"
+# Joining mid-mission is when the view creates its readers while samples arrive (the
+# deadlock of docs/DDS.md "Threads"); stopped after 0.2-1 s, at different moments of it.
+v=1
+for s in 0.2 0.5 0.8 1; do
+  start_view "view$((++v))"
+  sleep "$s"
+  stop_view
+done
+kill -0 "$mission" 2>/dev/null || echo "   (the mission ended while views 2-5 ran)"
 wait "$mission"
 rc=$?
-((rc == 0 || rc == 3)) || fail "the mission exited with $rc (see $work/dds/world.log)"
+((rc == 0 || rc == 3)) || diagnose "the mission exited with $rc"
 
 echo "== embedded: $sim (the same seed and overrides)"
 "$sim" "$scenario" --out "$work/sim" --quiet "${sets[@]}" || [[ $? == 3 ]] || fail "swarm-sim failed"
