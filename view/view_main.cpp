@@ -216,9 +216,9 @@ class Observer {
   }
 
   /// The state the callbacks use is set up under m_, the readers are created without it:
-  /// Fast DDS adds a new reader to the participant's receiver under an exclusive lock
-  /// that a receive thread holds (shared) while it runs a listener, so a listener
-  /// waiting for m_ and a creation holding m_ deadlock (docs/DDS.md "Threads").
+  /// a new reader can deliver a sample (its callback then waits for m_ holding the
+  /// reader's mutex) before its creation, which takes that mutex, returns (docs/DDS.md
+  /// "Threads").
   void follow(const idl::MissionAnnouncement& m) {
     std::unique_lock<std::mutex> l(m_);
     swarm::MissionConfig cfg = swarm::load_mission_yaml(m.config_yaml(), "mission of world " + m.world_id());
