@@ -53,6 +53,8 @@ class AgentShell {
     cv_.notify_all();
   }
   const swarm::StepDriver& driver() const { return driver_; }
+  /// Seconds from DONE until the world's participant was gone; none if this agent left first.
+  std::optional<double> world_left_after_done_s() const { return world_left_after_done_s_; }
 
   int run() {
     std::unique_lock<std::mutex> lock(m_);
@@ -82,7 +84,10 @@ class AgentShell {
     lock.lock();
     // 3. The steps run in the listener threads; here: DONE, signals, silence, a vanished world.
     for (;;)
-      if (auto rc = idle(lock, mission_r_->matched_with(driver_.world()))) return *rc;
+      if (auto rc = idle(lock, mission_r_->matched_with(driver_.world()))) {
+        if (driver_.state() == swarm::StepDriver::State::Finished) await_world_departure(lock);
+        return *rc;
+      }
   }
 
  private:
@@ -156,6 +161,24 @@ class AgentShell {
     auto msg = wire::to_idl(s);
     if (!status_w_->write(msg)) log_->warn("could not publish status {}", msg.state());
   }
+  /// After DONE the world leaves first (it has every STOPPING within ~1 s): its participant
+  /// then never sees the team's N participants leave at once. Fast DDS 2.9 asserts
+  /// (PDP.cpp:1140, SIGABRT) when a remote participant's lease check runs on a proxy that
+  /// another thread is removing, and N removals at once made that likely (docs/DDS.md
+  /// "Teardown"). Bounded: a world that does not leave is not waited for longer.
+  void await_world_departure(std::unique_lock<std::mutex>& lock) {
+    const auto& w = driver_.world();
+    const double t0 = swarm::now_s();
+    if (cv_.wait_for(lock, std::chrono::duration<double>(kWorldDepartureWaitS),
+                     [&] { return stop_ || !mission_r_->matched_with(w); }) && !stop_) {
+      world_left_after_done_s_ = swarm::now_s() - t0;
+      log_->info("the world left {:.3f} s after DONE", *world_left_after_done_s_);
+    } else {
+      log_->warn("the world was still there {} s after DONE: leaving first", kWorldDepartureWaitS);
+    }
+  }
+  static constexpr double kWorldDepartureWaitS = 10;
+
   /// One turn of the main thread: waits up to 0.5 s, then asks the driver what to say and
   /// whether to exit. Returns the exit code once the process should exit (m_ held).
   std::optional<int> idle(std::unique_lock<std::mutex>& lock, bool world_present) {
@@ -182,6 +205,7 @@ class AgentShell {
   std::mutex m_;  // serialises the driver between the listener threads and the main thread
   std::condition_variable cv_;
   bool stop_ = false, quit_ = false;
+  std::optional<double> world_left_after_done_s_;
 
   // The participant first (the driver needs its key); its close() in the destructor
   // stops every callback before the driver goes away.
@@ -197,10 +221,12 @@ class AgentShell {
 };
 
 /// DIR/agent-<id>.stats.json: what benchmarks and tests read instead of log lines.
-void write_stats(const std::filesystem::path& file, const swarm::StepDriver& d, int rc) {
+void write_stats(const std::filesystem::path& file, const swarm::StepDriver& d, int rc,
+                 std::optional<double> world_left_after_done_s) {
   nlohmann::json j = {{"agent", d.id()}, {"pid", getpid()}, {"exit_code", rc}, {"peak_rss_kb", swarm::peak_rss_kb()},
                       {"steps", d.steps()}, {"superseded_readings", d.superseded_readings()},
                       {"rejections", d.rejections()}};
+  j["world_left_after_done_s"] = world_left_after_done_s ? nlohmann::json(*world_left_after_done_s) : nlohmann::json();
   std::ofstream(file) << j.dump(2) << "\n";
 }
 
@@ -252,7 +278,8 @@ int main(int argc, char** argv) {
     signals.set_handler(nullptr);
     wire::flush_oversize_drops();  // the counts of write_stats complete
     log->info("exit {}: peak resident memory {} kB", rc, swarm::peak_rss_kb());
-    if (!log_dir.empty()) write_stats(std::filesystem::path(log_dir) / (name + ".stats.json"), shell.driver(), rc);
+    if (!log_dir.empty()) write_stats(std::filesystem::path(log_dir) / (name + ".stats.json"), shell.driver(), rc,
+                                      shell.world_left_after_done_s());
     return rc;
   } catch (const std::exception& e) {
     signals.set_handler(nullptr);

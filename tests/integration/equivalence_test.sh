@@ -40,5 +40,13 @@ left=$(pgrep -f -- "swarm-(agent|world) .*--domain $domain( |\$)" || true)
 [[ $dds_rc == "$sim_rc" ]] || fail "exit codes differ: distributed $dds_rc, embedded $sim_rc"
 
 "$(dirname "${BASH_SOURCE[0]}")/../compare_runs.sh" "$work/dds" "$work/sim" || fail "the distributed run differs from swarm-sim"
+# The world leaves before the agents (docs/DDS.md "Teardown"): every agent saw it go.
+/usr/bin/python3 - "$work/dds" <<'PY' || fail "an agent left before the world (docs/DDS.md \"Teardown\")"
+import glob, json, sys
+files = sorted(glob.glob(f"{sys.argv[1]}/agent-*.stats.json"))
+late = [f for f in files if json.load(open(f)).get("world_left_after_done_s") is None]
+print(f"   {len(files) - len(late)} of {len(files)} agents left after the world")
+sys.exit(1 if late or not files else 0)
+PY
 grep -h '"steps_per_s"\|"wall_time_s"' "$work/dds/summary.json" | sed 's/^ */   distributed /'
 echo "PASS"
