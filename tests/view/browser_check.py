@@ -106,8 +106,12 @@ def select(driver, element_id, value):
     Select(driver.find_element("id", element_id)).select_by_value(value)
 
 
-def switching(driver, prefix):
-    """UAV 1 -> 2 and probability -> uncertainty each change the drawn heat map."""
+def switching(driver, prefix, uavs_differ=None):
+    """UAV 1 -> 2 and probability -> uncertainty each change the drawn heat map. Whether UAV
+    1's and UAV 2's probability maps differ at the step depends on the step (connected,
+    they converge to one map: equal at steps 30-45 and 84-92 of the test's mission), so
+    `uavs_differ` says what the recording has there; None (live: the recording is not
+    written yet): the hashes are returned and check_live compares them with it."""
     base = state(driver)
     select(driver, "uav", "2")
     s2 = wait(driver, "const s = window.swarmView; return s.drawn && s.drawn.uav === 2 ? 1 : null", what="UAV 2")
@@ -122,13 +126,32 @@ def switching(driver, prefix):
         fail("a heat map was not drawn (no grid for the step)")
     if other_uav["step"] != base["step"] or other_layer["step"] != base["step"]:
         fail("the step changed while switching")
-    if other_uav["heatHash"] == base["heatHash"]:
-        fail("switching UAV 1 -> 2 did not change the heat map")
+    if uavs_differ is not None:
+        check_uav_switch(base["step"], base["heatHash"], other_uav["heatHash"], uavs_differ)
     if other_layer["heatHash"] == other_uav["heatHash"]:
         fail("switching probability -> uncertainty did not change the heat map")
     select(driver, "uav", "1")
     select(driver, "layer", "probability")
     wait(driver, "const s = window.swarmView; return s.drawn && s.drawn.uav === 1 && s.drawn.layer === 'probability' ? 1 : null")
+    return base["heatHash"], other_uav["heatHash"]
+
+
+def check_uav_switch(step, hash1, hash2, differ):
+    """The drawn heat maps of UAV 1 and UAV 2 differ exactly when their recorded maps do."""
+    if differ and hash1 == hash2:
+        fail(f"step {step}: switching UAV 1 -> 2 did not change the heat map (the recorded maps differ)")
+    if not differ and hash1 != hash2:
+        fail(f"step {step}: UAV 1 and UAV 2 drawn differently, their recorded maps are equal")
+
+
+def recorded_maps_differ(run, step):
+    """Whether UAV 1's and UAV 2's probability maps differ at `step` in the run's recording."""
+    import os
+    import numpy as np
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "launch", "tools"))
+    import swarmrun
+    r = swarmrun.load_run(run)
+    return not np.array_equal(r.map("probability", 1, step), r.map("probability", 2, step))
 
 
 def live(url, prefix):
@@ -149,10 +172,10 @@ def live(url, prefix):
         px = st["width"] / st["cells_x"]
         pixels = {u["id"]: d.execute_script(PIXEL, int((u["m"] - 0.5) * px), int((st["cells_y"] - u["n"] + 0.5) * px))
                   for u in st["uavs"]}
-        switching(d, prefix)
+        hashes = switching(d, prefix)
         info = d.execute_script("return window.swarmView.info")
         with open(prefix + ".json", "w") as f:
-            json.dump({"state": st, "pixels": pixels, "last_when_paused": info["last"]}, f)
+            json.dump({"state": st, "pixels": pixels, "last_when_paused": info["last"], "uav_hashes": hashes}, f)
         print(f"live: paused at step {st['step']} (the view held up to {info['last']}), {len(st['uavs'])} UAVs drawn")
     finally:
         d.quit()
@@ -169,7 +192,10 @@ def check_live(saved, run):
     for agent, rgba in s["pixels"].items():
         if any(abs(a - b) > 40 for a, b in zip(rgba[:3], UAV_RGB)):
             fail(f"no UAV pixel at UAV {agent}'s cell: {rgba}")
-    print(f"live: the {len(cells)} UAVs drawn at step {st['step']} are at the cells of trajectories.csv")
+    differ = recorded_maps_differ(run, st["step"])
+    check_uav_switch(st["step"], *s["uav_hashes"], differ)
+    print(f"live: the {len(cells)} UAVs drawn at step {st['step']} are at the cells of trajectories.csv; "
+          f"UAV 1 -> 2 drew {'another' if differ else 'the same'} heat map, as recorded")
 
 
 def replay(url, prefix, run, seek):
@@ -203,7 +229,7 @@ def replay(url, prefix, run, seek):
         if bad:
             fail(f"step {seek}: no UAV pixel at {bad}")
         d.save_screenshot(prefix + "-replay.png")
-        switching(d, prefix)
+        switching(d, prefix, recorded_maps_differ(run, seek))
         # One step forward with the button.
         d.find_element("id", "fwd").click()
         wait(d, f"const s = window.swarmView; return s.drawn && s.drawn.step === {seek + 1} ? 1 : null", 10, "step +1")
