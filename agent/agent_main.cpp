@@ -69,9 +69,9 @@ class AgentShell {
     const double t0 = swarm::now_s();
     if (!cv_.wait_for(lock, std::chrono::duration<double>(wait_s_), [&] { return stop_ || matched(); })) {
       const auto& w = driver_.world();
-      log_->error("the world's endpoints did not match within {} s (sensor {}, inbox {}, share {}, command {})",
-                  wait_s_, sensor_r_->matched_with(w), inbox_r_->matched_with(w), share_w_->matched_with(w),
-                  command_w_->matched_with(w));
+      log_->error("the world's endpoints did not match within {} s (sensor {}, relay {}, inbox {}, share {}, command {})",
+                  wait_s_, sensor_r_->matched_with(w), relay_r_->matched_with(w), inbox_r_->matched_with(w),
+                  share_w_->matched_with(w), command_w_->matched_with(w));
       return swarm::kExitFailure;
     }
     if (stop_) return swarm::kExitInterrupted;
@@ -89,7 +89,8 @@ class AgentShell {
   using MissionReader = wire::Reader<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>;
   using StatusReader = wire::Reader<idl::Status, idl::StatusPubSubType>;
   using SensorReader = wire::Reader<idl::SensorReading, idl::SensorReadingPubSubType>;
-  using InboxReader = wire::Reader<idl::Inbox, idl::InboxPubSubType>;
+  using RelayReader = wire::Reader<idl::Relay, idl::RelayPubSubType>;
+  using InboxReader = wire::Reader<idl::Delivery, idl::DeliveryPubSubType>;
   using ShareWriter = wire::Writer<idl::Share, idl::SharePubSubType>;
   using CommandWriter = wire::Writer<idl::Command, idl::CommandPubSubType>;
   using StatusWriter = wire::Writer<idl::Status, idl::StatusPubSubType>;
@@ -126,8 +127,14 @@ class AgentShell {
           std::lock_guard<std::mutex> lock(m_);
           if (driver_.on_reading(wire::participant_of(info), std::move(core), swarm::now_s()) == swarm::RejectReason::Ok) work();
         }, wake(), undecodable(swarm::MessageKind::Reading));
+    relay_r_ = std::make_unique<RelayReader>(participant_, wire::topic::kRelay, wire::profile::kStepReader, partition,
+        [this](idl::Relay&& r, const auto& info) {
+          auto core = wire::from_idl(std::move(r));
+          std::lock_guard<std::mutex> lock(m_);
+          if (driver_.on_relay(wire::participant_of(info), std::move(core), swarm::now_s()) == swarm::RejectReason::Ok) work();
+        }, wake(), undecodable(swarm::MessageKind::Relay));
     inbox_r_ = std::make_unique<InboxReader>(participant_, wire::topic::inbox(id), wire::profile::kStepReader, partition,
-        [this](idl::Inbox&& b, const auto& info) {
+        [this](idl::Delivery&& b, const auto& info) {
           auto core = wire::from_idl(std::move(b));
           std::lock_guard<std::mutex> lock(m_);
           if (driver_.on_inbox(wire::participant_of(info), std::move(core), swarm::now_s()) == swarm::RejectReason::Ok) work();
@@ -149,7 +156,7 @@ class AgentShell {
   }
   bool matched() const {
     const auto& w = driver_.world();
-    return sensor_r_->matched_with(w) && inbox_r_->matched_with(w) && share_w_->matched_with(w) &&
+    return sensor_r_->matched_with(w) && relay_r_->matched_with(w) && inbox_r_->matched_with(w) && share_w_->matched_with(w) &&
            command_w_->matched_with(w) && mission_r_->matched_with(w);
   }
   void publish(const swarm::StatusMessage& s) {
@@ -193,6 +200,7 @@ class AgentShell {
   std::unique_ptr<CommandWriter> command_w_;
   std::unique_ptr<StatusReader> status_r_;
   std::unique_ptr<SensorReader> sensor_r_;
+  std::unique_ptr<RelayReader> relay_r_;
   std::unique_ptr<InboxReader> inbox_r_;
 };
 

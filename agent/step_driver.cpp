@@ -9,7 +9,7 @@
 namespace swarm {
 
 namespace {
-constexpr std::size_t kMaxQueuedInboxes = 8;  // a process not (yet) admitted must not grow a queue
+constexpr std::size_t kMaxQueued = 8;  // relays, deliveries: a process not (yet) admitted must not grow a queue
 }
 
 StepDriver::StepDriver(Options options, double now) : options_(std::move(options)), started_(now) {}
@@ -113,18 +113,32 @@ RejectReason StepDriver::on_reading(const PeerKey& from, SensorReading&& r, doub
   return RejectReason::Ok;
 }
 
-RejectReason StepDriver::on_inbox(const PeerKey& from, Inbox&& b, double now) {
+RejectReason StepDriver::on_relay(const PeerKey& from, Relay&& r, double now) {
+  if (state_ == State::WaitingForMission || state_ == State::Finished) return RejectReason::Ok;
+  if (from != world_key_) return refuse(MessageKind::Relay, RejectReason::ForeignParticipant, "not our world");
+  if (const auto why = check_message(r, shape_of(agent_->config())); why != RejectReason::Ok)
+    return refuse(MessageKind::Relay, why);
+  const auto step = static_cast<std::int64_t>(r.step);
+  if (step < sensed_ || step <= acted_ || relays_.count(r.step))
+    return refuse(MessageKind::Relay, RejectReason::WrongStep, fmt::format("old step {}", r.step));
+  relays_[r.step] = std::move(r);
+  while (relays_.size() > kMaxQueued) relays_.erase(relays_.begin());
+  last_sample_ = now;
+  return RejectReason::Ok;
+}
+
+RejectReason StepDriver::on_inbox(const PeerKey& from, Delivery&& d, double now) {
   if (state_ == State::WaitingForMission || state_ == State::Finished) return RejectReason::Ok;
   if (from != world_key_) return refuse(MessageKind::Inbox, RejectReason::ForeignParticipant, "not our world");
-  if (b.dst != static_cast<std::uint32_t>(options_.id) || b.recipient != options_.self)
+  if (d.dst != static_cast<std::uint32_t>(options_.id) || d.recipient != options_.self)
     return refuse(MessageKind::Inbox, RejectReason::WrongRecipient);
-  if (const auto why = check_message(b, shape_of(agent_->config())); why != RejectReason::Ok)
+  if (const auto why = check_message(d, shape_of(agent_->config())); why != RejectReason::Ok)
     return refuse(MessageKind::Inbox, why);
-  const auto step = static_cast<std::int64_t>(b.step);
-  if (step < sensed_ || step <= acted_ || inboxes_.count(b.step))
-    return refuse(MessageKind::Inbox, RejectReason::WrongStep, fmt::format("old step {}", b.step));
-  inboxes_[b.step] = std::move(b);
-  while (inboxes_.size() > kMaxQueuedInboxes) inboxes_.erase(inboxes_.begin());
+  const auto step = static_cast<std::int64_t>(d.step);
+  if (step < sensed_ || step <= acted_ || deliveries_.count(d.step))
+    return refuse(MessageKind::Inbox, RejectReason::WrongStep, fmt::format("old step {}", d.step));
+  deliveries_[d.step] = std::move(d);
+  while (deliveries_.size() > kMaxQueued) deliveries_.erase(deliveries_.begin());
   last_sample_ = now;
   return RejectReason::Ok;
 }
@@ -138,14 +152,26 @@ StepDriver::Work StepDriver::work() {
       reading_.reset();
       out.share = agent_->sense(r);
       sensed_ = r.step;
-      inboxes_.erase(inboxes_.begin(), inboxes_.lower_bound(r.step));  // stale: older than the step sensed
+      // stale: older than the step sensed
+      relays_.erase(relays_.begin(), relays_.lower_bound(r.step));
+      deliveries_.erase(deliveries_.begin(), deliveries_.lower_bound(r.step));
     }
-    if (auto it = inboxes_.find(static_cast<std::uint32_t>(sensed_)); sensed_ > acted_ && it != inboxes_.end()) {
-      Inbox inbox = std::move(it->second);
-      inboxes_.erase(it);
-      out.output = agent_->act(inbox);
-      acted_ = sensed_;
-      ++steps_;
+    const auto k = static_cast<std::uint32_t>(sensed_);
+    const auto relay = relays_.find(k);
+    const auto delivery = deliveries_.find(k);
+    if (sensed_ > acted_ && relay != relays_.end() && delivery != deliveries_.end()) {
+      // Only what the delivery names: the relay also carries shares meant for others.
+      Inbox inbox;
+      const RejectReason why = assemble_inbox(relay->second, delivery->second, inbox);
+      relays_.erase(relay);
+      deliveries_.erase(delivery);
+      if (why != RejectReason::Ok) {
+        refuse(MessageKind::Inbox, why, fmt::format("step {}", k));  // no command: the world flies autopilot
+      } else {
+        out.output = agent_->act(inbox);
+        acted_ = sensed_;
+        ++steps_;
+      }
     }
   } catch (const std::exception& e) {
     notices_.push_back({Notice::Level::Error, fmt::format("step {} failed: {}", sensed_, e.what())});

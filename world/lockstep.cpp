@@ -298,21 +298,21 @@ void LockstepCoordinator::close(Collector& c, const char* what) {
                                             world_.config().runtime.step_timeout_s));
 }
 
-std::vector<Inbox> LockstepCoordinator::relay(double now) {
+RelayPlan LockstepCoordinator::relay(double now) {
   if (phase_ != Phase::Share) throw std::logic_error("LockstepCoordinator::relay: not in the share phase");
   close(shares_c_, "share");
-  std::vector<Inbox> inboxes = world_.relay(shares_);
+  RelayPlan plan = world_.relay_plan(shares_);
   shares_.clear();
   commands_c_.expected.assign(n_ + 1, 0);
   commands_c_.received.assign(n_ + 1, 0);
-  for (auto& b : inboxes) {
-    b.recipient = holder_[b.dst];
-    commands_c_.expected[b.dst] = 1;
+  for (auto& d : plan.deliveries) {
+    d.recipient = holder_[d.dst];
+    commands_c_.expected[d.dst] = 1;
   }
-  commands_c_.missing = inboxes.size();
+  commands_c_.missing = plan.deliveries.size();
   deadline_ = now + world_.config().runtime.step_timeout_s;
   phase_ = Phase::Act;
-  return inboxes;
+  return plan;
 }
 
 StepRecord LockstepCoordinator::finish(double /*now*/) {

@@ -99,9 +99,10 @@ class LockstepCoordinator {
   bool phase_complete() const;
   /// When the phase in progress gives up on the missing samples.
   double deadline() const { return deadline_; }
-  /// Closes the share phase (naming the agents that missed it) and relays: the inboxes to
-  /// publish, addressed to each agent's process.
-  std::vector<Inbox> relay(double now);
+  /// Closes the share phase (naming the agents that missed it) and relays: the step's
+  /// relay (each delivered share once, for every agent) and the deliveries, addressed to
+  /// each agent's process.
+  RelayPlan relay(double now);
   /// Closes the act phase and finishes the step in World.
   StepRecord finish(double now);
   /// The targets' states after the last finished step (ground truth).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 #include "swarm/graph.hpp"
 #include "swarm/maps.hpp"
@@ -199,7 +200,7 @@ World::Fate World::decide(const Share& s, int src, int dst, double snr) const {
   return Fate::Delivered;
 }
 
-std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
+RelayPlan World::relay_plan(const std::vector<Share>& shares) {
   const int n = cfg_.team.size;
   const CommConfig& c = cfg_.comm;
   const LinkConfig& l = c.link;
@@ -277,11 +278,11 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
           st.queue_bytes = 0;
         }
   const double budget = capped ? bytes_per_step(l.bitrate_bps, cfg_.time.dt_s) : 0;
-  std::vector<Inbox> now;
+  // Per active agent (id order) the shares it receives this step, as pointers: a share
+  // reaching several agents is one object, so the relay carries it once.
+  std::vector<Received> now;
   for (int dst : active) {
-    Inbox box;
-    box.step = step_;
-    box.dst = static_cast<std::uint32_t>(dst);
+    Received box{dst, {}};
     for (int src = 1; src <= n; ++src) {
       if (src == dst) continue;
       LinkStat* ls = stat(src, dst);
@@ -292,7 +293,7 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
         ls->bytes_sent += wire;
         if (!capped) {
           const Fate f = decide(*valid[src - 1], src, dst, ls->snr_db);
-          if (f == Fate::Delivered) box.shares.push_back(*valid[src - 1]);
+          if (f == Fate::Delivered) box.shares.push_back(valid[src - 1]);
           else count_loss(*ls, f);
           continue;
         }
@@ -333,7 +334,7 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
         st.queue_bytes -= q.wire;
         st.queue.pop_front();
       }
-      if (newest) box.shares.push_back(*newest);
+      if (newest) box.shares.push_back(std::move(newest));
       ls->queue_shares = static_cast<std::uint32_t>(st.queue.size());
       ls->queue_bytes = st.queue_bytes;
     }
@@ -344,11 +345,12 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
     for (const auto& st : link_state_)
       if (!st.queue.empty()) oldest_queued_ = std::min(oldest_queued_, st.queue.front().share->step);
   // What each agent receives this step, for the confirmation credit and the delay.
-  const auto note_delivered = [&](const std::vector<Inbox>& boxes) {
+  const auto note_delivered = [&](const std::vector<Received>& boxes) {
     for (const auto& b : boxes)
-      for (const auto& sh : b.shares) {
+      for (const auto& p : b.shares) {
+        const Share& sh = *p;
         delivered_[b.dst - 1].push_back({static_cast<int>(sh.src), sh.step});
-        if (LinkStat* ls = stat(static_cast<int>(sh.src), static_cast<int>(b.dst))) {
+        if (LinkStat* ls = stat(static_cast<int>(sh.src), b.dst)) {
           ++ls->delivered;
           ls->bytes_delivered += wire_bytes(sh);
           const std::uint32_t delay = step_ - sh.step;
@@ -356,29 +358,57 @@ std::vector<Inbox> World::relay(const std::vector<Share>& shares) {
           ls->delay_max_steps = std::max(ls->delay_max_steps, delay);
         }
       }
-    return boxes;
   };
   if (c.delay_steps == 0) {
     note_delivered(now);
-    return now;
+    return plan_of(step_, now);
   }
 
   // Delay: what was sent at step k arrives at step k + d, addressed to whoever is
   // active then; until then inboxes are empty.
   delayed_.push_back(std::move(now));
-  std::vector<Inbox> out;
+  std::vector<Received> out;
   for (int dst : active) {
-    Inbox box;
-    box.step = step_;
-    box.dst = static_cast<std::uint32_t>(dst);
+    Received box{dst, {}};
     if (static_cast<int>(delayed_.size()) > c.delay_steps)
       for (auto& old : delayed_.front())
-        if (static_cast<int>(old.dst) == dst) box.shares = std::move(old.shares);
+        if (old.dst == dst) box.shares = std::move(old.shares);
     out.push_back(std::move(box));
   }
   if (static_cast<int>(delayed_.size()) > c.delay_steps) delayed_.pop_front();
   note_delivered(out);
-  return out;
+  return plan_of(step_, out);
+}
+
+/// The relay of a step from what each agent receives: every distinct share once, in
+/// (src, step) order, and per agent the indices of its shares in that list, ascending --
+/// so assemble_inbox gives back each agent's shares in src order, as they were.
+RelayPlan World::plan_of(std::uint32_t step, const std::vector<Received>& boxes) {
+  std::vector<const Share*> distinct;
+  for (const auto& b : boxes)
+    for (const auto& p : b.shares) distinct.push_back(p.get());
+  const auto order = [](const Share* a, const Share* b) { return std::tie(a->src, a->step) < std::tie(b->src, b->step); };
+  std::sort(distinct.begin(), distinct.end(), order);
+  // A share is one (src, step): valid[] holds one per src and step, the queues and the
+  // delay keep pointers to it.
+  const auto same = [](const Share* a, const Share* b) { return a->src == b->src && a->step == b->step; };
+  distinct.erase(std::unique(distinct.begin(), distinct.end(), same), distinct.end());
+  RelayPlan plan;
+  plan.relay.step = step;
+  plan.relay.shares.reserve(distinct.size());
+  for (const Share* s : distinct) plan.relay.shares.push_back(*s);
+  plan.deliveries.reserve(boxes.size());
+  for (const auto& b : boxes) {
+    Delivery d;
+    d.step = step;
+    d.dst = static_cast<std::uint32_t>(b.dst);
+    d.shares.reserve(b.shares.size());
+    for (const auto& p : b.shares)
+      d.shares.push_back(
+          static_cast<std::uint32_t>(std::lower_bound(distinct.begin(), distinct.end(), p.get(), order) - distinct.begin()));
+    plan.deliveries.push_back(std::move(d));
+  }
+  return plan;
 }
 
 Pose World::autopilot(const Pose& p) const {

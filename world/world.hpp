@@ -173,8 +173,11 @@ class World {
 
   /// Phase 3: validates the shares of this step and relays each to the active agents in
   /// range R_c (by the world's own poses, not the claimed ones), with loss and delay.
-  /// Returns one inbox per active agent, in id order.
-  std::vector<Inbox> relay(const std::vector<Share>& shares);
+  /// Returns each delivered share once (the relay) and one delivery per active agent, in
+  /// id order, naming the relay's shares that reach it.
+  RelayPlan relay_plan(const std::vector<Share>& shares);
+  /// relay_plan as one inbox per active agent, in id order (the embedded engine, tests).
+  std::vector<Inbox> relay(const std::vector<Share>& shares) { return inboxes_of(relay_plan(shares)); }
 
   /// Phase 4: applies the commands (agents without one fly autopilot), computes metrics
   /// and events from their fused maps, advances to the next step.
@@ -249,7 +252,13 @@ class World {
   std::vector<std::bitset<kMaxTeamSize>> last_hit_agents_;
   std::vector<std::vector<std::pair<int, std::uint32_t>>> delivered_;
   std::vector<std::vector<std::uint32_t>> last_links_;    // maintained links per agent (from shares)
-  std::deque<std::vector<Inbox>> delayed_;                // inboxes waiting for delivery
+  // What one agent receives at a step; the shares are the link model's own objects.
+  struct Received {
+    int dst = 0;
+    std::vector<std::shared_ptr<const Share>> shares;  // src order, one per src
+  };
+  static RelayPlan plan_of(std::uint32_t step, const std::vector<Received>& boxes);
+  std::deque<std::vector<Received>> delayed_;             // receptions waiting for delivery
   // The link model's state per directed link (src-1)*n + dst-1: the Gilbert-Elliott state
   // and the transmit queue (docs/CONFIG.md, "Link models").
   struct Queued {

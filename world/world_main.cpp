@@ -38,14 +38,15 @@ class WorldShell {
         world_(world),
         coord_(world, world_id, opt, [this](int id, const swarm::PeerKey& k) { return matched(id, k); }),
         partition_(wire::mission_partition(world_id)),
-        // Room for two steps of inboxes (N of N - 1 float maps) in shared memory.
+        // Room for eight steps of relays (N float maps each) in shared memory.
         participant_(domain, "swarm-world",
-                     2 * static_cast<std::size_t>(world.config().team.size) * world.config().team.size *
-                             world.grid().cell_count() * sizeof(float) + (1u << 20),
+                     8 * static_cast<std::size_t>(world.config().team.size) * world.grid().cell_count() *
+                             sizeof(float) + (1u << 20),
                      swarm::bounds_of(world.config())),
         mission_w_(participant_, wire::topic::kMission, wire::profile::kStateWriter, "", wake()),
         status_w_(participant_, wire::topic::kStatus, wire::profile::kStateWriter, partition_, wake()),
-        truth_w_(participant_, wire::topic::kGroundTruth, wire::profile::kTruthWriter, partition_, wake()) {
+        truth_w_(participant_, wire::topic::kGroundTruth, wire::profile::kTruthWriter, partition_, wake()),
+        relay_w_(participant_, wire::topic::kRelay, wire::profile::kStepWriter, partition_, wake()) {
     for (int id = 1; id <= world.config().team.size; ++id) {
       sensor_w_.push_back(std::make_unique<SensorWriter>(participant_, wire::topic::sensor(id), wire::profile::kStepWriter,
                                                          partition_, wake()));
@@ -118,10 +119,12 @@ class WorldShell {
       phases_.lap(0, swarm::now_s());
       if (!await_phase(lock)) break;
       phases_.lap(1, swarm::now_s());
-      auto inboxes = coord_.relay(swarm::now_s());
+      auto plan = coord_.relay(swarm::now_s());
       phases_.lap(2, swarm::now_s());
       lock.unlock();
-      for (auto& b : inboxes) write(*inbox_w_[b.dst - 1], wire::to_idl(std::move(b)));
+      // The shares once for everyone, then each agent's delivery (what it may fuse).
+      write(relay_w_, wire::to_idl(std::move(plan.relay)));
+      for (auto& d : plan.deliveries) write(*inbox_w_[d.dst - 1], wire::to_idl(std::move(d)));
       lock.lock();
       phases_.lap(3, swarm::now_s());
       if (!await_phase(lock)) break;
@@ -178,7 +181,7 @@ class WorldShell {
 
  private:
   using SensorWriter = wire::Writer<idl::SensorReading, idl::SensorReadingPubSubType>;
-  using InboxWriter = wire::Writer<idl::Inbox, idl::InboxPubSubType>;
+  using InboxWriter = wire::Writer<idl::Delivery, idl::DeliveryPubSubType>;
   using ShareReader = wire::Reader<idl::Share, idl::SharePubSubType>;
   using CommandReader = wire::Reader<idl::Command, idl::CommandPubSubType>;
   using StatusReader = wire::Reader<idl::Status, idl::StatusPubSubType>;
@@ -187,7 +190,8 @@ class WorldShell {
     return [this] { { std::lock_guard<std::mutex> lock(m_); } cv_.notify_all(); };
   }
   bool matched(int id, const swarm::PeerKey& k) const {
-    return sensor_w_[id - 1]->matched_with(k) && inbox_w_[id - 1]->matched_with(k) && share_r_->matched_with(k) &&
+    return sensor_w_[id - 1]->matched_with(k) && inbox_w_[id - 1]->matched_with(k) && relay_w_.matched_with(k) &&
+           share_r_->matched_with(k) &&
            command_r_->matched_with(k);
   }
   /// Samples the transport refused before decoding them: counted by the coordinator.
@@ -251,6 +255,7 @@ class WorldShell {
   wire::Writer<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType> mission_w_;
   wire::Writer<idl::Status, idl::StatusPubSubType> status_w_;
   wire::Writer<idl::GroundTruth, idl::GroundTruthPubSubType> truth_w_;
+  wire::Writer<idl::Relay, idl::RelayPubSubType> relay_w_;
   std::vector<std::unique_ptr<SensorWriter>> sensor_w_;
   std::vector<std::unique_ptr<InboxWriter>> inbox_w_;
   std::unique_ptr<ShareReader> share_r_;

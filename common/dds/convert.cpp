@@ -89,23 +89,37 @@ Share from_idl(idl::Share&& s) {
   return o;
 }
 
-idl::Inbox to_idl(Inbox&& b) {
-  idl::Inbox o;
-  o.step(b.step);
-  o.dst(b.dst);
-  o.recipient(b.recipient);
-  o.shares().reserve(b.shares.size());
-  for (auto& s : b.shares) o.shares().push_back(to_idl(std::move(s)));
+idl::Relay to_idl(Relay&& r) {
+  idl::Relay o;
+  o.step(r.step);
+  o.shares().reserve(r.shares.size());
+  for (auto& s : r.shares) o.shares().push_back(to_idl(std::move(s)));
   return o;
 }
 
-Inbox from_idl(idl::Inbox&& b) {
-  Inbox o;
-  o.step = b.step();
-  o.dst = b.dst();
-  o.recipient = b.recipient();
-  o.shares.reserve(b.shares().size());
-  for (auto& s : b.shares()) o.shares.push_back(from_idl(std::move(s)));
+Relay from_idl(idl::Relay&& r) {
+  Relay o;
+  o.step = r.step();
+  o.shares.reserve(r.shares().size());
+  for (auto& s : r.shares()) o.shares.push_back(from_idl(std::move(s)));
+  return o;
+}
+
+idl::Delivery to_idl(Delivery&& d) {
+  idl::Delivery o;
+  o.step(d.step);
+  o.dst(d.dst);
+  o.recipient(d.recipient);
+  o.shares(std::move(d.shares));
+  return o;
+}
+
+Delivery from_idl(idl::Delivery&& d) {
+  Delivery o;
+  o.step = d.step();
+  o.dst = d.dst();
+  o.recipient = d.recipient();
+  o.shares = std::move(d.shares());
   return o;
 }
 

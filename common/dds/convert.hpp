@@ -24,8 +24,11 @@ SensorReading from_idl(idl::SensorReading&& r);
 idl::Share to_idl(Share&& s);
 Share from_idl(idl::Share&& s);
 
-idl::Inbox to_idl(Inbox&& b);
-Inbox from_idl(idl::Inbox&& b);
+idl::Relay to_idl(Relay&& r);
+Relay from_idl(idl::Relay&& r);
+
+idl::Delivery to_idl(Delivery&& d);
+Delivery from_idl(idl::Delivery&& d);
 
 /// The act sample: the command with the fused map (telemetry.q) inside.
 idl::Command to_idl(AgentOutput&& out);

@@ -56,6 +56,7 @@ inline constexpr const char* kGroundTruth = "swarm/ground_truth";
 inline constexpr const char* kMission = "swarm/mission";
 inline constexpr const char* kStatus = "swarm/status";
 inline constexpr const char* kMaps = "swarm/maps";  ///< recorded plans and maps: `swarm replay --dds` only
+inline constexpr const char* kRelay = "swarm/relay";  ///< world -> every agent: the step's shares, once
 std::string sensor(int agent_id);  ///< swarm/uav/<id>/sensor
 std::string inbox(int agent_id);   ///< swarm/uav/<id>/inbox
 }  // namespace topic

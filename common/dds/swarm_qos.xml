@@ -31,7 +31,7 @@
         <!-- Remote participants this one keeps (discovery data, proxies) and endpoints per
              remote participant: a flood of fake participants or endpoints stops here
              (docs/DDS.md, "Bounds"). 128 agents + their in-lease replacements + world,
-             observers and other missions on the domain; a world has 2N + 3 writers. -->
+             observers and other missions on the domain; a world has 2N + 4 writers. -->
         <allocation>
           <total_participants><initial>8</initial><maximum>320</maximum><increment>8</increment></total_participants>
           <total_readers><initial>8</initial><maximum>64</maximum><increment>8</increment></total_readers>

@@ -39,7 +39,8 @@ std::size_t max_cdr_size(const MessageBounds& bounds);
   std::size_t max_cdr_size<idl::T>(const MessageBounds&);
 SWARM_WIRE_TYPE(SensorReading)
 SWARM_WIRE_TYPE(Share)
-SWARM_WIRE_TYPE(Inbox)
+SWARM_WIRE_TYPE(Relay)
+SWARM_WIRE_TYPE(Delivery)
 SWARM_WIRE_TYPE(Command)
 SWARM_WIRE_TYPE(MapSample)
 SWARM_WIRE_TYPE(MissionAnnouncement)

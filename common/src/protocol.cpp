@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 namespace swarm {
@@ -29,6 +30,7 @@ const char* to_string(MessageKind k) {
     case MessageKind::Share: return "share";
     case MessageKind::Inbox: return "inbox";
     case MessageKind::Command: return "command";
+    case MessageKind::Relay: return "relay";
   }
   return "?";
 }
@@ -55,6 +57,7 @@ const char* to_string(RejectReason r) {
     case RejectReason::NonViableTurn: return "non_viable_turn";
     case RejectReason::EncodingMismatch: return "encoding_mismatch";
     case RejectReason::BadPayload: return "bad_payload";
+    case RejectReason::NotRelayed: return "not_relayed";
     case RejectReason::TooLarge: return "too_large";
     case RejectReason::BadEncoding: return "bad_encoding";
   }
@@ -78,6 +81,7 @@ MessageBounds bounds_of(const MissionConfig& cfg) {
   const double side = 2 * reach + 1;
   b.observations = side * side >= cells ? cells : static_cast<std::uint32_t>(side * side);
   b.team = static_cast<std::uint32_t>(cfg.team.size);
+  b.relay = cfg.comm.link.bitrate_bps > 0 ? b.team * (b.team > 0 ? b.team - 1 : 0) : b.team;
   b.horizon = static_cast<std::uint32_t>(cfg.planner.horizon);
   b.targets = static_cast<std::uint32_t>(std::max(cfg.targets.count, 0));
   return b;
@@ -145,8 +149,46 @@ RejectReason check_message(const Share& s, const MissionShape& shape) {
   return RejectReason::Ok;
 }
 
-RejectReason check_message(const Inbox& b, const MissionShape& shape) {
-  return shape.in_team(b.dst) ? RejectReason::Ok : RejectReason::UnknownId;
+RejectReason check_message(const Relay& r, const MissionShape& shape) {
+  const Share* previous = nullptr;
+  for (const auto& s : r.shares) {
+    if (!shape.in_team(s.src)) return RejectReason::UnknownId;
+    if (previous && std::tie(s.src, s.step) <= std::tie(previous->src, previous->step)) return RejectReason::Duplicate;
+    previous = &s;
+  }
+  return RejectReason::Ok;
+}
+
+RejectReason check_message(const Delivery& d, const MissionShape& shape) {
+  if (!shape.in_team(d.dst)) return RejectReason::UnknownId;
+  for (std::size_t i = 1; i < d.shares.size(); ++i)
+    if (d.shares[i] <= d.shares[i - 1]) return RejectReason::Duplicate;
+  return RejectReason::Ok;
+}
+
+RejectReason assemble_inbox(const Relay& relay, const Delivery& d, Inbox& out) {
+  if (relay.step != d.step) return RejectReason::NotRelayed;
+  Inbox box{d.step, d.dst, d.recipient, {}};
+  box.shares.reserve(d.shares.size());
+  std::int64_t previous = 0;
+  for (auto i : d.shares) {
+    if (i >= relay.shares.size()) return RejectReason::NotRelayed;
+    const Share& s = relay.shares[i];
+    if (s.src == d.dst) return RejectReason::BadLink;
+    if (s.src <= previous) return RejectReason::Duplicate;  // one share per src, src order
+    previous = s.src;
+    box.shares.push_back(s);
+  }
+  out = std::move(box);
+  return RejectReason::Ok;
+}
+
+std::vector<Inbox> inboxes_of(const RelayPlan& plan) {
+  std::vector<Inbox> out(plan.deliveries.size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (assemble_inbox(plan.relay, plan.deliveries[i], out[i]) != RejectReason::Ok)
+      throw std::logic_error("inboxes_of: a delivery names a share its relay does not carry");
+  return out;
 }
 
 RejectReason check_message(const AgentOutput& a, const MissionShape& shape) {

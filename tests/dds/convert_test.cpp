@@ -92,20 +92,27 @@ TEST(Convert, WireBytesIsTheSerialisedSizeOfTheShare) {
         }
 }
 
-TEST(Convert, InboxRoundTripKeepsTheRecipientAndEveryShare) {
-  Inbox b;
-  b.step = 9;
-  b.dst = 2;
-  b.recipient = key(40);
-  b.shares = {sample_share(), sample_share()};
-  b.shares[1].src = 4;
-  const Inbox back = from_idl(to_idl_copy(b));
+TEST(Convert, RelayRoundTripKeepsEveryShare) {
+  Relay r;
+  r.step = 9;
+  r.shares = {sample_share(), sample_share()};
+  r.shares[1].src = 4;
+  const Relay back = from_idl(to_idl_copy(r));
+  EXPECT_EQ(back.step, 9u);
+  ASSERT_EQ(back.shares.size(), 2u);
+  EXPECT_EQ(back.shares[0].src, 3u);
+  EXPECT_EQ(back.shares[1].src, 4u);
+  EXPECT_TRUE(same_bits(back.shares[0].h, r.shares[0].h));
+  EXPECT_EQ(back.shares[1].links, r.shares[1].links);
+}
+
+TEST(Convert, DeliveryRoundTripKeepsTheRecipientAndTheIndices) {
+  const Delivery d{9, 2, key(40), {1, 3, 4}};
+  const Delivery back = from_idl(to_idl_copy(d));
   EXPECT_EQ(back.step, 9u);
   EXPECT_EQ(back.dst, 2u);
   EXPECT_EQ(back.recipient, key(40));
-  ASSERT_EQ(back.shares.size(), 2u);
-  EXPECT_EQ(back.shares[1].src, 4u);
-  EXPECT_TRUE(same_bits(back.shares[0].h, b.shares[0].h));
+  EXPECT_EQ(back.shares, (std::vector<std::uint32_t>{1, 3, 4}));
 }
 
 TEST(Convert, ReadingRoundTripKeepsTheRecipient) {

@@ -29,6 +29,7 @@ MessageBounds small_bounds() {
   b.payload = 61;
   b.observations = 9;
   b.team = 4;
+  b.relay = 6;
   b.horizon = 3;
   b.targets = 5;
   return b;
@@ -60,10 +61,15 @@ idl::SensorReading full_reading(const MessageBounds& b) {
   r.observations().resize(b.observations);
   return r;
 }
-idl::Inbox full_inbox(const MessageBounds& b) {
-  idl::Inbox i;
-  i.shares().assign(b.team, full_share(b));
-  return i;
+idl::Relay full_relay(const MessageBounds& b) {
+  idl::Relay r;
+  r.shares().assign(b.relay, full_share(b));
+  return r;
+}
+idl::Delivery full_delivery(const MessageBounds& b) {
+  idl::Delivery d;
+  d.shares().assign(b.team, 1);
+  return d;
 }
 idl::Command full_command(const MessageBounds& b) {
   idl::Command c;
@@ -178,10 +184,12 @@ TEST(WireCheck, EveryTypeAtItsBoundsOverThemTruncatedAndCorrupted) {
        [](idl::Share& s) { s.observations().emplace_back(); }}});
   check_type(Case<idl::SensorReading, idl::SensorReadingPubSubType>{
       full_reading, {[](idl::SensorReading& r) { r.observations().emplace_back(); }}});
-  check_type(Case<idl::Inbox, idl::InboxPubSubType>{
-      full_inbox,
-      {[](idl::Inbox& i) { i.shares().push_back(i.shares()[0]); },
-       [](idl::Inbox& i) { i.shares()[3].h().push_back(0); }}});
+  check_type(Case<idl::Relay, idl::RelayPubSubType>{
+      full_relay,
+      {[](idl::Relay& r) { r.shares().push_back(r.shares()[0]); },
+       [](idl::Relay& r) { r.shares()[3].h().push_back(0); }}});
+  check_type(Case<idl::Delivery, idl::DeliveryPubSubType>{
+      full_delivery, {[](idl::Delivery& d) { d.shares().push_back(0); }}});
   check_type(Case<idl::Command, idl::CommandPubSubType>{
       full_command,
       {[](idl::Command& c) { c.planned().emplace_back(); }, [](idl::Command& c) { c.q().push_back(0); },
@@ -211,20 +219,23 @@ TEST(WireCheck, EveryTypeAtItsBoundsOverThemTruncatedAndCorrupted) {
 /// The sample of the independent test: a few bytes claiming 10^7 shares.
 TEST(WireCheck, FalseLengthFieldsAreRefusedBeforeAnyAllocation) {
   const auto b = small_bounds();
-  idl::Inbox inbox = full_inbox(b);
-  auto bytes = bytes_of<idl::InboxPubSubType>(inbox);
-  // step, dst, recipient[12], then the shares' length at offset 4 + 20.
-  const std::size_t at = 4 + 20;
+  idl::Relay relay = full_relay(b);
+  auto bytes = bytes_of<idl::RelayPubSubType>(relay);
+  // step, then the shares' length at offset 4 + 4.
+  const std::size_t at = 4 + 4;
   std::uint32_t claimed = 10'000'000;
   std::memcpy(&bytes[at], &claimed, 4);
-  EXPECT_EQ(check_cdr<idl::Inbox>(bytes.data(), bytes.size(), b), RejectReason::TooLarge);
-  claimed = b.team;  // within the bound, but the first share's map now claims more than is left
+  EXPECT_EQ(check_cdr<idl::Relay>(bytes.data(), bytes.size(), b), RejectReason::TooLarge);
+  claimed = b.relay;  // within the bound, but the first share's map now claims more than is left
   std::memcpy(&bytes[at], &claimed, 4);
-  std::uint32_t h_len = b.cells;
-  std::memcpy(&bytes[at + 4 + 20], &h_len, 4);
-  EXPECT_EQ(check_cdr<idl::Inbox>(bytes.data(), bytes.size(), b), RejectReason::Ok);
-  bytes.resize(at + 4 + 20 + 4 + 16);  // the map is cut after 4 floats
-  EXPECT_EQ(check_cdr<idl::Inbox>(bytes.data(), bytes.size(), b), RejectReason::BadEncoding);
+  // The first share: step, src, pose, seq (28 bytes), encoding, padding, then h's length.
+  const std::size_t h_at = at + 4 + 32;
+  std::uint32_t h_len = 0;
+  std::memcpy(&h_len, &bytes[h_at], 4);
+  ASSERT_EQ(h_len, b.cells) << "h's length is where the layout says";
+  EXPECT_EQ(check_cdr<idl::Relay>(bytes.data(), bytes.size(), b), RejectReason::Ok);
+  bytes.resize(h_at + 4 + 16);  // the map is cut after 4 floats
+  EXPECT_EQ(check_cdr<idl::Relay>(bytes.data(), bytes.size(), b), RejectReason::BadEncoding);
 }
 
 /// A boolean 7 makes Fast CDR throw BadParamException, which the generated deserialize

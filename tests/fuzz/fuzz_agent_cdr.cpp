@@ -24,7 +24,7 @@ namespace {
 using namespace swarm;
 namespace idl = swarm::idl;
 
-enum Kind : std::uint8_t { kMission = 0, kStatus = 1, kReading = 2, kInbox = 3, kTick = 4, kKinds = 5 };
+enum Kind : std::uint8_t { kMission = 0, kStatus = 1, kReading = 2, kInbox = 3, kTick = 4, kRelay = 5, kKinds = 6 };
 
 using fuzz::mission;
 using fuzz::peer;
@@ -81,8 +81,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           if (d.on_reading(from, dds::from_idl(std::move(*s)), now) == RejectReason::Ok) d.work();
         break;
       case kInbox:
-        if (auto b = fuzz::deserialize<idl::Inbox, idl::InboxPubSubType>(r))
+        if (auto b = fuzz::deserialize<idl::Delivery, idl::DeliveryPubSubType>(r))
           if (d.on_inbox(from, dds::from_idl(std::move(*b)), now) == RejectReason::Ok) d.work();
+        break;
+      case kRelay:
+        if (auto b = fuzz::deserialize<idl::Relay, idl::RelayPubSubType>(r))
+          if (d.on_relay(from, dds::from_idl(std::move(*b)), now) == RejectReason::Ok) d.work();
         break;
       case kTick:
         now += 0.25 * (1 + r.from % 8);
@@ -96,8 +100,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
 namespace {
 
-// A real mission as the world announces it, then the world's readings and inboxes for
-// agent 1 over three steps, with the DONE that ends it.
 // The world's announcement alone, then (for each share encoding: the announced mission
 // decides it) WAITING, RUNNING, 3 steps of agent 1's readings and inboxes, DONE.
 void write_seeds(const std::string& dir) {
@@ -120,8 +122,9 @@ void write_seeds(const std::string& dir) {
     for (const auto& st : m.steps) {
       for (const auto& rd : st.readings)
         if (rd.agent == 1) fuzz::append_sample<idl::SensorReading, idl::SensorReadingPubSubType>(all, kReading, 0, dds::to_idl_copy(rd));
-      for (const auto& b : st.inboxes)
-        if (b.dst == 1) fuzz::append_sample<idl::Inbox, idl::InboxPubSubType>(all, kInbox, 0, dds::to_idl_copy(b));
+      fuzz::append_sample<idl::Relay, idl::RelayPubSubType>(all, kRelay, 0, dds::to_idl_copy(st.relay.relay));
+      for (const auto& d : st.relay.deliveries)
+        if (d.dst == 1) fuzz::append_sample<idl::Delivery, idl::DeliveryPubSubType>(all, kInbox, 0, dds::to_idl_copy(d));
       fuzz::append_action(all, kTick);
     }
     fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(m.done));

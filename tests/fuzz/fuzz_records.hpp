@@ -109,7 +109,8 @@ struct SeedMission {
   struct Step {
     std::vector<SensorReading> readings;  // the world's, in the order it wrote them
     std::vector<Share> shares;            // shares[i] answers readings[i]
-    std::vector<Inbox> inboxes;
+    RelayPlan relay;                      // the world's relay and deliveries
+    std::vector<Inbox> inboxes;           // what they assemble to, per agent
     std::vector<AgentOutput> commands;    // commands[i] answers inboxes[i]
     StepRecord record;                    // the finished step (ground truth)
     std::vector<TargetState> targets;
@@ -139,7 +140,8 @@ inline SeedMission run_seed_mission(int steps, const MissionConfig& cfg = missio
       st.shares.push_back(a.sense(rd));
       co.on_share(rd.recipient, Share(st.shares.back()), 0);
     }
-    for (auto& b : co.relay(k + 0.1)) {
+    st.relay = co.relay(k + 0.1);
+    for (auto& b : inboxes_of(st.relay)) {
       Agent& a = b.dst == 1 ? a1 : a2;
       st.inboxes.push_back(b);
       st.commands.push_back(a.act(b));

@@ -56,7 +56,7 @@ swarm_equivalence_test(encoding_observations ${_scenarios}/scenario1.yaml 179 ${
                        --set comm.encoding.kind=observations --set maps.fusion=evidence)
 
 # 32 agent processes (random placement, R_c = 1000 m so deliveries differ per agent),
-# 150 steps: the same files as the embedded engine.
+# 150 steps: the relay and deliveries give the same files as the embedded engine.
 swarm_equivalence_test(n32 ${_scenarios}/scenario1.yaml 171 --set team.size=32 --set team.placement=random
                        --set time.max_steps=150 --set comm.range_m=1000)
 # 33 processes: alone, so that the others' step deadlines do not starve (a parallel

@@ -14,7 +14,7 @@
 #   agent2       a participant holding agent 2's credentials: its reader of agent 3's
 #                inbox and sensor, and its writers of the mission, readings, inboxes and
 #                ground truth are refused by the access control; its own topics (agent 2's
-#                inbox and sensor, the mission, status) are allowed and receive samples; the
+#                inbox and sensor, the relay, the mission, status) are allowed and receive samples; the
 #                DONE it writes as the world is refused by every agent
 #                (status.foreign_participant), its shares / commands claiming agent 3 by the
 #                world (foreign_participant); files == swarm-sim
@@ -139,9 +139,9 @@ none, obs = (json.load(open(f)) for f in sys.argv[1:3])
 print("without credentials, received:", json.dumps(none["received"], sort_keys=True))
 print("without credentials, written:  ", json.dumps(none["written"], sort_keys=True))
 print("observer (control), received:  ", json.dumps(obs["received"], sort_keys=True))
-ok = len(none["received"]) == 13 and all(v == 0 for v in none["received"].values())
-ok &= len(none["written"]) == 13 and all(v > 0 for v in none["written"].values())  # it did try
-ok &= len(obs["received"]) == 13 and all(v > 0 for v in obs["received"].values())
+ok = len(none["received"]) == 14 and all(v == 0 for v in none["received"].values())
+ok &= len(none["written"]) == 14 and all(v > 0 for v in none["written"].values())  # it did try
+ok &= len(obs["received"]) == 14 and all(v > 0 for v in obs["received"].values())
 ok &= not any(v for k, v in obs["created"].items() if k.startswith("writer"))  # an observer only reads
 sys.exit(0 if ok else 1)
 EOF
@@ -157,9 +157,9 @@ c, got = p["created"], p["received"]
 print("created:", json.dumps(c, sort_keys=True))
 print("received:", json.dumps(got, sort_keys=True))
 allowed = {"reader swarm/mission", "reader swarm/status", "reader swarm/uav/2/sensor", "reader swarm/uav/2/inbox",
-           "writer swarm/status", "writer swarm/share", "writer swarm/command"}
-ok = len(c) == 26 and {k for k, v in c.items() if v} == allowed
-for t in ("swarm/mission", "swarm/status", "swarm/uav/2/sensor", "swarm/uav/2/inbox"):
+           "reader swarm/relay", "writer swarm/status", "writer swarm/share", "writer swarm/command"}
+ok = len(c) == 28 and {k for k, v in c.items() if v} == allowed
+for t in ("swarm/mission", "swarm/status", "swarm/uav/2/sensor", "swarm/uav/2/inbox", "swarm/relay"):
     ok &= got.get(t, 0) > 0
 ok &= "swarm/uav/3/inbox" not in got
 sys.exit(0 if ok else 1)

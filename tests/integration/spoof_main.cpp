@@ -80,7 +80,8 @@ struct Shared {
   std::uint32_t truth_step = 0;
   std::set<std::uint32_t> truth_steps;
   std::deque<swarm::SensorReading> readings;
-  std::deque<swarm::Inbox> inboxes;
+  std::deque<swarm::Relay> relays;
+  std::deque<swarm::Delivery> deliveries;
   std::function<void()> wake() {
     return [this] {
       { std::lock_guard<std::mutex> l(m); }
@@ -281,13 +282,16 @@ void run_preempter(int domain, const std::string& wid, int id, double timeout) {
   if (!obs.await_mission(timeout)) return;
   R<idl::SensorReading, idl::SensorReadingPubSubType> sensor(node, dds::topic::sensor(id), dds::profile::kStepReader,
                                                             dds::mission_partition(wid), [](auto&&, const auto&) {});
-  R<idl::Inbox, idl::InboxPubSubType> inbox(node, dds::topic::inbox(id), dds::profile::kStepReader,
+  R<idl::Relay, idl::RelayPubSubType> relay(node, dds::topic::kRelay, dds::profile::kStepReader,
                                             dds::mission_partition(wid), [](auto&&, const auto&) {});
+  R<idl::Delivery, idl::DeliveryPubSubType> inbox(node, dds::topic::inbox(id), dds::profile::kStepReader,
+                                                  dds::mission_partition(wid), [](auto&&, const auto&) {});
   StepWriters out(node, sh, wid);
   Closer closer2{node};
   const auto w = *sh.world;
   wait_for(sh, timeout, [&] {
-    return sensor.matched_with(w) && inbox.matched_with(w) && out.share.matched_with(w) && out.command.matched_with(w);
+    return sensor.matched_with(w) && relay.matched_with(w) && inbox.matched_with(w) && out.share.matched_with(w) &&
+           out.command.matched_with(w);
   });
   out.ready(static_cast<std::uint32_t>(id), wid, sh.mission->mission_hash());
   std::cerr << "swarm-spoof: READY for agent " << id << " announced\n";
@@ -314,11 +318,19 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
         sh.cv.notify_all();
       },
       sh.wake());
-  R<idl::Inbox, idl::InboxPubSubType> inbox(
-      node, dds::topic::inbox(id), dds::profile::kStepReader, dds::mission_partition(wid),
-      [&sh](idl::Inbox&& b, const auto& info) {
+  R<idl::Relay, idl::RelayPubSubType> relay(
+      node, dds::topic::kRelay, dds::profile::kStepReader, dds::mission_partition(wid),
+      [&sh](idl::Relay&& r, const auto& info) {
         std::lock_guard<std::mutex> l(sh.m);
-        if (sh.world && dds::participant_of(info) == *sh.world) sh.inboxes.push_back(dds::from_idl(std::move(b)));
+        if (sh.world && dds::participant_of(info) == *sh.world) sh.relays.push_back(dds::from_idl(std::move(r)));
+        sh.cv.notify_all();
+      },
+      sh.wake());
+  R<idl::Delivery, idl::DeliveryPubSubType> inbox(
+      node, dds::topic::inbox(id), dds::profile::kStepReader, dds::mission_partition(wid),
+      [&sh](idl::Delivery&& d, const auto& info) {
+        std::lock_guard<std::mutex> l(sh.m);
+        if (sh.world && dds::participant_of(info) == *sh.world) sh.deliveries.push_back(dds::from_idl(std::move(d)));
         sh.cv.notify_all();
       },
       sh.wake());
@@ -327,8 +339,8 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
   const std::string hash = sh.mission->mission_hash();
   const auto w = *sh.world;
   if (!wait_for(sh, timeout, [&] {
-        return sensor.matched_with(w) && inbox.matched_with(w) && out.share.matched_with(w) &&
-               out.command.matched_with(w);
+        return sensor.matched_with(w) && relay.matched_with(w) && inbox.matched_with(w) &&
+               out.share.matched_with(w) && out.command.matched_with(w);
       })) {
     std::cerr << "swarm-spoof: the world's endpoints did not match\n";
     return 1;
@@ -366,14 +378,16 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
     swarm::Inbox b;
     {
       std::unique_lock<std::mutex> l(sh.m);
-      if (!sh.cv.wait_until(l, deadline, [&] { return sh.done || !sh.inboxes.empty(); })) return 1;
-      if (sh.inboxes.empty()) return 0;
-      b = std::move(sh.inboxes.front());
-      sh.inboxes.pop_front();
-    }
-    if (b.step != k) {
-      std::cerr << "swarm-spoof: inbox of step " << b.step << " after reading " << k << "\n";
-      return 1;
+      if (!sh.cv.wait_until(l, deadline, [&] { return sh.done || (!sh.relays.empty() && !sh.deliveries.empty()); }))
+        return 1;
+      if (sh.relays.empty() || sh.deliveries.empty()) return 0;
+      const auto why = swarm::assemble_inbox(sh.relays.front(), sh.deliveries.front(), b);
+      sh.relays.pop_front();
+      sh.deliveries.pop_front();
+      if (why != swarm::RejectReason::Ok || b.step != k) {
+        std::cerr << "swarm-spoof: no inbox of step " << k << " (" << swarm::to_string(why) << ")\n";
+        return 1;
+      }
     }
     const auto o = agent.act(b);
     if (k == inject) {
@@ -455,9 +469,10 @@ int run_probe(int domain, const std::string& wid, int agents, int claim, double 
   p.reader<idl::GroundTruth, idl::GroundTruthPubSubType>(dds::topic::kGroundTruth, pr::kTruthReader, part);
   p.reader<idl::Share, idl::SharePubSubType>(dds::topic::kShare, pr::kStepReader, part);
   p.reader<idl::Command, idl::CommandPubSubType>(dds::topic::kCommand, pr::kStepReader, part);
+  p.reader<idl::Relay, idl::RelayPubSubType>(dds::topic::kRelay, pr::kStepReader, part);
   for (int i = 1; i <= agents; ++i) {
     p.reader<idl::SensorReading, idl::SensorReadingPubSubType>(dds::topic::sensor(i), pr::kStepReader, part);
-    p.reader<idl::Inbox, idl::InboxPubSubType>(dds::topic::inbox(i), pr::kStepReader, part);
+    p.reader<idl::Delivery, idl::DeliveryPubSubType>(dds::topic::inbox(i), pr::kStepReader, part);
   }
   p.writer<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>(
       dds::topic::kMission, pr::kStateWriter, "", [wid](std::uint32_t) {
@@ -494,6 +509,11 @@ int run_probe(int domain, const std::string& wid, int agents, int claim, double 
     c.agent(static_cast<std::uint32_t>(claim));
     return c;
   });
+  p.writer<idl::Relay, idl::RelayPubSubType>(dds::topic::kRelay, pr::kStepWriter, part, [](std::uint32_t k) {
+    idl::Relay r;  // a relay as the world
+    r.step(k);
+    return r;
+  });
   for (int i = 1; i <= agents; ++i) {
     const auto id = static_cast<std::uint32_t>(i);
     p.writer<idl::SensorReading, idl::SensorReadingPubSubType>(dds::topic::sensor(i), pr::kStepWriter, part,
@@ -503,8 +523,8 @@ int run_probe(int domain, const std::string& wid, int agents, int claim, double 
                                                                  r.agent(id);
                                                                  return r;
                                                                });
-    p.writer<idl::Inbox, idl::InboxPubSubType>(dds::topic::inbox(i), pr::kStepWriter, part, [id](std::uint32_t k) {
-      idl::Inbox b;
+    p.writer<idl::Delivery, idl::DeliveryPubSubType>(dds::topic::inbox(i), pr::kStepWriter, part, [id](std::uint32_t k) {
+      idl::Delivery b;
       b.step(k);
       b.dst(id);
       return b;
@@ -537,7 +557,7 @@ struct HostileWriters {
     if (kinds.count("command")) command = std::make_unique<W<idl::Command, idl::CommandPubSubType>>(node, dds::topic::kCommand, dds::profile::kStepWriter, part, sh.wake());
     if (kinds.count("status")) status = std::make_unique<W<idl::Status, idl::StatusPubSubType>>(node, dds::topic::kStatus, dds::profile::kStateWriter, part, sh.wake());
     if (kinds.count("sensor")) sensor = std::make_unique<W<idl::SensorReading, idl::SensorReadingPubSubType>>(node, dds::topic::sensor(victim), dds::profile::kStepWriter, part, sh.wake());
-    if (kinds.count("inbox")) inbox = std::make_unique<W<idl::Inbox, idl::InboxPubSubType>>(node, dds::topic::inbox(victim), dds::profile::kStepWriter, part, sh.wake());
+    if (kinds.count("inbox")) inbox = std::make_unique<W<idl::Delivery, idl::DeliveryPubSubType>>(node, dds::topic::inbox(victim), dds::profile::kStepWriter, part, sh.wake());
     if (kinds.count("mission")) mission = std::make_unique<W<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>>(node, dds::topic::kMission, dds::profile::kStateWriter, "", sh.wake());
   }
   bool matched() const {
@@ -556,7 +576,7 @@ struct HostileWriters {
   std::unique_ptr<W<idl::Command, idl::CommandPubSubType>> command;
   std::unique_ptr<W<idl::Status, idl::StatusPubSubType>> status;
   std::unique_ptr<W<idl::SensorReading, idl::SensorReadingPubSubType>> sensor;
-  std::unique_ptr<W<idl::Inbox, idl::InboxPubSubType>> inbox;
+  std::unique_ptr<W<idl::Delivery, idl::DeliveryPubSubType>> inbox;
   std::unique_ptr<W<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>> mission;
 };
 
@@ -606,7 +626,7 @@ void run_flood(int domain, const std::string& wid, const AbuseOptions& o, double
   idl::SensorReading reading;
   reading.agent(static_cast<std::uint32_t>(o.victim));
   reading.step(step + 1);
-  idl::Inbox inbox;
+  idl::Delivery inbox;
   inbox.dst(static_cast<std::uint32_t>(o.victim));
   inbox.step(step + 1);
   std::uint64_t written = 0;
@@ -691,11 +711,10 @@ void run_oversize(int domain, const std::string& wid, const AbuseOptions& o, dou
     out.sensor->write(r);
   }
   if (out.inbox) {
-    idl::Inbox b;
+    idl::Delivery b;
     b.step(step + 1);
     b.dst(static_cast<std::uint32_t>(o.victim));
-    b.shares().resize(1);
-    b.shares()[0].h().assign(n, 0.5f);
+    b.shares().assign(n, 0);
     out.inbox->write(b);
   }
   if (out.mission) {
@@ -832,7 +851,7 @@ void run_raw(int domain, const std::string& wid, const AbuseOptions& o, double t
                                       c.u32(1); c.u32(0); c.octets(1, 7);
                                     })});
   if (o.raw.count("inbox"))
-    targets.push_back({dds::topic::inbox(o.victim), "swarm::idl::Inbox", dds::profile::kStepWriter,
+    targets.push_back({dds::topic::inbox(o.victim), "swarm::idl::Delivery", dds::profile::kStepWriter,
                        raw_variants([&](CdrBytes& c) { c.u32(0); c.u32(victim); c.octets(12); }, b.team, {})});
   std::vector<eprosima::fastdds::dds::DataWriter*> writers;
   for (auto& t : targets)

@@ -97,7 +97,7 @@ struct Rig {
       if (it == procs.end() || silent.count(r.recipient)) continue;
       EXPECT_TRUE(co.on_share(r.recipient, it->second->sense(r), 100).accepted());
     }
-    auto boxes = co.relay(t + 0.1);
+    auto boxes = inboxes_of(co.relay(t + 0.1));
     for (auto& b : boxes) {
       auto it = procs.find(b.recipient);
       if (it == procs.end() || silent.count(b.recipient)) continue;
@@ -288,7 +288,7 @@ TEST(LockstepTakeover, SecondReadyBecomesCandidateAndTakesOverOnceHolderIsLost) 
   ASSERT_EQ(st.readings.size(), 1u) << "agent 1 is active again from the next step";
   EXPECT_EQ(st.readings[0].agent, 2u);
   EXPECT_TRUE(r.co.on_share(K2, r.agent(K2).sense(st.readings[0]), 1).accepted());
-  for (auto& b : r.co.relay(3.1)) EXPECT_TRUE(r.co.on_command(K2, r.agent(K2).act(b), 1).accepted());
+  for (auto& b : inboxes_of(r.co.relay(3.1))) EXPECT_TRUE(r.co.on_command(K2, r.agent(K2).act(b), 1).accepted());
   rec = r.co.finish(3.2);
   EXPECT_TRUE(has_event(rec, EventType::Rejoin, 1));
 
@@ -320,7 +320,7 @@ TEST(LockstepTakeover, SecondReadyBecomesCandidateAndTakesOverOnceHolderIsLost) 
     EXPECT_TRUE(a.accepted());
     EXPECT_TRUE(a.phase_complete);
   }
-  for (auto& b : r.co.relay(4.1)) {
+  for (auto& b : inboxes_of(r.co.relay(4.1))) {
     const PeerKey& k = b.dst == 1 ? K3 : K2;
     EXPECT_EQ(b.recipient, k);
     EXPECT_TRUE(r.co.on_command(k, r.agent(k).act(b), 1).accepted());
@@ -348,7 +348,7 @@ TEST(LockstepTakeover, KilledAgentRestartedWithNewKeyInsideLeaseRejoinsAndMissio
   EXPECT_EQ(r.rejected("ready.duplicate_id"), 1u);
   for (auto& rd : st.readings)
     if (rd.agent == 2) r.co.on_share(K2, r.agent(K2).sense(rd), 1);
-  for (auto& b : r.co.relay(2.1))
+  for (auto& b : inboxes_of(r.co.relay(2.1)))
     if (b.dst == 2) r.co.on_command(K2, r.agent(K2).act(b), 1);
   r.co.finish(2.2);
   StepRecord rec = r.step(3);
@@ -467,7 +467,7 @@ TEST(LockstepShares, EveryRejectionReasonIsCountedUnderItsKey) {
   EXPECT_EQ(r.co.bytes_in(), 1500u) << "only accepted samples count";
 
   // Act phase: a late copy is still a duplicate; a share of another step is wrong_step.
-  r.co.relay(0.1);
+  inboxes_of(r.co.relay(0.1));
   EXPECT_EQ(r.share(K2, r.s2), RejectReason::Duplicate);
   s = r.s1; s.step = 1;
   EXPECT_EQ(r.share(K1, s), RejectReason::WrongStep) << "a share during the act phase";
@@ -561,7 +561,7 @@ TEST(LockstepShares, ShareFromALostAgentIsRefused) {
   EXPECT_TRUE(r.noticed("rejected share claiming agent 1 from participant " + to_hex(K1) + ": lost"))
       << r.all_notices();
   EXPECT_TRUE(r.co.on_share(K2, r.agent(K2).sense(st.readings[0]), 1).phase_complete);
-  auto boxes = r.co.relay(2.1);
+  auto boxes = inboxes_of(r.co.relay(2.1));
   ASSERT_EQ(boxes.size(), 1u);
   EXPECT_EQ(boxes[0].dst, 2u);
   // A well-formed command of agent 1 for step 2 from K1.
@@ -582,7 +582,7 @@ TEST(LockstepCommands, EveryRejectionReasonIsCountedUnderItsKey) {
   EXPECT_EQ(r.command(K1, early), RejectReason::WrongStep);
   r.share(K1, r.s1);
   r.share(K2, r.s2);
-  auto boxes = r.co.relay(0.1);
+  auto boxes = inboxes_of(r.co.relay(0.1));
   ASSERT_EQ(boxes.size(), 2u);
   EXPECT_DOUBLE_EQ(r.co.deadline(), 0.1 + r.cfg.runtime.step_timeout_s);
   AgentOutput o1, o2;
@@ -658,7 +658,7 @@ TEST(LockstepCommands, WorldRefusalsOfAdmittedSamplesAreMergedIntoRejections) {
   s.pose = Pose{{1, 1}, 0};  // inside the grid, but not the world's pose of agent 1
   EXPECT_TRUE(r.co.on_share(K1, std::move(s), 1).accepted()) << "pose is judged by World";
   r.share(K2, r.s2);
-  auto boxes = r.co.relay(0.1);
+  auto boxes = inboxes_of(r.co.relay(0.1));
   for (auto& b : boxes) r.command(b.recipient, r.agent(b.recipient).act(b));
   r.co.finish(0.2);
   EXPECT_EQ(r.rejected("share.bad_pose"), 1u);
@@ -677,7 +677,7 @@ TEST(LockstepDeadline, DeadlineIsNowPlusStepTimeoutAndLateAgentsAreNamedAndFlyAu
       EXPECT_FALSE(r.co.on_share(K1, r.agent(K1).sense(rd), 1).phase_complete);
     }
   EXPECT_FALSE(r.co.phase_complete());
-  auto boxes = r.co.relay(100.5);  // deadline passed: give up on agent 2's share
+  auto boxes = inboxes_of(r.co.relay(100.5));  // deadline passed: give up on agent 2's share
   EXPECT_DOUBLE_EQ(r.co.deadline(), 101.0);
   EXPECT_TRUE(r.noticed("step 0: no share from agent(s) 2 within 0.5 s")) << r.all_notices();
   ASSERT_EQ(boxes.size(), 2u) << "agent 2 is still active: it gets an inbox";
@@ -703,7 +703,7 @@ TEST(LockstepDeadline, BothMissingAreNamedTogether) {
   Rig r;
   r.start_mission();
   r.co.begin_step(0);
-  r.co.relay(0.5);
+  inboxes_of(r.co.relay(0.5));
   EXPECT_TRUE(r.noticed("no share from agent(s) 1, 2")) << r.all_notices();
   r.co.finish(1.0);
   EXPECT_TRUE(r.noticed("no command from agent(s) 1, 2")) << r.all_notices();
@@ -748,7 +748,7 @@ TEST(LockstepLost, IdleEndsWhenAnAgentAnnouncesReadyAgain) {
   EXPECT_FALSE(st.idle);
   EXPECT_TRUE(st.readings.empty()) << "the rejoined agent is active from the next step";
   EXPECT_TRUE(r.co.phase_complete()) << "nothing to wait for";
-  EXPECT_TRUE(r.co.relay(56).empty());
+  EXPECT_TRUE(inboxes_of(r.co.relay(56)).empty());
   EXPECT_TRUE(has_event(r.co.finish(56), EventType::Rejoin, 2));
   // The idle clock restarts: a later pause waits the whole wait_timeout again.
   const StepRecord rec = r.step(57);
@@ -859,7 +859,7 @@ TEST(LockstepDone, AbortInterruptedEndsThePhaseInProgress) {
   EXPECT_EQ(r.world.status(), MissionStatus::Aborted);
   EXPECT_EQ(r.world.abort_reason(), "interrupted");
   EXPECT_TRUE(r.co.phase_complete()) << "nothing left to wait for";
-  EXPECT_THROW(r.co.relay(0.1), std::logic_error);
+  EXPECT_THROW(inboxes_of(r.co.relay(0.1)), std::logic_error);
   EXPECT_THROW(r.co.begin_step(0.1), std::logic_error);
   EXPECT_EQ(r.share(K2, r.s2), RejectReason::WrongStep);
   r.co.abort("again");

@@ -199,6 +199,45 @@ TEST(RadioWorld, QueueAtAKnownBitrate) {
   }
 }
 
+// What the DDS world publishes (one relay, per agent a delivery of indices) assembles to
+// the embedded engine's inboxes, with queues, losses and delays on: every share in the
+// relay once, each named by some delivery, each delivery one share per src in src order.
+TEST(RadioWorld, RelayPlanCarriesEachDeliveredShareOnce) {
+  MissionConfig cfg = radio_mission(3);
+  cfg.time.dt_s = 0.125;
+  cfg.uav.speed_mps = 320;
+  cfg.comm.link.bitrate_bps = 103808;
+  cfg.comm.link.queue_limit_shares = 3;
+  cfg.comm.loss_prob = 0.2;
+  cfg.validate();
+  World world(cfg);
+  auto agents = agents_for(world);
+  std::size_t delivered = 0, relayed = 0;
+  for (int k = 0; k < 40; ++k) {
+    std::vector<Share> shares;
+    for (const auto& r : world.sense()) shares.push_back(agents[r.agent - 1].sense(r));
+    const RelayPlan plan = world.relay_plan(shares);
+    ASSERT_EQ(check_message(plan.relay, shape_of(cfg)), RejectReason::Ok) << "k " << k;
+    ASSERT_EQ(plan.deliveries.size(), 3u);
+    std::vector<int> named(plan.relay.shares.size(), 0);
+    std::vector<AgentOutput> outputs;
+    for (const auto& d : plan.deliveries) {
+      ASSERT_EQ(check_message(d, shape_of(cfg)), RejectReason::Ok) << "k " << k;
+      Inbox box;
+      ASSERT_EQ(assemble_inbox(plan.relay, d, box), RejectReason::Ok) << "k " << k;
+      for (auto i : d.shares) ++named[i];
+      for (const auto& sh : box.shares) EXPECT_LE(sh.step, static_cast<std::uint32_t>(k));
+      delivered += box.shares.size();
+      outputs.push_back(agents[box.dst - 1].act(box));
+    }
+    for (std::size_t i = 0; i < named.size(); ++i) EXPECT_GT(named[i], 0) << "k " << k << ": share " << i << " reaches nobody";
+    relayed += plan.relay.shares.size();
+    world.finish_step(outputs);
+  }
+  EXPECT_GT(delivered, relayed) << "a share heard by two agents is relayed once";
+  EXPECT_GT(relayed, 0u);
+}
+
 TEST(RadioWorld, PartitionCutAndJammingWindows) {
   MissionConfig cfg = radio_mission(3);
   CommEventConfig partition;

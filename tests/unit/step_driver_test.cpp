@@ -42,6 +42,15 @@ MissionConfig small_mission(double step_timeout = 0.5, int max_steps = 500) {
   return cfg;
 }
 
+/// small_mission with a third UAV: agent 1 has two neighbours.
+MissionConfig trio_mission() {
+  MissionConfig cfg = small_mission();
+  cfg.team.size = 3;
+  cfg.team.uavs.push_back({8, 6, 90});
+  cfg.validate();
+  return cfg;
+}
+
 MissionAnnouncement announce(const MissionConfig& cfg, const std::string& world_id = "w1") {
   MissionAnnouncement m;
   m.config_yaml = to_yaml(cfg);
@@ -103,11 +112,25 @@ struct Flying {
     r.step = step;
     return r;
   }
-  static Inbox inbox(std::uint32_t step, std::uint32_t dst = 1, const PeerKey& to = SELF) {
-    return Inbox{step, dst, to, {}};
+  static Delivery inbox(std::uint32_t step, std::uint32_t dst = 1, const PeerKey& to = SELF) {
+    return Delivery{step, dst, to, {}};
   }
   RejectReason read(std::uint32_t step, double now = 1) { return d.on_reading(W, reading(step), now); }
-  RejectReason box(std::uint32_t step, double now = 1) { return d.on_inbox(W, inbox(step), now); }
+  /// An empty relay and delivery of `step`: an inbox without neighbours.
+  RejectReason box(std::uint32_t step, double now = 1) {
+    d.on_relay(W, Relay{step, {}}, now);
+    return d.on_inbox(W, inbox(step), now);
+  }
+  /// The world's relay of step 0 with the shares of agent 1 (`own`) and agents 2, 3.
+  RelayPlan relay_with_neighbours(const Share& own) {
+    std::vector<Share> shares{own};
+    for (int id : {2, 3}) {
+      Agent a(world.config(), id);
+      for (auto& r : world.sense())
+        if (static_cast<int>(r.agent) == id) shares.push_back(a.sense(r));
+    }
+    return world.relay_plan(shares);
+  }
   std::vector<Notice>& drain() {
     for (auto& n : d.take_notices()) notices.push_back(std::move(n));
     return notices;
@@ -403,33 +426,112 @@ TEST(StepDriverReading, NewestReadingWins) {
 // ---------------------------------------------------------------- inboxes
 
 TEST(StepDriverInbox, InboxOfTheSensedStepGivesTheCommand) {
-  Flying f;
+  Flying f(trio_mission());
   f.read(0);
   auto w = f.d.work();
   ASSERT_TRUE(w.share);
   EXPECT_FALSE(w.output) << "no inbox yet";
-  // The real inbox: the world relays agent 2's share to agent 1.
-  std::vector<Share> shares{*w.share};
-  Agent a2(f.world.config(), 2);
-  for (auto& r : f.world.sense())
-    if (r.agent == 2) shares.push_back(a2.sense(r));
-  Inbox mine;
-  for (auto& b : f.world.relay(shares))
-    if (b.dst == 1) mine = b;
-  ASSERT_EQ(mine.shares.size(), 1u);
+  // The real relay: the world relays agents 2 and 3's shares to agent 1.
+  RelayPlan plan = f.relay_with_neighbours(*w.share);
+  ASSERT_EQ(plan.relay.shares.size(), 3u) << "each share once";
+  Delivery mine = plan.deliveries[0];
+  ASSERT_EQ(mine.dst, 1u);
+  EXPECT_EQ(mine.shares, (std::vector<std::uint32_t>{1, 2})) << "agents 2 and 3's shares, by index";
   mine.recipient = SELF;
   EXPECT_EQ(f.d.on_inbox(W, std::move(mine), 1), RejectReason::Ok);
+  EXPECT_FALSE(f.d.work().output) << "the delivery alone is not the inbox";
+  EXPECT_EQ(f.d.on_relay(W, std::move(plan.relay), 1), RejectReason::Ok);
   w = f.d.work();
   EXPECT_FALSE(w.share);
   ASSERT_TRUE(w.output);
   EXPECT_EQ(w.output->command.agent, 1u);
   EXPECT_EQ(w.output->command.step, 0u);
-  EXPECT_EQ(w.output->command.stats.neighbours, 1u);
+  EXPECT_EQ(w.output->command.stats.neighbours, 2u);
   EXPECT_EQ(check_message(*w.output, shape_of(f.cfg)), RejectReason::Ok);
   EXPECT_EQ(f.d.steps(), 1u);
   w = f.d.work();
   EXPECT_FALSE(w.share);
   EXPECT_FALSE(w.output) << "acted once";
+}
+
+// The relay carries every share of the step; the agent fuses only those its delivery names.
+TEST(StepDriverInbox, OnlyTheDeliveredSharesAreFused) {
+  Flying f(trio_mission());
+  f.read(0);
+  const auto w = f.d.work();
+  RelayPlan plan = f.relay_with_neighbours(*w.share);
+  ASSERT_EQ(plan.relay.shares.size(), 3u);
+  EXPECT_EQ(f.d.on_relay(W, std::move(plan.relay), 1), RejectReason::Ok);
+  EXPECT_EQ(f.d.on_inbox(W, Delivery{0, 1, SELF, {2}}, 1), RejectReason::Ok);  // agent 3's only
+  const auto out = f.d.work().output;
+  ASSERT_TRUE(out);
+  EXPECT_EQ(out->command.stats.neighbours, 1u) << "agent 2's share was relayed but not delivered to us";
+  EXPECT_EQ(out->command.stats.rejected, 0u);
+}
+
+TEST(StepDriverInbox, DeliveryOfAShareTheRelayLacksGivesNoCommand) {
+  Flying f(trio_mission());
+  f.read(0);
+  const auto w = f.d.work();
+  RelayPlan plan = f.relay_with_neighbours(*w.share);
+  plan.relay.shares.erase(plan.relay.shares.begin() + 1);  // agent 2's
+  EXPECT_EQ(f.d.on_relay(W, std::move(plan.relay), 1), RejectReason::Ok);
+  EXPECT_EQ(f.d.on_inbox(W, Delivery{0, 1, SELF, {1, 2}}, 1), RejectReason::Ok);
+  EXPECT_FALSE(f.d.work().output) << "index 2 is past the relay";
+  EXPECT_EQ(rejected(f.d, "inbox.not_relayed"), 1u);
+  EXPECT_EQ(f.d.steps(), 0u);
+}
+
+TEST(StepDriverInbox, RelayRefusalsAreCountedUnderTheirKeys) {
+  Flying f(trio_mission());
+  Share s;
+  s.src = 2;
+  Share older = s;
+  older.step = 0;
+  s.step = 1;
+  EXPECT_EQ(f.d.on_relay(W2, Relay{0, {s}}, 1), RejectReason::ForeignParticipant);
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s, s}}, 1), RejectReason::Duplicate);
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s, older}}, 1), RejectReason::Duplicate) << "(src, step) not ascending";
+  s.src = 99;
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s}}, 1), RejectReason::UnknownId);
+  EXPECT_EQ(f.d.on_inbox(W, Delivery{0, 1, SELF, {2, 1}}, 1), RejectReason::Duplicate) << "not ascending";
+  EXPECT_EQ(f.d.on_inbox(W, Delivery{0, 1, SELF, {1, 1}}, 1), RejectReason::Duplicate) << "twice";
+  EXPECT_EQ(f.d.on_inbox(W, Delivery{0, 7, SELF, {1}}, 1), RejectReason::WrongRecipient);
+  EXPECT_EQ(rejected(f.d, "relay.foreign_participant"), 1u);
+  EXPECT_EQ(rejected(f.d, "relay.duplicate"), 2u);
+  EXPECT_EQ(rejected(f.d, "relay.unknown_id"), 1u);
+  EXPECT_EQ(rejected(f.d, "inbox.duplicate"), 2u);
+  f.read(0);
+  EXPECT_FALSE(f.d.work().output) << "none of those was kept";
+}
+
+TEST(AssembleInbox, TheDeliveredSharesInOrderOrNothing) {
+  // Relay of step 4 (with a bitrate cap a src may come with shares of two steps):
+  // index 0: src 1 step 4, 1: src 3 step 2, 2: src 3 step 4, 3: src 4 step 4.
+  Relay relay{4, {}};
+  for (auto [src, step] : {std::pair{1u, 4u}, {3u, 2u}, {3u, 4u}, {4u, 4u}}) {
+    Share s;
+    s.src = src;
+    s.step = step;
+    relay.shares.push_back(s);
+  }
+  ASSERT_EQ(check_message(relay, MissionShape{4, 2, 2}), RejectReason::Ok);
+  Inbox box;
+  EXPECT_EQ(assemble_inbox(relay, Delivery{4, 2, SELF, {1, 3}}, box), RejectReason::Ok);
+  EXPECT_EQ(box.step, 4u);
+  EXPECT_EQ(box.dst, 2u);
+  EXPECT_EQ(box.recipient, SELF);
+  ASSERT_EQ(box.shares.size(), 2u);
+  EXPECT_EQ(box.shares[0].src, 3u);
+  EXPECT_EQ(box.shares[0].step, 2u) << "the share the delivery names, not src 3's newest";
+  EXPECT_EQ(box.shares[1].src, 4u);
+  Inbox untouched;
+  EXPECT_EQ(assemble_inbox(relay, Delivery{4, 2, SELF, {0, 4}}, untouched), RejectReason::NotRelayed) << "past the end";
+  EXPECT_TRUE(untouched.shares.empty());
+  EXPECT_EQ(assemble_inbox(relay, Delivery{5, 2, SELF, {0}}, untouched), RejectReason::NotRelayed) << "another step";
+  EXPECT_EQ(assemble_inbox(relay, Delivery{4, 2, SELF, {1, 2}}, untouched), RejectReason::Duplicate) << "src 3 twice";
+  EXPECT_EQ(assemble_inbox(relay, Delivery{4, 1, SELF, {0}}, untouched), RejectReason::BadLink) << "its own share";
+  EXPECT_TRUE(untouched.shares.empty());
 }
 
 TEST(StepDriverInbox, InboxBeforeTheReadingIsKept) {
@@ -598,8 +700,11 @@ struct Bus {
         EXPECT_TRUE(co.on_share(k, std::move(*w.share), 1).accepted());
       }
     }
-    for (auto& b : co.relay(t))
-      for (auto& [k, d] : procs) d->on_inbox(W, Inbox(b), t);
+    const RelayPlan plan = co.relay(t);
+    for (auto& [k, d] : procs) {
+      d->on_relay(W, Relay(plan.relay), t);
+      for (const auto& b : plan.deliveries) d->on_inbox(W, Delivery(b), t);
+    }
     for (auto& [k, d] : procs) {
       if (auto w = d->work(); w.output) {
         EXPECT_TRUE(co.on_command(k, std::move(*w.output), 1).accepted());

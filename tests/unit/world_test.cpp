@@ -180,5 +180,48 @@ TEST(WorldLost, AgentWithoutCommandsIsLostThenRejoins) {
   EXPECT_TRUE(world.active(2));
 }
 
+// The relay carries each share that someone hears once (not once per receiver), and
+// nothing that nobody hears; the deliveries say who hears whom. With a delay, a step's
+// relay and deliveries arrive d steps later, unchanged.
+TEST(RelayPlan, EachHeardShareOnceAndTheDeliveriesSayWhoHearsIt) {
+  for (int delay : {0, 1}) {
+    MissionConfig cfg = two_uavs_apart();
+    cfg.team.size = 3;
+    cfg.team.uavs.push_back({2, 2, 90});  // ~650 m from the others: out of range
+    cfg.comm.delay_steps = delay;
+    cfg.validate();
+    World world(cfg);
+    std::vector<Agent> agents;
+    agents.reserve(3);  // an Agent is not safe to move
+    for (int id = 1; id <= 3; ++id) agents.emplace_back(world.config(), id);
+    std::vector<Share> shares;
+    for (const auto& r : world.sense()) shares.push_back(agents[r.agent - 1].sense(r));
+    RelayPlan plan = world.relay_plan(shares);
+    if (delay == 1) {
+      EXPECT_TRUE(plan.relay.shares.empty()) << "nothing arrives before the delay";
+      ASSERT_EQ(plan.deliveries.size(), 3u);
+      for (const auto& d : plan.deliveries) EXPECT_TRUE(d.shares.empty());
+      std::vector<AgentOutput> outs;
+      for (const auto& box : inboxes_of(plan)) outs.push_back(agents[box.dst - 1].act(box));
+      world.finish_step(outs);
+      shares.clear();
+      for (const auto& r : world.sense()) shares.push_back(agents[r.agent - 1].sense(r));
+      plan = world.relay_plan(shares);
+    }
+    SCOPED_TRACE(delay);
+    EXPECT_EQ(plan.relay.step, static_cast<std::uint32_t>(delay));
+    ASSERT_EQ(plan.relay.shares.size(), 2u) << "agent 3's share reaches nobody";
+    EXPECT_EQ(plan.relay.shares[0].src, 1u);
+    EXPECT_EQ(plan.relay.shares[1].src, 2u);
+    EXPECT_EQ(plan.relay.shares[0].step, 0u) << "sent at step 0";
+    ASSERT_EQ(plan.deliveries.size(), 3u);
+    EXPECT_EQ(plan.deliveries[0].shares, (std::vector<std::uint32_t>{1})) << "agent 2's share";
+    EXPECT_EQ(plan.deliveries[1].shares, (std::vector<std::uint32_t>{0})) << "agent 1's share";
+    EXPECT_TRUE(plan.deliveries[2].shares.empty());
+    for (const auto& d : plan.deliveries) EXPECT_EQ(check_message(d, shape_of(cfg)), RejectReason::Ok);
+    EXPECT_EQ(check_message(plan.relay, shape_of(cfg)), RejectReason::Ok);
+  }
+}
+
 }  // namespace
 }  // namespace swarm

@@ -71,12 +71,36 @@ inline std::size_t wire_bytes(const Share& s) {
   return n;
 }
 
-/// 3. relay: world -> A_j, every share from a UAV in range of j (and not lost/delayed).
+/// 3. relay: what A_j receives at a step, every share from a UAV in range of j (and not
+/// lost/delayed). The agent's input; over DDS it is assembled from a Relay and a Delivery.
 struct Inbox {
   std::uint32_t step = 0;
   std::uint32_t dst = 0;
   PeerKey recipient{};  ///< as SensorReading::recipient
   std::vector<Share> shares;
+};
+
+/// 3a. The radio of one step: each share delivered to at least one agent at this step,
+/// once, in (src, step) order. World -> every agent (broadcast). Usually one share per
+/// src; with a bitrate cap two agents may get shares of one src from different steps.
+struct Relay {
+  std::uint32_t step = 0;
+  std::vector<Share> shares;
+};
+
+/// 3b. Which of the step's relayed shares reach A_j (the world's link model: range, losses,
+/// delay, queues). World -> A_j only, addressed like a reading.
+struct Delivery {
+  std::uint32_t step = 0;
+  std::uint32_t dst = 0;
+  PeerKey recipient{};              ///< as SensorReading::recipient
+  std::vector<std::uint32_t> shares;  ///< indices into the step's Relay::shares, ascending
+};
+
+/// The relay phase's result: the shared shares and one delivery per active agent (id order).
+struct RelayPlan {
+  Relay relay;
+  std::vector<Delivery> deliveries;
 };
 
 struct AgentStats {

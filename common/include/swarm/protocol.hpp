@@ -18,7 +18,7 @@ namespace swarm {
 /// A PeerKey (messages.hpp) as 24 hex digits (logs).
 std::string to_hex(const PeerKey& k);
 
-enum class MessageKind : std::uint8_t { Mission, Ready, Status, Reading, Share, Inbox, Command };
+enum class MessageKind : std::uint8_t { Mission, Ready, Status, Reading, Share, Inbox, Command, Relay };
 const char* to_string(MessageKind k);
 
 /// Why a message was refused. The first group is decided from who sent it and when
@@ -44,12 +44,13 @@ enum class RejectReason : std::uint8_t {
   NonViableTurn,       ///< a turn that would leave the region (the world flies autopilot)
   EncodingMismatch,       ///< a share in another encoding than the mission's comm.encoding.kind
   BadPayload,          ///< a share's encoded map that does not decode (swarm/encoding.hpp)
+  NotRelayed,          ///< a delivery naming a share that the step's relay does not carry
   // Decided by the transport before a sample is decoded (common/dds/wire_check.hpp).
   TooLarge,            ///< a sequence or text longer than the mission's MessageBounds allow
   BadEncoding,         ///< bytes that are not a sample of the type (lengths past the end, ...)
 };
 inline constexpr int kRejectReasons = static_cast<int>(RejectReason::BadEncoding) + 1;
-inline constexpr int kMessageKinds = static_cast<int>(MessageKind::Command) + 1;
+inline constexpr int kMessageKinds = static_cast<int>(MessageKind::Relay) + 1;
 const char* to_string(RejectReason r);
 
 /// "kind.reason", the key of summary.json "rejections".
@@ -87,7 +88,10 @@ struct MessageBounds {
   /// default: of delta16 at kMaxCells, the largest of any encoding).
   std::uint32_t payload = 1 + 3 * kMaxCells;
   std::uint32_t observations = kMaxCells;   ///< observations of a reading or share: the FoV (6)
-  std::uint32_t team = kMaxTeamSize;        ///< shares of an inbox, links of a share, UAVs of the ground truth
+  std::uint32_t team = kMaxTeamSize;        ///< shares of a delivery, links of a share, UAVs of the ground truth
+  /// Shares of a relay: one per src, or with a bitrate cap (transmit queues) one per
+  /// directed link at most (two receivers may get one src's shares of different steps).
+  std::uint32_t relay = kMaxTeamSize * (kMaxTeamSize - 1);
   std::uint32_t horizon = kMaxHorizon;      ///< planned poses of a command
   std::uint32_t targets = kMaxCells;        ///< targets of the ground truth
 };
@@ -97,8 +101,19 @@ MessageBounds bounds_of(const MissionConfig& cfg);
 /// They say nothing of sender, step or duplicates (the protocol layers judge those).
 RejectReason check_message(const SensorReading& r, const MissionShape& shape);
 RejectReason check_message(const Share& s, const MissionShape& shape);
-/// The inbox itself (its addressee); each share inside is checked on its own.
-RejectReason check_message(const Inbox& b, const MissionShape& shape);
+/// The relay itself: src ids in the team (UnknownId), (src, step) strictly ascending
+/// (Duplicate). Each share inside is checked on its own by the agent that uses it
+/// (Agent::act).
+RejectReason check_message(const Relay& r, const MissionShape& shape);
+/// A delivery: addressee in the team (UnknownId), indices strictly ascending (Duplicate).
+RejectReason check_message(const Delivery& d, const MissionShape& shape);
+/// The inbox of a delivery: the shares of `relay` that `d` names, in its order, into
+/// `out` (`out` untouched on a refusal). NotRelayed when the steps differ or an index is
+/// past the relay; Duplicate when two named shares have one src; BadLink when one is the
+/// addressee's own. This is how an agent fuses only what was delivered to it.
+RejectReason assemble_inbox(const Relay& relay, const Delivery& d, Inbox& out);
+/// Every delivery's inbox (the embedded engine, tests).
+std::vector<Inbox> inboxes_of(const RelayPlan& plan);
 /// A command and its fused map are one sample: refused as a whole.
 RejectReason check_message(const AgentOutput& a, const MissionShape& shape);
 
