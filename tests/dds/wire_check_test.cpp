@@ -228,8 +228,8 @@ TEST(WireCheck, FalseLengthFieldsAreRefusedBeforeAnyAllocation) {
   EXPECT_EQ(check_cdr<idl::Relay>(bytes.data(), bytes.size(), b), RejectReason::TooLarge);
   claimed = b.relay;  // within the bound, but the first share's map now claims more than is left
   std::memcpy(&bytes[at], &claimed, 4);
-  // The first share: step, src, pose, seq (28 bytes), encoding, padding, then h's length.
-  const std::size_t h_at = at + 4 + 32;
+  // The first share: step, src, pose, seq (24 bytes), the encoding, padding to 28, h's length.
+  const std::size_t h_at = at + 4 + 28;
   std::uint32_t h_len = 0;
   std::memcpy(&h_len, &bytes[h_at], 4);
   ASSERT_EQ(h_len, b.cells) << "h's length is where the layout says";
