@@ -91,7 +91,9 @@ struct MessageBounds {
   std::uint32_t team = kMaxTeamSize;        ///< shares of a delivery, links of a share, UAVs of the ground truth
   /// Shares of a relay: one per src, or with a bitrate cap (transmit queues) one per
   /// directed link at most (two receivers may get one src's shares of different steps).
-  std::uint32_t relay = kMaxTeamSize * (kMaxTeamSize - 1);
+  /// The default (a reader of any mission: probes, tools) is one per src: N(N-1) shares
+  /// of the largest map would not fit a uint32 payload size.
+  std::uint32_t relay = kMaxTeamSize;
   std::uint32_t horizon = kMaxHorizon;      ///< planned poses of a command
   std::uint32_t targets = kMaxCells;        ///< targets of the ground truth
 };
