@@ -69,8 +69,8 @@ class AgentShell {
     const double t0 = swarm::now_s();
     if (!cv_.wait_for(lock, std::chrono::duration<double>(wait_s_), [&] { return stop_ || matched(); })) {
       const auto& w = driver_.world();
-      log_->error("the world's endpoints did not match within {} s (sensor {}, relay {}, inbox {}, share {}, command {})",
-                  wait_s_, sensor_r_->matched_with(w), relay_r_->matched_with(w), inbox_r_->matched_with(w),
+      log_->error("the world's endpoints did not match within {} s (sensor {}, relay {}, share {}, command {})",
+                  wait_s_, sensor_r_->matched_with(w), relay_r_->matched_with(w),
                   share_w_->matched_with(w), command_w_->matched_with(w));
       return swarm::kExitFailure;
     }
@@ -90,7 +90,6 @@ class AgentShell {
   using StatusReader = wire::Reader<idl::Status, idl::StatusPubSubType>;
   using SensorReader = wire::Reader<idl::SensorReading, idl::SensorReadingPubSubType>;
   using RelayReader = wire::Reader<idl::Relay, idl::RelayPubSubType>;
-  using InboxReader = wire::Reader<idl::Delivery, idl::DeliveryPubSubType>;
   using ShareWriter = wire::Writer<idl::Share, idl::SharePubSubType>;
   using CommandWriter = wire::Writer<idl::Command, idl::CommandPubSubType>;
   using StatusWriter = wire::Writer<idl::Status, idl::StatusPubSubType>;
@@ -133,12 +132,6 @@ class AgentShell {
           std::lock_guard<std::mutex> lock(m_);
           if (driver_.on_relay(wire::participant_of(info), std::move(core), swarm::now_s()) == swarm::RejectReason::Ok) work();
         }, wake(), undecodable(swarm::MessageKind::Relay));
-    inbox_r_ = std::make_unique<InboxReader>(participant_, wire::topic::inbox(id), wire::profile::kStepReader, partition,
-        [this](idl::Delivery&& b, const auto& info) {
-          auto core = wire::from_idl(std::move(b));
-          std::lock_guard<std::mutex> lock(m_);
-          if (driver_.on_inbox(wire::participant_of(info), std::move(core), swarm::now_s()) == swarm::RejectReason::Ok) work();
-        }, wake(), undecodable(swarm::MessageKind::Inbox));
   }
   /// Senses and acts on what arrived, publishing the share and the command (m_ held).
   void work() {
@@ -156,7 +149,7 @@ class AgentShell {
   }
   bool matched() const {
     const auto& w = driver_.world();
-    return sensor_r_->matched_with(w) && relay_r_->matched_with(w) && inbox_r_->matched_with(w) && share_w_->matched_with(w) &&
+    return sensor_r_->matched_with(w) && relay_r_->matched_with(w) && share_w_->matched_with(w) &&
            command_w_->matched_with(w) && mission_r_->matched_with(w);
   }
   void publish(const swarm::StatusMessage& s) {
@@ -201,7 +194,6 @@ class AgentShell {
   std::unique_ptr<StatusReader> status_r_;
   std::unique_ptr<SensorReader> sensor_r_;
   std::unique_ptr<RelayReader> relay_r_;
-  std::unique_ptr<InboxReader> inbox_r_;
 };
 
 /// DIR/agent-<id>.stats.json: what benchmarks and tests read instead of log lines.

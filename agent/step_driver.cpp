@@ -9,7 +9,7 @@
 namespace swarm {
 
 namespace {
-constexpr std::size_t kMaxQueued = 8;  // relays, deliveries: a process not (yet) admitted must not grow a queue
+constexpr std::size_t kMaxQueuedInboxes = 8;  // a process not (yet) admitted must not grow a queue
 }
 
 StepDriver::StepDriver(Options options, double now) : options_(std::move(options)), started_(now) {}
@@ -118,27 +118,22 @@ RejectReason StepDriver::on_relay(const PeerKey& from, Relay&& r, double now) {
   if (from != world_key_) return refuse(MessageKind::Relay, RejectReason::ForeignParticipant, "not our world");
   if (const auto why = check_message(r, shape_of(agent_->config())); why != RejectReason::Ok)
     return refuse(MessageKind::Relay, why);
+  // Every agent gets every relay; a relay with no delivery for us is a step the world does
+  // not count us active in (not admitted yet, or LOST), as no inbox was before.
+  const Delivery* mine = delivery_for(r, static_cast<std::uint32_t>(options_.id));
+  if (!mine) return RejectReason::Ok;
+  if (mine->recipient != options_.self)
+    return refuse(MessageKind::Relay, RejectReason::WrongRecipient,
+                  "the world admitted process " + to_hex(mine->recipient) + " for this id");
   const auto step = static_cast<std::int64_t>(r.step);
-  if (step < sensed_ || step <= acted_ || relays_.count(r.step))
+  if (step < sensed_ || step <= acted_ || inboxes_.count(r.step))
     return refuse(MessageKind::Relay, RejectReason::WrongStep, fmt::format("old step {}", r.step));
-  relays_[r.step] = std::move(r);
-  while (relays_.size() > kMaxQueued) relays_.erase(relays_.begin());
-  last_sample_ = now;
-  return RejectReason::Ok;
-}
-
-RejectReason StepDriver::on_inbox(const PeerKey& from, Delivery&& d, double now) {
-  if (state_ == State::WaitingForMission || state_ == State::Finished) return RejectReason::Ok;
-  if (from != world_key_) return refuse(MessageKind::Inbox, RejectReason::ForeignParticipant, "not our world");
-  if (d.dst != static_cast<std::uint32_t>(options_.id) || d.recipient != options_.self)
-    return refuse(MessageKind::Inbox, RejectReason::WrongRecipient);
-  if (const auto why = check_message(d, shape_of(agent_->config())); why != RejectReason::Ok)
-    return refuse(MessageKind::Inbox, why);
-  const auto step = static_cast<std::int64_t>(d.step);
-  if (step < sensed_ || step <= acted_ || deliveries_.count(d.step))
-    return refuse(MessageKind::Inbox, RejectReason::WrongStep, fmt::format("old step {}", d.step));
-  deliveries_[d.step] = std::move(d);
-  while (deliveries_.size() > kMaxQueued) deliveries_.erase(deliveries_.begin());
+  // Only what our delivery names: the relay also carries shares meant for others.
+  Inbox inbox;
+  if (const auto why = assemble_inbox(r, *mine, inbox); why != RejectReason::Ok)
+    return refuse(MessageKind::Relay, why, fmt::format("step {}", r.step));  // no command: the world flies autopilot
+  inboxes_[r.step] = std::move(inbox);
+  while (inboxes_.size() > kMaxQueuedInboxes) inboxes_.erase(inboxes_.begin());
   last_sample_ = now;
   return RejectReason::Ok;
 }
@@ -152,26 +147,14 @@ StepDriver::Work StepDriver::work() {
       reading_.reset();
       out.share = agent_->sense(r);
       sensed_ = r.step;
-      // stale: older than the step sensed
-      relays_.erase(relays_.begin(), relays_.lower_bound(r.step));
-      deliveries_.erase(deliveries_.begin(), deliveries_.lower_bound(r.step));
+      inboxes_.erase(inboxes_.begin(), inboxes_.lower_bound(r.step));  // stale: older than the step sensed
     }
-    const auto k = static_cast<std::uint32_t>(sensed_);
-    const auto relay = relays_.find(k);
-    const auto delivery = deliveries_.find(k);
-    if (sensed_ > acted_ && relay != relays_.end() && delivery != deliveries_.end()) {
-      // Only what the delivery names: the relay also carries shares meant for others.
-      Inbox inbox;
-      const RejectReason why = assemble_inbox(relay->second, delivery->second, inbox);
-      relays_.erase(relay);
-      deliveries_.erase(delivery);
-      if (why != RejectReason::Ok) {
-        refuse(MessageKind::Inbox, why, fmt::format("step {}", k));  // no command: the world flies autopilot
-      } else {
-        out.output = agent_->act(inbox);
-        acted_ = sensed_;
-        ++steps_;
-      }
+    if (auto it = inboxes_.find(static_cast<std::uint32_t>(sensed_)); sensed_ > acted_ && it != inboxes_.end()) {
+      Inbox inbox = std::move(it->second);
+      inboxes_.erase(it);
+      out.output = agent_->act(inbox);
+      acted_ = sensed_;
+      ++steps_;
     }
   } catch (const std::exception& e) {
     notices_.push_back({Notice::Level::Error, fmt::format("step {} failed: {}", sensed_, e.what())});

@@ -47,10 +47,9 @@ class StepDriver {
 
   RejectReason on_status(const PeerKey& from, const StatusMessage& s);
   RejectReason on_reading(const PeerKey& from, SensorReading&& r, double now);
-  /// The step's relay (every agent gets it) and this agent's delivery (which of its shares
-  /// reach us): the inbox of a step is the relay's shares that the delivery names.
+  /// The step's relay (every agent gets it): the inbox of the step is the relay's shares
+  /// that this agent's delivery names (assemble_inbox), taken on receipt.
   RejectReason on_relay(const PeerKey& from, Relay&& r, double now);
-  RejectReason on_inbox(const PeerKey& from, Delivery&& d, double now);
 
   /// What to publish after the samples taken so far: the share of the newest reading,
   /// then the command of the step sensed once its inbox is there.
@@ -92,8 +91,7 @@ class StepDriver {
   std::optional<int> exit_;
 
   std::optional<SensorReading> reading_;  // the newest reading not yet sensed
-  std::map<std::uint32_t, Relay> relays_;          // by step, at most kMaxQueued
-  std::map<std::uint32_t, Delivery> deliveries_;
+  std::map<std::uint32_t, Inbox> inboxes_;  // by step, assembled from the relays
   std::int64_t sensed_ = -1, acted_ = -1;
   double last_sample_ = 0, last_announce_ = 0;
   double reannounce_s_ = 1, idle_s_ = 120;

@@ -49,7 +49,6 @@ swarm/status           mission  world agents  world agents observer
 swarm/uav/{i}/sensor   mission  world         agent observer
 swarm/share            mission  agents        world observer
 swarm/relay            mission  world         agents observer
-swarm/uav/{i}/inbox    mission  world         agent observer
 swarm/command          mission  agents        world observer
 swarm/ground_truth     mission  world         observer
 swarm/maps             mission  world         observer

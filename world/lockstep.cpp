@@ -298,10 +298,10 @@ void LockstepCoordinator::close(Collector& c, const char* what) {
                                             world_.config().runtime.step_timeout_s));
 }
 
-RelayPlan LockstepCoordinator::relay(double now) {
+Relay LockstepCoordinator::relay(double now) {
   if (phase_ != Phase::Share) throw std::logic_error("LockstepCoordinator::relay: not in the share phase");
   close(shares_c_, "share");
-  RelayPlan plan = world_.relay_plan(shares_);
+  Relay plan = world_.relay_plan(shares_);
   shares_.clear();
   commands_c_.expected.assign(n_ + 1, 0);
   commands_c_.received.assign(n_ + 1, 0);

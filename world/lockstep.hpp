@@ -100,9 +100,9 @@ class LockstepCoordinator {
   /// When the phase in progress gives up on the missing samples.
   double deadline() const { return deadline_; }
   /// Closes the share phase (naming the agents that missed it) and relays: the step's
-  /// relay (each delivered share once, for every agent) and the deliveries, addressed to
+  /// relay: each delivered share once, for every agent, and the deliveries, addressed to
   /// each agent's process.
-  RelayPlan relay(double now);
+  Relay relay(double now);
   /// Closes the act phase and finishes the step in World.
   StepRecord finish(double now);
   /// The targets' states after the last finished step (ground truth).

@@ -200,7 +200,7 @@ World::Fate World::decide(const Share& s, int src, int dst, double snr) const {
   return Fate::Delivered;
 }
 
-RelayPlan World::relay_plan(const std::vector<Share>& shares) {
+Relay World::relay_plan(const std::vector<Share>& shares) {
   const int n = cfg_.team.size;
   const CommConfig& c = cfg_.comm;
   const LinkConfig& l = c.link;
@@ -383,7 +383,7 @@ RelayPlan World::relay_plan(const std::vector<Share>& shares) {
 /// The relay of a step from what each agent receives: every distinct share once, in
 /// (src, step) order, and per agent the indices of its shares in that list, ascending --
 /// so assemble_inbox gives back each agent's shares in src order, as they were.
-RelayPlan World::plan_of(std::uint32_t step, const std::vector<Received>& boxes) {
+Relay World::plan_of(std::uint32_t step, const std::vector<Received>& boxes) {
   std::vector<const Share*> distinct;
   for (const auto& b : boxes)
     for (const auto& p : b.shares) distinct.push_back(p.get());
@@ -393,22 +393,21 @@ RelayPlan World::plan_of(std::uint32_t step, const std::vector<Received>& boxes)
   // delay keep pointers to it.
   const auto same = [](const Share* a, const Share* b) { return a->src == b->src && a->step == b->step; };
   distinct.erase(std::unique(distinct.begin(), distinct.end(), same), distinct.end());
-  RelayPlan plan;
-  plan.relay.step = step;
-  plan.relay.shares.reserve(distinct.size());
-  for (const Share* s : distinct) plan.relay.shares.push_back(*s);
-  plan.deliveries.reserve(boxes.size());
+  Relay relay;
+  relay.step = step;
+  relay.shares.reserve(distinct.size());
+  for (const Share* s : distinct) relay.shares.push_back(*s);
+  relay.deliveries.reserve(boxes.size());
   for (const auto& b : boxes) {
     Delivery d;
-    d.step = step;
     d.dst = static_cast<std::uint32_t>(b.dst);
     d.shares.reserve(b.shares.size());
     for (const auto& p : b.shares)
       d.shares.push_back(
           static_cast<std::uint32_t>(std::lower_bound(distinct.begin(), distinct.end(), p.get(), order) - distinct.begin()));
-    plan.deliveries.push_back(std::move(d));
+    relay.deliveries.push_back(std::move(d));
   }
-  return plan;
+  return relay;
 }
 
 Pose World::autopilot(const Pose& p) const {

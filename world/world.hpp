@@ -173,9 +173,9 @@ class World {
 
   /// Phase 3: validates the shares of this step and relays each to the active agents in
   /// range R_c (by the world's own poses, not the claimed ones), with loss and delay.
-  /// Returns each delivered share once (the relay) and one delivery per active agent, in
+  /// Returns the relay: each delivered share once and one delivery per active agent, in
   /// id order, naming the relay's shares that reach it.
-  RelayPlan relay_plan(const std::vector<Share>& shares);
+  Relay relay_plan(const std::vector<Share>& shares);
   /// relay_plan as one inbox per active agent, in id order (the embedded engine, tests).
   std::vector<Inbox> relay(const std::vector<Share>& shares) { return inboxes_of(relay_plan(shares)); }
 
@@ -257,7 +257,7 @@ class World {
     int dst = 0;
     std::vector<std::shared_ptr<const Share>> shares;  // src order, one per src
   };
-  static RelayPlan plan_of(std::uint32_t step, const std::vector<Received>& boxes);
+  static Relay plan_of(std::uint32_t step, const std::vector<Received>& boxes);
   std::deque<std::vector<Received>> delayed_;             // receptions waiting for delivery
   // The link model's state per directed link (src-1)*n + dst-1: the Gilbert-Elliott state
   // and the transmit queue (docs/CONFIG.md, "Link models").

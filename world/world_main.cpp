@@ -38,7 +38,8 @@ class WorldShell {
         world_(world),
         coord_(world, world_id, opt, [this](int id, const swarm::PeerKey& k) { return matched(id, k); }),
         partition_(wire::mission_partition(world_id)),
-        // Room for eight steps of relays (N float maps each) in shared memory.
+        // Room for eight steps of relays (one sample of N float maps each; an agent queues
+        // up to eight steps) in shared memory.
         participant_(domain, "swarm-world",
                      8 * static_cast<std::size_t>(world.config().team.size) * world.grid().cell_count() *
                              sizeof(float) + (1u << 20),
@@ -50,8 +51,6 @@ class WorldShell {
     for (int id = 1; id <= world.config().team.size; ++id) {
       sensor_w_.push_back(std::make_unique<SensorWriter>(participant_, wire::topic::sensor(id), wire::profile::kStepWriter,
                                                          partition_, wake()));
-      inbox_w_.push_back(std::make_unique<InboxWriter>(participant_, wire::topic::inbox(id), wire::profile::kStepWriter,
-                                                       partition_, wake()));
     }
     // Readers last: their callbacks use everything above. Decoding and conversion run
     // outside m_; the coordinator only under it (the loop thread uses it too).
@@ -119,12 +118,11 @@ class WorldShell {
       phases_.lap(0, swarm::now_s());
       if (!await_phase(lock)) break;
       phases_.lap(1, swarm::now_s());
-      auto plan = coord_.relay(swarm::now_s());
+      auto relay = coord_.relay(swarm::now_s());
       phases_.lap(2, swarm::now_s());
       lock.unlock();
-      // The shares once for everyone, then each agent's delivery (what it may fuse).
-      write(relay_w_, wire::to_idl(std::move(plan.relay)));
-      for (auto& d : plan.deliveries) write(*inbox_w_[d.dst - 1], wire::to_idl(std::move(d)));
+      // One sample for everyone: each share once, and which of them each agent may fuse.
+      write(relay_w_, wire::to_idl(std::move(relay)));
       lock.lock();
       phases_.lap(3, swarm::now_s());
       if (!await_phase(lock)) break;
@@ -181,7 +179,6 @@ class WorldShell {
 
  private:
   using SensorWriter = wire::Writer<idl::SensorReading, idl::SensorReadingPubSubType>;
-  using InboxWriter = wire::Writer<idl::Delivery, idl::DeliveryPubSubType>;
   using ShareReader = wire::Reader<idl::Share, idl::SharePubSubType>;
   using CommandReader = wire::Reader<idl::Command, idl::CommandPubSubType>;
   using StatusReader = wire::Reader<idl::Status, idl::StatusPubSubType>;
@@ -190,7 +187,7 @@ class WorldShell {
     return [this] { { std::lock_guard<std::mutex> lock(m_); } cv_.notify_all(); };
   }
   bool matched(int id, const swarm::PeerKey& k) const {
-    return sensor_w_[id - 1]->matched_with(k) && inbox_w_[id - 1]->matched_with(k) && relay_w_.matched_with(k) &&
+    return sensor_w_[id - 1]->matched_with(k) && relay_w_.matched_with(k) &&
            share_r_->matched_with(k) &&
            command_r_->matched_with(k);
   }
@@ -257,7 +254,6 @@ class WorldShell {
   wire::Writer<idl::GroundTruth, idl::GroundTruthPubSubType> truth_w_;
   wire::Writer<idl::Relay, idl::RelayPubSubType> relay_w_;
   std::vector<std::unique_ptr<SensorWriter>> sensor_w_;
-  std::vector<std::unique_ptr<InboxWriter>> inbox_w_;
   std::unique_ptr<ShareReader> share_r_;
   std::unique_ptr<CommandReader> command_r_;
   std::unique_ptr<StatusReader> status_r_;

@@ -94,6 +94,14 @@ idl::Relay to_idl(Relay&& r) {
   o.step(r.step);
   o.shares().reserve(r.shares.size());
   for (auto& s : r.shares) o.shares().push_back(to_idl(std::move(s)));
+  o.deliveries().resize(r.deliveries.size());
+  for (std::size_t i = 0; i < r.deliveries.size(); ++i) {
+    auto& d = r.deliveries[i];
+    auto& w = o.deliveries()[i];
+    w.dst(d.dst);
+    w.recipient(d.recipient);
+    w.shares(std::move(d.shares));
+  }
   return o;
 }
 
@@ -102,24 +110,11 @@ Relay from_idl(idl::Relay&& r) {
   o.step = r.step();
   o.shares.reserve(r.shares().size());
   for (auto& s : r.shares()) o.shares.push_back(from_idl(std::move(s)));
-  return o;
-}
-
-idl::Delivery to_idl(Delivery&& d) {
-  idl::Delivery o;
-  o.step(d.step);
-  o.dst(d.dst);
-  o.recipient(d.recipient);
-  o.shares(std::move(d.shares));
-  return o;
-}
-
-Delivery from_idl(idl::Delivery&& d) {
-  Delivery o;
-  o.step = d.step();
-  o.dst = d.dst();
-  o.recipient = d.recipient();
-  o.shares = std::move(d.shares());
+  o.deliveries.resize(r.deliveries().size());
+  for (std::size_t i = 0; i < o.deliveries.size(); ++i) {
+    auto& w = r.deliveries()[i];
+    o.deliveries[i] = {w.dst(), w.recipient(), std::move(w.shares())};
+  }
   return o;
 }
 

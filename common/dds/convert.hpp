@@ -27,8 +27,6 @@ Share from_idl(idl::Share&& s);
 idl::Relay to_idl(Relay&& r);
 Relay from_idl(idl::Relay&& r);
 
-idl::Delivery to_idl(Delivery&& d);
-Delivery from_idl(idl::Delivery&& d);
 
 /// The act sample: the command with the fused map (telemetry.q) inside.
 idl::Command to_idl(AgentOutput&& out);

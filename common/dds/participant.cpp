@@ -54,7 +54,6 @@ WireRefusals& wire_refusals() {
 
 namespace topic {
 std::string sensor(int agent_id) { return "swarm/uav/" + std::to_string(agent_id) + "/sensor"; }
-std::string inbox(int agent_id) { return "swarm/uav/" + std::to_string(agent_id) + "/inbox"; }
 }  // namespace topic
 
 namespace {

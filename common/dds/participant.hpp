@@ -56,9 +56,8 @@ inline constexpr const char* kGroundTruth = "swarm/ground_truth";
 inline constexpr const char* kMission = "swarm/mission";
 inline constexpr const char* kStatus = "swarm/status";
 inline constexpr const char* kMaps = "swarm/maps";  ///< recorded plans and maps: `swarm replay --dds` only
-inline constexpr const char* kRelay = "swarm/relay";  ///< world -> every agent: the step's shares, once
+inline constexpr const char* kRelay = "swarm/relay";  ///< world -> every agent: the step's shares once, and who gets which
 std::string sensor(int agent_id);  ///< swarm/uav/<id>/sensor
-std::string inbox(int agent_id);   ///< swarm/uav/<id>/inbox
 }  // namespace topic
 
 /// Profile names in swarm_qos.xml.
@@ -75,7 +74,7 @@ inline constexpr const char* kTruthReader = "swarm_truth_reader";
 /// Shared-memory segment of a participant that keeps Fast DDS's builtin transports
 /// (UDPv4 + shared memory): the builtin segment is 512 KB, and a sample that finds no
 /// free buffer in it is lost and repaired only after a heartbeat (50 ms), which stalls
-/// the lock-step loop when the world writes N inboxes of N - 1 maps each in one step.
+/// the lock-step loop when the world writes a relay of N maps in one step.
 /// `segment_bytes` > 512 KB replaces the builtin transports by the same two with that
 /// segment; $SWARM_SHM_SEGMENT_MB (0..1024, 0 = builtin) overrides it. A profile that
 /// configures its own transports is left alone.
@@ -87,7 +86,7 @@ void set_shm_segment(eprosima::fastdds::dds::DomainParticipantQos& pqos, std::si
 /// of what was loaded (for the log); throws DdsError when no file can be loaded.
 std::string load_qos_profiles();
 
-/// The DDS partition of one mission's step topics (status, sensor, share, inbox, command,
+/// The DDS partition of one mission's step topics (status, sensor, share, relay, command,
 /// ground truth): missions on one domain never match each other's endpoints. The mission
 /// topic stays in the default partition: it is the directory of the missions.
 std::string mission_partition(const std::string& world_id);

@@ -6,7 +6,7 @@
   set; then Fast DDS loads that file instead and it must define every profile below
   (copy this file and edit it). SWARM_QOS_FILE names another copy of this file.
 
-  swarm_step_*   the lock-step path (sensor, share, inbox, command, telemetry):
+  swarm_step_*   the lock-step path (sensor, share, relay, command, telemetry):
                  RELIABLE, VOLATILE, deep KEEP_LAST (never blocks a writer; the
                  protocol has at most one sample per agent and step in flight), short
                  heartbeat so a lost fragment is repaired in ~50 ms, not 3 s.
@@ -31,7 +31,7 @@
         <!-- Remote participants this one keeps (discovery data, proxies) and endpoints per
              remote participant: a flood of fake participants or endpoints stops here
              (docs/DDS.md, "Bounds"). 128 agents + their in-lease replacements + world,
-             observers and other missions on the domain; a world has 2N + 4 writers. -->
+             observers and other missions on the domain; a world has N + 4 writers. -->
         <allocation>
           <total_participants><initial>8</initial><maximum>320</maximum><increment>8</increment></total_participants>
           <total_readers><initial>8</initial><maximum>64</maximum><increment>8</increment></total_readers>

@@ -147,15 +147,17 @@ template <class V> void share(V& v, const MessageBounds& b) {
 }
 constexpr std::size_t kMinShare = 8 + 12 + 4 + 1 + 3 + 4 * 4;
 
+template <class V> void delivery(V& v, const MessageBounds& b) {
+  v.fixed(4, 4);          // dst
+  v.fixed(12, 1);         // recipient
+  v.array(b.team, 4, 4);  // shares: indices into the relay
+}
+constexpr std::size_t kMinDelivery = 4 + 12 + 4;
+
 template <class V> void relay(V& v, const MessageBounds& b) {
   v.fixed(4, 4);  // step
   v.sequence(b.relay, kMinShare, [&b](auto& w) { share(w, b); });
-}
-
-template <class V> void delivery(V& v, const MessageBounds& b) {
-  v.fixed(8, 4);           // step, dst
-  v.fixed(12, 1);          // recipient
-  v.array(b.team, 4, 4);   // shares: indices into the relay
+  v.sequence(b.team, kMinDelivery, [&b](auto& w) { delivery(w, b); });
 }
 
 template <class V> void agent_stats(V& v) {
@@ -259,7 +261,6 @@ std::size_t max_size(F&& visit) {
 SWARM_WIRE_TYPE(SensorReading, sensor_reading)
 SWARM_WIRE_TYPE(Share, share)
 SWARM_WIRE_TYPE(Relay, relay)
-SWARM_WIRE_TYPE(Delivery, delivery)
 SWARM_WIRE_TYPE(Command, command)
 SWARM_WIRE_TYPE(MapSample, map_sample)
 SWARM_WIRE_TYPE(MissionAnnouncement, mission)

@@ -40,7 +40,6 @@ std::size_t max_cdr_size(const MessageBounds& bounds);
 SWARM_WIRE_TYPE(SensorReading)
 SWARM_WIRE_TYPE(Share)
 SWARM_WIRE_TYPE(Relay)
-SWARM_WIRE_TYPE(Delivery)
 SWARM_WIRE_TYPE(Command)
 SWARM_WIRE_TYPE(MapSample)
 SWARM_WIRE_TYPE(MissionAnnouncement)

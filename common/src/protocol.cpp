@@ -28,9 +28,8 @@ const char* to_string(MessageKind k) {
     case MessageKind::Status: return "status";
     case MessageKind::Reading: return "reading";
     case MessageKind::Share: return "share";
-    case MessageKind::Inbox: return "inbox";
-    case MessageKind::Command: return "command";
     case MessageKind::Relay: return "relay";
+    case MessageKind::Command: return "command";
   }
   return "?";
 }
@@ -156,19 +155,24 @@ RejectReason check_message(const Relay& r, const MissionShape& shape) {
     if (previous && std::tie(s.src, s.step) <= std::tie(previous->src, previous->step)) return RejectReason::Duplicate;
     previous = &s;
   }
+  for (std::size_t k = 0; k < r.deliveries.size(); ++k) {
+    const Delivery& d = r.deliveries[k];
+    if (!shape.in_team(d.dst)) return RejectReason::UnknownId;
+    if (k > 0 && d.dst <= r.deliveries[k - 1].dst) return RejectReason::Duplicate;
+    for (std::size_t i = 1; i < d.shares.size(); ++i)
+      if (d.shares[i] <= d.shares[i - 1]) return RejectReason::Duplicate;
+  }
   return RejectReason::Ok;
 }
 
-RejectReason check_message(const Delivery& d, const MissionShape& shape) {
-  if (!shape.in_team(d.dst)) return RejectReason::UnknownId;
-  for (std::size_t i = 1; i < d.shares.size(); ++i)
-    if (d.shares[i] <= d.shares[i - 1]) return RejectReason::Duplicate;
-  return RejectReason::Ok;
+const Delivery* delivery_for(const Relay& relay, std::uint32_t dst) {
+  const auto it = std::lower_bound(relay.deliveries.begin(), relay.deliveries.end(), dst,
+                                   [](const Delivery& d, std::uint32_t id) { return d.dst < id; });
+  return it != relay.deliveries.end() && it->dst == dst ? &*it : nullptr;
 }
 
 RejectReason assemble_inbox(const Relay& relay, const Delivery& d, Inbox& out) {
-  if (relay.step != d.step) return RejectReason::NotRelayed;
-  Inbox box{d.step, d.dst, d.recipient, {}};
+  Inbox box{relay.step, d.dst, d.recipient, {}};
   box.shares.reserve(d.shares.size());
   std::int64_t previous = 0;
   for (auto i : d.shares) {
@@ -183,10 +187,10 @@ RejectReason assemble_inbox(const Relay& relay, const Delivery& d, Inbox& out) {
   return RejectReason::Ok;
 }
 
-std::vector<Inbox> inboxes_of(const RelayPlan& plan) {
-  std::vector<Inbox> out(plan.deliveries.size());
+std::vector<Inbox> inboxes_of(const Relay& relay) {
+  std::vector<Inbox> out(relay.deliveries.size());
   for (std::size_t i = 0; i < out.size(); ++i)
-    if (assemble_inbox(plan.relay, plan.deliveries[i], out[i]) != RejectReason::Ok)
+    if (assemble_inbox(relay, relay.deliveries[i], out[i]) != RejectReason::Ok)
       throw std::logic_error("inboxes_of: a delivery names a share its relay does not carry");
   return out;
 }

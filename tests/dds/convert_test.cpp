@@ -92,27 +92,26 @@ TEST(Convert, WireBytesIsTheSerialisedSizeOfTheShare) {
         }
 }
 
-TEST(Convert, RelayRoundTripKeepsEveryShare) {
+TEST(Convert, RelayRoundTripKeepsEveryShareAndEveryDelivery) {
   Relay r;
   r.step = 9;
   r.shares = {sample_share(), sample_share()};
   r.shares[1].src = 4;
+  r.deliveries = {{2, key(40), {1, 3, 4}}, {5, key(41), {}}};
   const Relay back = from_idl(to_idl_copy(r));
+  ASSERT_EQ(back.deliveries.size(), 2u);
+  EXPECT_EQ(back.deliveries[0].dst, 2u);
+  EXPECT_EQ(back.deliveries[0].recipient, key(40));
+  EXPECT_EQ(back.deliveries[0].shares, (std::vector<std::uint32_t>{1, 3, 4}));
+  EXPECT_EQ(back.deliveries[1].dst, 5u);
+  EXPECT_EQ(back.deliveries[1].recipient, key(41));
+  EXPECT_TRUE(back.deliveries[1].shares.empty());
   EXPECT_EQ(back.step, 9u);
   ASSERT_EQ(back.shares.size(), 2u);
   EXPECT_EQ(back.shares[0].src, 3u);
   EXPECT_EQ(back.shares[1].src, 4u);
   EXPECT_TRUE(same_bits(back.shares[0].h, r.shares[0].h));
   EXPECT_EQ(back.shares[1].links, r.shares[1].links);
-}
-
-TEST(Convert, DeliveryRoundTripKeepsTheRecipientAndTheIndices) {
-  const Delivery d{9, 2, key(40), {1, 3, 4}};
-  const Delivery back = from_idl(to_idl_copy(d));
-  EXPECT_EQ(back.step, 9u);
-  EXPECT_EQ(back.dst, 2u);
-  EXPECT_EQ(back.recipient, key(40));
-  EXPECT_EQ(back.shares, (std::vector<std::uint32_t>{1, 3, 4}));
 }
 
 TEST(Convert, ReadingRoundTripKeepsTheRecipient) {

@@ -64,12 +64,10 @@ idl::SensorReading full_reading(const MessageBounds& b) {
 idl::Relay full_relay(const MessageBounds& b) {
   idl::Relay r;
   r.shares().assign(b.relay, full_share(b));
-  return r;
-}
-idl::Delivery full_delivery(const MessageBounds& b) {
   idl::Delivery d;
   d.shares().assign(b.team, 1);
-  return d;
+  r.deliveries().assign(b.team, d);
+  return r;
 }
 idl::Command full_command(const MessageBounds& b) {
   idl::Command c;
@@ -187,9 +185,9 @@ TEST(WireCheck, EveryTypeAtItsBoundsOverThemTruncatedAndCorrupted) {
   check_type(Case<idl::Relay, idl::RelayPubSubType>{
       full_relay,
       {[](idl::Relay& r) { r.shares().push_back(r.shares()[0]); },
-       [](idl::Relay& r) { r.shares()[3].h().push_back(0); }}});
-  check_type(Case<idl::Delivery, idl::DeliveryPubSubType>{
-      full_delivery, {[](idl::Delivery& d) { d.shares().push_back(0); }}});
+       [](idl::Relay& r) { r.shares()[3].h().push_back(0); },
+       [](idl::Relay& r) { r.deliveries().push_back(r.deliveries()[0]); },
+       [](idl::Relay& r) { r.deliveries()[2].shares().push_back(0); }}});
   check_type(Case<idl::Command, idl::CommandPubSubType>{
       full_command,
       {[](idl::Command& c) { c.planned().emplace_back(); }, [](idl::Command& c) { c.q().push_back(0); },

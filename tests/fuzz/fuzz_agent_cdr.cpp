@@ -1,5 +1,5 @@
 // libFuzzer target: what an agent process receives. Each record is a MissionAnnouncement,
-// Status, SensorReading or Inbox sample's CDR bytes (or a tick of the agent's clock); the
+// Status, SensorReading or Relay sample's CDR bytes (or a tick of the agent's clock); the
 // bytes go through the generated type support (deserialize), the conversion
 // (common/dds/convert.*), the content checks (check_message) and the agent's protocol
 // layer (StepDriver: the mission's config YAML is loaded and validated there), the path
@@ -24,7 +24,7 @@ namespace {
 using namespace swarm;
 namespace idl = swarm::idl;
 
-enum Kind : std::uint8_t { kMission = 0, kStatus = 1, kReading = 2, kInbox = 3, kTick = 4, kRelay = 5, kKinds = 6 };
+enum Kind : std::uint8_t { kMission = 0, kStatus = 1, kReading = 2, kRelay = 3, kTick = 4, kKinds = 5 };
 
 using fuzz::mission;
 using fuzz::peer;
@@ -80,10 +80,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (auto s = fuzz::deserialize<idl::SensorReading, idl::SensorReadingPubSubType>(r))
           if (d.on_reading(from, dds::from_idl(std::move(*s)), now) == RejectReason::Ok) d.work();
         break;
-      case kInbox:
-        if (auto b = fuzz::deserialize<idl::Delivery, idl::DeliveryPubSubType>(r))
-          if (d.on_inbox(from, dds::from_idl(std::move(*b)), now) == RejectReason::Ok) d.work();
-        break;
       case kRelay:
         if (auto b = fuzz::deserialize<idl::Relay, idl::RelayPubSubType>(r))
           if (d.on_relay(from, dds::from_idl(std::move(*b)), now) == RejectReason::Ok) d.work();
@@ -101,7 +97,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 namespace {
 
 // The world's announcement alone, then (for each share encoding: the announced mission
-// decides it) WAITING, RUNNING, 3 steps of agent 1's readings and inboxes, DONE.
+// decides it) WAITING, RUNNING, 3 steps of agent 1's readings and the relays, DONE.
 void write_seeds(const std::string& dir) {
   const struct {
     const char* name;
@@ -122,9 +118,7 @@ void write_seeds(const std::string& dir) {
     for (const auto& st : m.steps) {
       for (const auto& rd : st.readings)
         if (rd.agent == 1) fuzz::append_sample<idl::SensorReading, idl::SensorReadingPubSubType>(all, kReading, 0, dds::to_idl_copy(rd));
-      fuzz::append_sample<idl::Relay, idl::RelayPubSubType>(all, kRelay, 0, dds::to_idl_copy(st.relay.relay));
-      for (const auto& d : st.relay.deliveries)
-        if (d.dst == 1) fuzz::append_sample<idl::Delivery, idl::DeliveryPubSubType>(all, kInbox, 0, dds::to_idl_copy(d));
+      fuzz::append_sample<idl::Relay, idl::RelayPubSubType>(all, kRelay, 0, dds::to_idl_copy(st.relay));
       fuzz::append_action(all, kTick);
     }
     fuzz::append_sample<idl::Status, idl::StatusPubSubType>(all, kStatus, 0, dds::to_idl(m.done));

@@ -109,7 +109,7 @@ struct SeedMission {
   struct Step {
     std::vector<SensorReading> readings;  // the world's, in the order it wrote them
     std::vector<Share> shares;            // shares[i] answers readings[i]
-    RelayPlan relay;                      // the world's relay and deliveries
+    Relay relay;                          // the world's relay (shares and deliveries)
     std::vector<Inbox> inboxes;           // what they assemble to, per agent
     std::vector<AgentOutput> commands;    // commands[i] answers inboxes[i]
     StepRecord record;                    // the finished step (ground truth)

@@ -4,8 +4,8 @@
 #
 #   abuse_test.sh flood    BIN_DIR SWARM_SIM SCENARIO DOMAIN WORKDIR
 #       a normal mission, then one under a flood of 10^5 samples on every step topic
-#       (shares, commands and READYs claiming a new unknown id each, readings and inboxes
-#       for agent 1 from a foreign participant): the mission completes, equals swarm-sim,
+#       (shares, commands and READYs claiming a new unknown id each, readings for agent 1
+#       and relays (every agent reads them) from a foreign participant): the mission completes, equals swarm-sim,
 #       every flood sample that arrived is counted (summary.json, agent stats), the logs
 #       hold summary lines, not one per sample, and each process's peak RSS stays under
 #       twice its normal figure. Steps/s: printed; checked only for a stall (ratio >=
@@ -90,13 +90,13 @@ fi
 mission normal
 check_same_as_sim normal
 if [[ $mode == flood ]]; then
-  mission abused --flood share --flood command --flood status --flood sensor --flood inbox --distinct-ids \
+  mission abused --flood share --flood command --flood status --flood sensor --flood relay --distinct-ids \
     --count 100000 --victim 1 --flood-at 20
 elif [[ $mode == writers ]]; then
   mission abused --writers 400 --flood-at 20
 else
-  mission abused --oversize share --oversize command --oversize status --oversize sensor --oversize inbox \
-    --oversize mission --elements 10000000 --raw share --raw command --raw status --raw sensor --raw inbox \
+  mission abused --oversize share --oversize command --oversize status --oversize sensor --oversize relay \
+    --oversize mission --elements 10000000 --raw share --raw command --raw status --raw sensor --raw relay \
     --victim 1 --flood-at 20
 fi
 cat "$work/abused.spoof.out"
@@ -146,7 +146,7 @@ if mode == "flood":
     # so not all 10^5) and was refused; nothing else was.
     for k in ["share.unknown_id", "command.unknown_id", "ready.unknown_id"]:
         if not 0 < rej.get(k, 0) <= 100000: print(f"  {k}: {rej.get(k)}"); ok = False
-    for k in ["reading.foreign_participant", "inbox.foreign_participant"]:
+    for k in ["reading.foreign_participant", "relay.foreign_participant"]:
         if not 0 < victim.get(k, 0) <= 100000: print(f"  agent 1 {k}: {victim.get(k)}"); ok = False
     if set(rej) - {"share.unknown_id", "command.unknown_id", "ready.unknown_id"}:
         print("  unexpected world rejections"); ok = False
@@ -181,8 +181,8 @@ else:
         if extra: print(f"  {who}: unexpected {sorted(extra)}"); ok = False
     check("world", rej, {"share.bad_encoding": 3, "command.bad_encoding": 2, "status.bad_encoding": 2},
           ["share.too_large", "command.too_large", "status.too_large"])
-    check("agent 1", victim, {"reading.bad_encoding": 3, "inbox.bad_encoding": 2, "status.bad_encoding": 2},
-          ["reading.too_large", "inbox.too_large", "status.too_large"], ["mission.too_large"])
+    check("agent 1", victim, {"reading.bad_encoding": 3, "relay.bad_encoding": 2, "status.bad_encoding": 2},
+          ["reading.too_large", "relay.too_large", "status.too_large"], ["mission.too_large"])
 sys.exit(0 if ok else 1)
 EOF
 echo "PASS"

@@ -12,9 +12,9 @@
 #                Control: an observer-credential probe in the same mission receives
 #                samples of every topic.
 #   agent2       a participant holding agent 2's credentials: its reader of agent 3's
-#                inbox and sensor, and its writers of the mission, readings, inboxes and
-#                ground truth are refused by the access control; its own topics (agent 2's
-#                inbox and sensor, the relay, the mission, status) are allowed and receive samples; the
+#                sensor, and its writers of the mission, readings, the relay and ground
+#                truth are refused by the access control; its own topics (agent 2's sensor,
+#                the relay, the mission, status) are allowed and receive samples; the
 #                DONE it writes as the world is refused by every agent
 #                (status.foreign_participant), its shares / commands claiming agent 3 by the
 #                world (foreign_participant); files == swarm-sim
@@ -139,9 +139,9 @@ none, obs = (json.load(open(f)) for f in sys.argv[1:3])
 print("without credentials, received:", json.dumps(none["received"], sort_keys=True))
 print("without credentials, written:  ", json.dumps(none["written"], sort_keys=True))
 print("observer (control), received:  ", json.dumps(obs["received"], sort_keys=True))
-ok = len(none["received"]) == 14 and all(v == 0 for v in none["received"].values())
-ok &= len(none["written"]) == 14 and all(v > 0 for v in none["written"].values())  # it did try
-ok &= len(obs["received"]) == 14 and all(v > 0 for v in obs["received"].values())
+ok = len(none["received"]) == 10 and all(v == 0 for v in none["received"].values())
+ok &= len(none["written"]) == 10 and all(v > 0 for v in none["written"].values())  # it did try
+ok &= len(obs["received"]) == 10 and all(v > 0 for v in obs["received"].values())
 ok &= not any(v for k, v in obs["created"].items() if k.startswith("writer"))  # an observer only reads
 sys.exit(0 if ok else 1)
 EOF
@@ -156,12 +156,12 @@ p = json.load(open(sys.argv[1]))
 c, got = p["created"], p["received"]
 print("created:", json.dumps(c, sort_keys=True))
 print("received:", json.dumps(got, sort_keys=True))
-allowed = {"reader swarm/mission", "reader swarm/status", "reader swarm/uav/2/sensor", "reader swarm/uav/2/inbox",
+allowed = {"reader swarm/mission", "reader swarm/status", "reader swarm/uav/2/sensor",
            "reader swarm/relay", "writer swarm/status", "writer swarm/share", "writer swarm/command"}
-ok = len(c) == 28 and {k for k, v in c.items() if v} == allowed
-for t in ("swarm/mission", "swarm/status", "swarm/uav/2/sensor", "swarm/uav/2/inbox", "swarm/relay"):
+ok = len(c) == 20 and {k for k, v in c.items() if v} == allowed
+for t in ("swarm/mission", "swarm/status", "swarm/uav/2/sensor", "swarm/relay"):
     ok &= got.get(t, 0) > 0
-ok &= "swarm/uav/3/inbox" not in got
+ok &= "swarm/uav/3/sensor" not in got
 sys.exit(0 if ok else 1)
 EOF
     check_rejections "$work/logs" '["share.foreign_participant", "command.foreign_participant"]' '["status.foreign_participant"]'
@@ -269,7 +269,7 @@ EOF
     rm "$work/nokey/agent-2/key.pem"
     expect_refused missing-key "$work/nokey/agent-2/key.pem" "missing" "$work/nokey"
     mk tampered
-    sed -i 's/swarm\/uav\/2\/inbox/swarm\/uav\/3\/inbox/' "$work/tampered/agent-2/permissions.p7s"
+    sed -i 's/swarm\/uav\/2\/sensor/swarm\/uav\/3\/sensor/' "$work/tampered/agent-2/permissions.p7s"
     expect_refused tampered-permissions "$work/tampered/agent-2/permissions.p7s" "does not verify" "$work/tampered"
     # Fast DDS itself refuses an expired certificate (a process that skips our check).
     out=$("$spoof" --domain "$domain" --world-id x --probe 1 --secure "$work/expired" --as agent-2 --unchecked 2>&1)

@@ -14,7 +14,7 @@ import sys
 import time
 
 seconds, domain = float(sys.argv[1]), int(sys.argv[2])
-words = [w.encode() for w in sys.argv[3:]] or [b"scenario1", b"grid:", b"swarm/share", b"swarm/uav/2/inbox"]
+words = [w.encode() for w in sys.argv[3:]] or [b"scenario1", b"grid:", b"swarm/share", b"swarm/relay"]
 lo = 7400 + 250 * domain
 s = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(3))  # ETH_P_ALL
 s.settimeout(0.5)

@@ -19,21 +19,22 @@
 //              with every endpoint the world matches, and then never sends a sample.
 // --probe S   (DDS Security tests) one participant, with the credentials of --secure DIR
 //              --as NAME or none, that for S seconds tries to read every swarm topic
-//              (mission; status, ground truth, share, command and sensor/inbox of ids
+//              (mission; status, ground truth, share, command, relay and the sensor of ids
 //              1..--agents in --world-id's partition) and to write on every one: a mission
-//              and a DONE as the world, readings, inboxes and ground truth, and a share and
+//              and a DONE as the world, readings, relays and ground truth, and a share and
 //              a command claiming --claim. Entities the access control refuses are
 //              recorded, not fatal. --report FILE: JSON {"created": {"reader|writer
 //              TOPIC": bool}, "received": {TOPIC: samples}, "written": {TOPIC: samples}}.
-// --flood KIND  (repeatable: share, command, status, sensor, inbox) a participant that,
+// --flood KIND  (repeatable: share, command, status, sensor, relay) a participant that,
 //              once the world is at step --flood-at (default 20), writes --count
 //              (default 100000) small samples on each KIND's topic as fast as it can,
 //              interleaved: shares and commands claiming --victim (default 1; with
 //              --distinct-ids a new unknown id per sample), READY for unknown ids, and
-//              readings and inboxes for agent --victim. Every one must be refused.
+//              readings and relays (every agent reads those) for agent --victim. Every one
+//              must be refused.
 // --oversize KIND  (repeatable, also mission) one sample per KIND with a sequence (or
 //              text) of --elements (default 10^7) elements, for agent --victim.
-// --raw KIND   (repeatable: share, command, status, sensor, inbox) raw CDR under the
+// --raw KIND   (repeatable: share, command, status, sensor, relay) raw CDR under the
 //              type's name: a length over the mission's bound, a length past the end of
 //              the payload, a boolean 7, a bad encapsulation, and 10 MB claiming 10^7
 //              floats but holding 2.5 x 10^6 (false length fields).
@@ -81,7 +82,6 @@ struct Shared {
   std::set<std::uint32_t> truth_steps;
   std::deque<swarm::SensorReading> readings;
   std::deque<swarm::Relay> relays;
-  std::deque<swarm::Delivery> deliveries;
   std::function<void()> wake() {
     return [this] {
       { std::lock_guard<std::mutex> l(m); }
@@ -284,13 +284,11 @@ void run_preempter(int domain, const std::string& wid, int id, double timeout) {
                                                             dds::mission_partition(wid), [](auto&&, const auto&) {});
   R<idl::Relay, idl::RelayPubSubType> relay(node, dds::topic::kRelay, dds::profile::kStepReader,
                                             dds::mission_partition(wid), [](auto&&, const auto&) {});
-  R<idl::Delivery, idl::DeliveryPubSubType> inbox(node, dds::topic::inbox(id), dds::profile::kStepReader,
-                                                  dds::mission_partition(wid), [](auto&&, const auto&) {});
   StepWriters out(node, sh, wid);
   Closer closer2{node};
   const auto w = *sh.world;
   wait_for(sh, timeout, [&] {
-    return sensor.matched_with(w) && relay.matched_with(w) && inbox.matched_with(w) && out.share.matched_with(w) &&
+    return sensor.matched_with(w) && relay.matched_with(w) && out.share.matched_with(w) &&
            out.command.matched_with(w);
   });
   out.ready(static_cast<std::uint32_t>(id), wid, sh.mission->mission_hash());
@@ -326,20 +324,12 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
         sh.cv.notify_all();
       },
       sh.wake());
-  R<idl::Delivery, idl::DeliveryPubSubType> inbox(
-      node, dds::topic::inbox(id), dds::profile::kStepReader, dds::mission_partition(wid),
-      [&sh](idl::Delivery&& d, const auto& info) {
-        std::lock_guard<std::mutex> l(sh.m);
-        if (sh.world && dds::participant_of(info) == *sh.world) sh.deliveries.push_back(dds::from_idl(std::move(d)));
-        sh.cv.notify_all();
-      },
-      sh.wake());
   StepWriters out(node, sh, wid);
   Closer closer2{node};
   const std::string hash = sh.mission->mission_hash();
   const auto w = *sh.world;
   if (!wait_for(sh, timeout, [&] {
-        return sensor.matched_with(w) && relay.matched_with(w) && inbox.matched_with(w) &&
+        return sensor.matched_with(w) && relay.matched_with(w) &&
                out.share.matched_with(w) && out.command.matched_with(w);
       })) {
     std::cerr << "swarm-spoof: the world's endpoints did not match\n";
@@ -378,12 +368,12 @@ int run_agent(int domain, const std::string& wid, int id, std::uint32_t inject, 
     swarm::Inbox b;
     {
       std::unique_lock<std::mutex> l(sh.m);
-      if (!sh.cv.wait_until(l, deadline, [&] { return sh.done || (!sh.relays.empty() && !sh.deliveries.empty()); }))
-        return 1;
-      if (sh.relays.empty() || sh.deliveries.empty()) return 0;
-      const auto why = swarm::assemble_inbox(sh.relays.front(), sh.deliveries.front(), b);
+      if (!sh.cv.wait_until(l, deadline, [&] { return sh.done || !sh.relays.empty(); })) return 1;
+      if (sh.relays.empty()) return 0;
+      const swarm::Relay relay = std::move(sh.relays.front());
       sh.relays.pop_front();
-      sh.deliveries.pop_front();
+      const swarm::Delivery* mine = swarm::delivery_for(relay, static_cast<std::uint32_t>(id));
+      const auto why = mine ? swarm::assemble_inbox(relay, *mine, b) : swarm::RejectReason::WrongRecipient;
       if (why != swarm::RejectReason::Ok || b.step != k) {
         std::cerr << "swarm-spoof: no inbox of step " << k << " (" << swarm::to_string(why) << ")\n";
         return 1;
@@ -470,10 +460,8 @@ int run_probe(int domain, const std::string& wid, int agents, int claim, double 
   p.reader<idl::Share, idl::SharePubSubType>(dds::topic::kShare, pr::kStepReader, part);
   p.reader<idl::Command, idl::CommandPubSubType>(dds::topic::kCommand, pr::kStepReader, part);
   p.reader<idl::Relay, idl::RelayPubSubType>(dds::topic::kRelay, pr::kStepReader, part);
-  for (int i = 1; i <= agents; ++i) {
+  for (int i = 1; i <= agents; ++i)
     p.reader<idl::SensorReading, idl::SensorReadingPubSubType>(dds::topic::sensor(i), pr::kStepReader, part);
-    p.reader<idl::Delivery, idl::DeliveryPubSubType>(dds::topic::inbox(i), pr::kStepReader, part);
-  }
   p.writer<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>(
       dds::topic::kMission, pr::kStateWriter, "", [wid](std::uint32_t) {
         idl::MissionAnnouncement a;
@@ -509,9 +497,11 @@ int run_probe(int domain, const std::string& wid, int agents, int claim, double 
     c.agent(static_cast<std::uint32_t>(claim));
     return c;
   });
-  p.writer<idl::Relay, idl::RelayPubSubType>(dds::topic::kRelay, pr::kStepWriter, part, [](std::uint32_t k) {
-    idl::Relay r;  // a relay as the world
+  p.writer<idl::Relay, idl::RelayPubSubType>(dds::topic::kRelay, pr::kStepWriter, part, [agents](std::uint32_t k) {
+    idl::Relay r;  // a relay as the world, with an (empty) delivery for every agent
     r.step(k);
+    r.deliveries().resize(static_cast<std::size_t>(agents));
+    for (int i = 0; i < agents; ++i) r.deliveries()[i].dst(static_cast<std::uint32_t>(i + 1));
     return r;
   });
   for (int i = 1; i <= agents; ++i) {
@@ -523,12 +513,6 @@ int run_probe(int domain, const std::string& wid, int agents, int claim, double 
                                                                  r.agent(id);
                                                                  return r;
                                                                });
-    p.writer<idl::Delivery, idl::DeliveryPubSubType>(dds::topic::inbox(i), pr::kStepWriter, part, [id](std::uint32_t k) {
-      idl::Delivery b;
-      b.step(k);
-      b.dst(id);
-      return b;
-    });
   }
   const auto end = Clock::now() + std::chrono::duration<double>(seconds);
   for (std::uint32_t round = 0; Clock::now() < end; ++round) {
@@ -549,7 +533,8 @@ int run_probe(int domain, const std::string& wid, int agents, int claim, double 
 // ---- resource abuse: floods, oversized samples, raw CDR ----
 
 /// The writers of a hostile participant, for the kinds asked: the world's inputs (share,
-/// command, status) and agent `victim`'s (sensor, inbox), mission in the default partition.
+/// command, status), agent `victim`'s (sensor) and every agent's (relay), mission in the
+/// default partition.
 struct HostileWriters {
   HostileWriters(dds::Participant& node, Shared& sh, const std::string& wid, int victim, const std::set<std::string>& kinds) {
     const auto part = dds::mission_partition(wid);
@@ -557,26 +542,26 @@ struct HostileWriters {
     if (kinds.count("command")) command = std::make_unique<W<idl::Command, idl::CommandPubSubType>>(node, dds::topic::kCommand, dds::profile::kStepWriter, part, sh.wake());
     if (kinds.count("status")) status = std::make_unique<W<idl::Status, idl::StatusPubSubType>>(node, dds::topic::kStatus, dds::profile::kStateWriter, part, sh.wake());
     if (kinds.count("sensor")) sensor = std::make_unique<W<idl::SensorReading, idl::SensorReadingPubSubType>>(node, dds::topic::sensor(victim), dds::profile::kStepWriter, part, sh.wake());
-    if (kinds.count("inbox")) inbox = std::make_unique<W<idl::Delivery, idl::DeliveryPubSubType>>(node, dds::topic::inbox(victim), dds::profile::kStepWriter, part, sh.wake());
+    if (kinds.count("relay")) relay = std::make_unique<W<idl::Relay, idl::RelayPubSubType>>(node, dds::topic::kRelay, dds::profile::kStepWriter, part, sh.wake());
     if (kinds.count("mission")) mission = std::make_unique<W<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>>(node, dds::topic::kMission, dds::profile::kStateWriter, "", sh.wake());
   }
   bool matched() const {
     return (!share || share->matched()) && (!command || command->matched()) && (!status || status->matched()) &&
-           (!sensor || sensor->matched()) && (!inbox || inbox->matched()) && (!mission || mission->matched());
+           (!sensor || sensor->matched()) && (!relay || relay->matched()) && (!mission || mission->matched());
   }
   void wait_acked(double s) {
     if (share) share->wait_acked(s);
     if (command) command->wait_acked(s);
     if (status) status->wait_acked(s);
     if (sensor) sensor->wait_acked(s);
-    if (inbox) inbox->wait_acked(s);
+    if (relay) relay->wait_acked(s);
     if (mission) mission->wait_acked(s);
   }
   std::unique_ptr<W<idl::Share, idl::SharePubSubType>> share;
   std::unique_ptr<W<idl::Command, idl::CommandPubSubType>> command;
   std::unique_ptr<W<idl::Status, idl::StatusPubSubType>> status;
   std::unique_ptr<W<idl::SensorReading, idl::SensorReadingPubSubType>> sensor;
-  std::unique_ptr<W<idl::Delivery, idl::DeliveryPubSubType>> inbox;
+  std::unique_ptr<W<idl::Relay, idl::RelayPubSubType>> relay;
   std::unique_ptr<W<idl::MissionAnnouncement, idl::MissionAnnouncementPubSubType>> mission;
 };
 
@@ -626,9 +611,10 @@ void run_flood(int domain, const std::string& wid, const AbuseOptions& o, double
   idl::SensorReading reading;
   reading.agent(static_cast<std::uint32_t>(o.victim));
   reading.step(step + 1);
-  idl::Delivery inbox;
-  inbox.dst(static_cast<std::uint32_t>(o.victim));
-  inbox.step(step + 1);
+  idl::Relay relay;  // for the victim: an empty delivery
+  relay.step(step + 1);
+  relay.deliveries().resize(1);
+  relay.deliveries()[0].dst(static_cast<std::uint32_t>(o.victim));
   std::uint64_t written = 0;
   for (int i = 0; i < o.count; ++i) {
     const auto claim = o.distinct_ids ? 1000u + static_cast<std::uint32_t>(i) : static_cast<std::uint32_t>(o.victim);
@@ -636,7 +622,7 @@ void run_flood(int domain, const std::string& wid, const AbuseOptions& o, double
     if (out.command) { command.agent(claim); written += out.command->write(command); }
     if (out.status) { status.agent(1000u + (o.distinct_ids ? static_cast<std::uint32_t>(i) : 0u)); written += out.status->write(status); }
     if (out.sensor) written += out.sensor->write(reading);
-    if (out.inbox) written += out.inbox->write(inbox);
+    if (out.relay) written += out.relay->write(relay);
   }
   const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
   std::cerr << "swarm-spoof: flood: " << written << " samples written in " << secs << " s\n";
@@ -710,12 +696,13 @@ void run_oversize(int domain, const std::string& wid, const AbuseOptions& o, dou
     r.observations().resize(n);
     out.sensor->write(r);
   }
-  if (out.inbox) {
-    idl::Delivery b;
-    b.step(step + 1);
-    b.dst(static_cast<std::uint32_t>(o.victim));
-    b.shares().assign(n, 0);
-    out.inbox->write(b);
+  if (out.relay) {
+    idl::Relay r;  // the victim's delivery names n shares
+    r.step(step + 1);
+    r.deliveries().resize(1);
+    r.deliveries()[0].dst(static_cast<std::uint32_t>(o.victim));
+    r.deliveries()[0].shares().assign(n, 0);
+    out.relay->write(r);
   }
   if (out.mission) {
     idl::MissionAnnouncement m;
@@ -850,9 +837,9 @@ void run_raw(int domain, const std::string& wid, const AbuseOptions& o, double t
                                       c.u32(0); c.u32(victim); c.octets(12); pose(c);
                                       c.u32(1); c.u32(0); c.octets(1, 7);
                                     })});
-  if (o.raw.count("inbox"))
-    targets.push_back({dds::topic::inbox(o.victim), "swarm::idl::Delivery", dds::profile::kStepWriter,
-                       raw_variants([&](CdrBytes& c) { c.u32(0); c.u32(victim); c.octets(12); }, b.team, {})});
+  if (o.raw.count("relay"))
+    targets.push_back({dds::topic::kRelay, "swarm::idl::Relay", dds::profile::kStepWriter,
+                       raw_variants([&](CdrBytes& c) { c.u32(0); }, b.relay, {})});
   std::vector<eprosima::fastdds::dds::DataWriter*> writers;
   for (auto& t : targets)
     writers.push_back(node.create_writer(node.topic(t.topic, std::make_unique<RawType>(t.type)), t.profile, part, nullptr));
@@ -919,7 +906,7 @@ int main(int argc, char** argv) {
   int agents = 4, probe_claim = 3;
   std::string secure_dir, as_name, report;
   app.add_option("--probe", probe, "probe every topic for this many seconds (DDS Security tests)");
-  app.add_option("--agents", agents, "--probe: team size (sensor/inbox topics of ids 1..N)");
+  app.add_option("--agents", agents, "--probe: team size (sensor topics of ids 1..N)");
   app.add_option("--claim", probe_claim, "--probe: the agent id its shares and commands claim (default 3)");
   app.add_option("--report", report, "--probe: write the JSON report to this file (default stdout)");
   app.add_option("--secure", secure_dir, "DDS Security credentials folder (with --as)");
@@ -928,7 +915,7 @@ int main(int argc, char** argv) {
   app.add_flag("--unchecked", unchecked,
                "hand the --secure files to Fast DDS without swarm's checks (does Fast DDS refuse them itself?)");
   AbuseOptions abuse;
-  const std::vector<std::string> kinds{"share", "command", "status", "sensor", "inbox"};
+  const std::vector<std::string> kinds{"share", "command", "status", "sensor", "relay"};
   std::vector<std::string> flood, oversize, raw;
   app.add_option("--flood", flood, "flood this topic kind (repeatable)")->check(CLI::IsMember(kinds));
   app.add_option("--count", abuse.count, "samples per flooded kind (default 100000)");
@@ -936,7 +923,7 @@ int main(int argc, char** argv) {
   app.add_option("--flood-at", abuse.at_step, "step at which the abuse starts (default 20)");
   app.add_option("--victim", abuse.victim, "agent id whose topics and id are abused (default 1)");
   app.add_option("--oversize", oversize, "one oversized sample of this kind (repeatable; also mission)")
-      ->check(CLI::IsMember({"share", "command", "status", "sensor", "inbox", "mission"}));
+      ->check(CLI::IsMember({"share", "command", "status", "sensor", "relay", "mission"}));
   app.add_option("--elements", abuse.elements, "elements of an oversized sample (default 10^7)");
   app.add_option("--raw", raw, "malformed raw CDR of this kind (repeatable)")->check(CLI::IsMember(kinds));
   int writers = 0;

@@ -199,7 +199,7 @@ TEST(RadioWorld, QueueAtAKnownBitrate) {
   }
 }
 
-// What the DDS world publishes (one relay, per agent a delivery of indices) assembles to
+// What the DDS world publishes (one relay: the shares, per agent a delivery of indices) assembles to
 // the embedded engine's inboxes, with queues, losses and delays on: every share in the
 // relay once, each named by some delivery, each delivery one share per src in src order.
 TEST(RadioWorld, RelayPlanCarriesEachDeliveredShareOnce) {
@@ -216,22 +216,21 @@ TEST(RadioWorld, RelayPlanCarriesEachDeliveredShareOnce) {
   for (int k = 0; k < 40; ++k) {
     std::vector<Share> shares;
     for (const auto& r : world.sense()) shares.push_back(agents[r.agent - 1].sense(r));
-    const RelayPlan plan = world.relay_plan(shares);
-    ASSERT_EQ(check_message(plan.relay, shape_of(cfg)), RejectReason::Ok) << "k " << k;
+    const Relay plan = world.relay_plan(shares);
+    ASSERT_EQ(check_message(plan, shape_of(cfg)), RejectReason::Ok) << "k " << k;
     ASSERT_EQ(plan.deliveries.size(), 3u);
-    std::vector<int> named(plan.relay.shares.size(), 0);
+    std::vector<int> named(plan.shares.size(), 0);
     std::vector<AgentOutput> outputs;
     for (const auto& d : plan.deliveries) {
-      ASSERT_EQ(check_message(d, shape_of(cfg)), RejectReason::Ok) << "k " << k;
       Inbox box;
-      ASSERT_EQ(assemble_inbox(plan.relay, d, box), RejectReason::Ok) << "k " << k;
+      ASSERT_EQ(assemble_inbox(plan, d, box), RejectReason::Ok) << "k " << k;
       for (auto i : d.shares) ++named[i];
       for (const auto& sh : box.shares) EXPECT_LE(sh.step, static_cast<std::uint32_t>(k));
       delivered += box.shares.size();
       outputs.push_back(agents[box.dst - 1].act(box));
     }
     for (std::size_t i = 0; i < named.size(); ++i) EXPECT_GT(named[i], 0) << "k " << k << ": share " << i << " reaches nobody";
-    relayed += plan.relay.shares.size();
+    relayed += plan.shares.size();
     world.finish_step(outputs);
   }
   EXPECT_GT(delivered, relayed) << "a share heard by two agents is relayed once";

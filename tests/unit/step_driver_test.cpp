@@ -112,24 +112,25 @@ struct Flying {
     r.step = step;
     return r;
   }
-  static Delivery inbox(std::uint32_t step, std::uint32_t dst = 1, const PeerKey& to = SELF) {
-    return Delivery{step, dst, to, {}};
+  /// A relay of `step` without shares, with one delivery (nothing) for `dst` at process `to`.
+  static Relay relay(std::uint32_t step, std::uint32_t dst = 1, const PeerKey& to = SELF) {
+    return Relay{step, {}, {Delivery{dst, to, {}}}};
   }
   RejectReason read(std::uint32_t step, double now = 1) { return d.on_reading(W, reading(step), now); }
-  /// An empty relay and delivery of `step`: an inbox without neighbours.
-  RejectReason box(std::uint32_t step, double now = 1) {
-    d.on_relay(W, Relay{step, {}}, now);
-    return d.on_inbox(W, inbox(step), now);
-  }
-  /// The world's relay of step 0 with the shares of agent 1 (`own`) and agents 2, 3.
-  RelayPlan relay_with_neighbours(const Share& own) {
+  /// An empty relay of `step` for us: an inbox without neighbours.
+  RejectReason box(std::uint32_t step, double now = 1) { return d.on_relay(W, relay(step), now); }
+  /// The world's relay of step 0 with the shares of agent 1 (`own`) and agents 2, 3, its
+  /// deliveries addressed to this process (agent 1) and two others, as the coordinator does.
+  Relay relay_with_neighbours(const Share& own) {
     std::vector<Share> shares{own};
     for (int id : {2, 3}) {
       Agent a(world.config(), id);
       for (auto& r : world.sense())
         if (static_cast<int>(r.agent) == id) shares.push_back(a.sense(r));
     }
-    return world.relay_plan(shares);
+    Relay r = world.relay_plan(shares);
+    for (auto& dl : r.deliveries) dl.recipient = dl.dst == 1 ? SELF : key(static_cast<int>(40 + dl.dst));
+    return r;
   }
   std::vector<Notice>& drain() {
     for (auto& n : d.take_notices()) notices.push_back(std::move(n));
@@ -388,13 +389,13 @@ TEST(StepDriverReading, AFloodIsCountedLoggedOnceAndSummarisedOncePerSecondByTic
   f.drain();
   f.notices.clear();
   for (int i = 0; i < 10000; ++i) f.d.on_reading(key(9), f.reading(1), 1);  // not our world
-  f.d.on_undecodable(MessageKind::Inbox, RejectReason::BadEncoding, 2);
+  f.d.on_undecodable(MessageKind::Relay, RejectReason::BadEncoding, 2);
   EXPECT_EQ(rejected(f.d, "reading.foreign_participant"), 10000u);
-  EXPECT_EQ(rejected(f.d, "inbox.bad_encoding"), 2u);
+  EXPECT_EQ(rejected(f.d, "relay.bad_encoding"), 2u);
   f.d.tick(1.0, true);
   auto& ns = f.drain();
   EXPECT_EQ(count_notices(ns, "foreign_participant"), 2) << "the first in full, then the summary\n" << dump(ns);
-  EXPECT_EQ(count_notices(ns, "refused so far: reading.foreign_participant 9999, inbox.bad_encoding 1"), 1) << dump(ns);
+  EXPECT_EQ(count_notices(ns, "refused so far: reading.foreign_participant 9999, relay.bad_encoding 1"), 1) << dump(ns);
   f.d.on_reading(key(9), f.reading(1), 1.2);
   f.d.tick(1.5, true);
   EXPECT_EQ(count_notices(f.d.take_notices(), "refused "), 0) << "at most one summary a second";
@@ -430,17 +431,15 @@ TEST(StepDriverInbox, InboxOfTheSensedStepGivesTheCommand) {
   f.read(0);
   auto w = f.d.work();
   ASSERT_TRUE(w.share);
-  EXPECT_FALSE(w.output) << "no inbox yet";
-  // The real relay: the world relays agents 2 and 3's shares to agent 1.
-  RelayPlan plan = f.relay_with_neighbours(*w.share);
-  ASSERT_EQ(plan.relay.shares.size(), 3u) << "each share once";
-  Delivery mine = plan.deliveries[0];
-  ASSERT_EQ(mine.dst, 1u);
-  EXPECT_EQ(mine.shares, (std::vector<std::uint32_t>{1, 2})) << "agents 2 and 3's shares, by index";
-  mine.recipient = SELF;
-  EXPECT_EQ(f.d.on_inbox(W, std::move(mine), 1), RejectReason::Ok);
-  EXPECT_FALSE(f.d.work().output) << "the delivery alone is not the inbox";
-  EXPECT_EQ(f.d.on_relay(W, std::move(plan.relay), 1), RejectReason::Ok);
+  EXPECT_FALSE(w.output) << "no relay yet";
+  // The real relay: the world relays agents 2 and 3's shares to agent 1, in one sample.
+  Relay r = f.relay_with_neighbours(*w.share);
+  ASSERT_EQ(r.shares.size(), 3u) << "each share once";
+  ASSERT_EQ(r.deliveries.size(), 3u) << "one delivery per active agent";
+  const Delivery* mine = delivery_for(r, 1);
+  ASSERT_TRUE(mine);
+  EXPECT_EQ(mine->shares, (std::vector<std::uint32_t>{1, 2})) << "agents 2 and 3's shares, by index";
+  EXPECT_EQ(f.d.on_relay(W, std::move(r), 1), RejectReason::Ok);
   w = f.d.work();
   EXPECT_FALSE(w.share);
   ASSERT_TRUE(w.output);
@@ -452,6 +451,7 @@ TEST(StepDriverInbox, InboxOfTheSensedStepGivesTheCommand) {
   w = f.d.work();
   EXPECT_FALSE(w.share);
   EXPECT_FALSE(w.output) << "acted once";
+  EXPECT_TRUE(f.d.rejections().empty()) << "the other agents' deliveries are no refusal";
 }
 
 // The relay carries every share of the step; the agent fuses only those its delivery names.
@@ -459,10 +459,11 @@ TEST(StepDriverInbox, OnlyTheDeliveredSharesAreFused) {
   Flying f(trio_mission());
   f.read(0);
   const auto w = f.d.work();
-  RelayPlan plan = f.relay_with_neighbours(*w.share);
-  ASSERT_EQ(plan.relay.shares.size(), 3u);
-  EXPECT_EQ(f.d.on_relay(W, std::move(plan.relay), 1), RejectReason::Ok);
-  EXPECT_EQ(f.d.on_inbox(W, Delivery{0, 1, SELF, {2}}, 1), RejectReason::Ok);  // agent 3's only
+  Relay r = f.relay_with_neighbours(*w.share);
+  ASSERT_EQ(r.shares.size(), 3u);
+  r.deliveries[0].shares = {2};  // agent 3's only
+  r.deliveries[1].shares = {0, 2};  // agent 2 hears agents 1 and 3: not ours
+  EXPECT_EQ(f.d.on_relay(W, std::move(r), 1), RejectReason::Ok);
   const auto out = f.d.work().output;
   ASSERT_TRUE(out);
   EXPECT_EQ(out->command.stats.neighbours, 1u) << "agent 2's share was relayed but not delivered to us";
@@ -473,12 +474,11 @@ TEST(StepDriverInbox, DeliveryOfAShareTheRelayLacksGivesNoCommand) {
   Flying f(trio_mission());
   f.read(0);
   const auto w = f.d.work();
-  RelayPlan plan = f.relay_with_neighbours(*w.share);
-  plan.relay.shares.erase(plan.relay.shares.begin() + 1);  // agent 2's
-  EXPECT_EQ(f.d.on_relay(W, std::move(plan.relay), 1), RejectReason::Ok);
-  EXPECT_EQ(f.d.on_inbox(W, Delivery{0, 1, SELF, {1, 2}}, 1), RejectReason::Ok);
+  Relay r = f.relay_with_neighbours(*w.share);
+  r.shares.erase(r.shares.begin() + 1);  // agent 2's; our delivery still names {1, 2}
+  EXPECT_EQ(f.d.on_relay(W, std::move(r), 1), RejectReason::NotRelayed);
   EXPECT_FALSE(f.d.work().output) << "index 2 is past the relay";
-  EXPECT_EQ(rejected(f.d, "inbox.not_relayed"), 1u);
+  EXPECT_EQ(rejected(f.d, "relay.not_relayed"), 1u);
   EXPECT_EQ(f.d.steps(), 0u);
 }
 
@@ -489,18 +489,34 @@ TEST(StepDriverInbox, RelayRefusalsAreCountedUnderTheirKeys) {
   Share older = s;
   older.step = 0;
   s.step = 1;
-  EXPECT_EQ(f.d.on_relay(W2, Relay{0, {s}}, 1), RejectReason::ForeignParticipant);
-  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s, s}}, 1), RejectReason::Duplicate);
-  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s, older}}, 1), RejectReason::Duplicate) << "(src, step) not ascending";
+  Share own = s;
+  own.src = 1;
+  const Delivery to_us{1, SELF, {0}};
+  EXPECT_EQ(f.d.on_relay(W2, Relay{0, {s}, {to_us}}, 1), RejectReason::ForeignParticipant) << "another participant";
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s, s}, {to_us}}, 1), RejectReason::Duplicate);
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s, older}, {to_us}}, 1), RejectReason::Duplicate) << "(src, step) not ascending";
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {older, s}, {Delivery{1, SELF, {0, 1}}}}, 1), RejectReason::Duplicate)
+      << "two shares of one source delivered";
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {own, s}, {Delivery{1, SELF, {0, 1}}}}, 1), RejectReason::BadLink)
+      << "our own share delivered to us";
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s}, {Delivery{1, SELF, {1}}}}, 1), RejectReason::NotRelayed) << "past the relay";
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s}, {Delivery{1, SELF, {1, 0}}}}, 1), RejectReason::Duplicate) << "not ascending";
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s}, {Delivery{1, SELF, {0, 0}}}}, 1), RejectReason::Duplicate) << "twice";
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s}, {Delivery{2, OTHER, {}}, to_us}}, 1), RejectReason::Duplicate)
+      << "deliveries not in dst order";
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s}, {to_us, to_us}}, 1), RejectReason::Duplicate) << "two deliveries for us";
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s}, {to_us, Delivery{7, OTHER, {}}}}, 1), RejectReason::UnknownId)
+      << "a delivery for an id not in the team";
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s}, {Delivery{1, OTHER, {0}}}}, 1), RejectReason::WrongRecipient)
+      << "our id, another process";
   s.src = 99;
-  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s}}, 1), RejectReason::UnknownId);
-  EXPECT_EQ(f.d.on_inbox(W, Delivery{0, 1, SELF, {2, 1}}, 1), RejectReason::Duplicate) << "not ascending";
-  EXPECT_EQ(f.d.on_inbox(W, Delivery{0, 1, SELF, {1, 1}}, 1), RejectReason::Duplicate) << "twice";
-  EXPECT_EQ(f.d.on_inbox(W, Delivery{0, 7, SELF, {1}}, 1), RejectReason::WrongRecipient);
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {s}, {to_us}}, 1), RejectReason::UnknownId);
   EXPECT_EQ(rejected(f.d, "relay.foreign_participant"), 1u);
-  EXPECT_EQ(rejected(f.d, "relay.duplicate"), 2u);
-  EXPECT_EQ(rejected(f.d, "relay.unknown_id"), 1u);
-  EXPECT_EQ(rejected(f.d, "inbox.duplicate"), 2u);
+  EXPECT_EQ(rejected(f.d, "relay.duplicate"), 7u);
+  EXPECT_EQ(rejected(f.d, "relay.bad_link"), 1u);
+  EXPECT_EQ(rejected(f.d, "relay.not_relayed"), 1u);
+  EXPECT_EQ(rejected(f.d, "relay.unknown_id"), 2u);
+  EXPECT_EQ(rejected(f.d, "relay.wrong_recipient"), 1u);
   f.read(0);
   EXPECT_FALSE(f.d.work().output) << "none of those was kept";
 }
@@ -508,16 +524,19 @@ TEST(StepDriverInbox, RelayRefusalsAreCountedUnderTheirKeys) {
 TEST(AssembleInbox, TheDeliveredSharesInOrderOrNothing) {
   // Relay of step 4 (with a bitrate cap a src may come with shares of two steps):
   // index 0: src 1 step 4, 1: src 3 step 2, 2: src 3 step 4, 3: src 4 step 4.
-  Relay relay{4, {}};
+  Relay relay{4, {}, {}};
   for (auto [src, step] : {std::pair{1u, 4u}, {3u, 2u}, {3u, 4u}, {4u, 4u}}) {
     Share s;
     s.src = src;
     s.step = step;
     relay.shares.push_back(s);
   }
+  relay.deliveries = {Delivery{1, OTHER, {1, 3}}, Delivery{2, SELF, {1, 3}}};
   ASSERT_EQ(check_message(relay, MissionShape{4, 2, 2}), RejectReason::Ok);
+  ASSERT_EQ(delivery_for(relay, 2), &relay.deliveries[1]);
+  EXPECT_EQ(delivery_for(relay, 3), nullptr);
   Inbox box;
-  EXPECT_EQ(assemble_inbox(relay, Delivery{4, 2, SELF, {1, 3}}, box), RejectReason::Ok);
+  EXPECT_EQ(assemble_inbox(relay, *delivery_for(relay, 2), box), RejectReason::Ok);
   EXPECT_EQ(box.step, 4u);
   EXPECT_EQ(box.dst, 2u);
   EXPECT_EQ(box.recipient, SELF);
@@ -526,11 +545,10 @@ TEST(AssembleInbox, TheDeliveredSharesInOrderOrNothing) {
   EXPECT_EQ(box.shares[0].step, 2u) << "the share the delivery names, not src 3's newest";
   EXPECT_EQ(box.shares[1].src, 4u);
   Inbox untouched;
-  EXPECT_EQ(assemble_inbox(relay, Delivery{4, 2, SELF, {0, 4}}, untouched), RejectReason::NotRelayed) << "past the end";
+  EXPECT_EQ(assemble_inbox(relay, Delivery{2, SELF, {0, 4}}, untouched), RejectReason::NotRelayed) << "past the end";
   EXPECT_TRUE(untouched.shares.empty());
-  EXPECT_EQ(assemble_inbox(relay, Delivery{5, 2, SELF, {0}}, untouched), RejectReason::NotRelayed) << "another step";
-  EXPECT_EQ(assemble_inbox(relay, Delivery{4, 2, SELF, {1, 2}}, untouched), RejectReason::Duplicate) << "src 3 twice";
-  EXPECT_EQ(assemble_inbox(relay, Delivery{4, 1, SELF, {0}}, untouched), RejectReason::BadLink) << "its own share";
+  EXPECT_EQ(assemble_inbox(relay, Delivery{2, SELF, {1, 2}}, untouched), RejectReason::Duplicate) << "src 3 twice";
+  EXPECT_EQ(assemble_inbox(relay, Delivery{1, SELF, {0}}, untouched), RejectReason::BadLink) << "its own share";
   EXPECT_TRUE(untouched.shares.empty());
 }
 
@@ -547,13 +565,18 @@ TEST(StepDriverInbox, InboxBeforeTheReadingIsKept) {
 
 TEST(StepDriverInbox, RefusalsAreCountedUnderTheirKeys) {
   Flying f;
-  EXPECT_EQ(f.d.on_inbox(W2, f.inbox(0), 1), RejectReason::ForeignParticipant);
-  EXPECT_EQ(f.d.on_inbox(W, f.inbox(0, 2), 1), RejectReason::WrongRecipient);
-  EXPECT_EQ(f.d.on_inbox(W, f.inbox(0, 1, OTHER), 1), RejectReason::WrongRecipient);
-  EXPECT_EQ(rejected(f.d, "inbox.foreign_participant"), 1u);
-  EXPECT_EQ(rejected(f.d, "inbox.wrong_recipient"), 2u);
+  EXPECT_EQ(f.d.on_relay(W2, f.relay(0), 1), RejectReason::ForeignParticipant);
+  EXPECT_EQ(f.d.on_relay(W, f.relay(0, 1, OTHER), 1), RejectReason::WrongRecipient);
+  EXPECT_EQ(rejected(f.d, "relay.foreign_participant"), 1u);
+  EXPECT_EQ(rejected(f.d, "relay.wrong_recipient"), 1u);
+  // No delivery for us: a step the world does not count us in. Nothing to refuse, nothing kept.
+  EXPECT_EQ(f.d.on_relay(W, f.relay(0, 2, OTHER), 1), RejectReason::Ok);
+  EXPECT_EQ(f.d.on_relay(W, Relay{0, {}, {}}, 1), RejectReason::Ok);
+  EXPECT_EQ(f.d.rejections().size(), 2u);
   f.read(0);
   EXPECT_FALSE(f.d.work().output) << "none of those was kept";
+  EXPECT_EQ(f.box(0), RejectReason::Ok) << "not even as the step's relay";
+  EXPECT_TRUE(f.d.work().output);
 }
 
 TEST(StepDriverInbox, StaleAndRepeatedInboxesAreRefused) {
@@ -570,7 +593,7 @@ TEST(StepDriverInbox, StaleAndRepeatedInboxesAreRefused) {
   ASSERT_TRUE(w.output);
   EXPECT_EQ(w.output->command.step, 3u);
   EXPECT_EQ(f.box(3), RejectReason::WrongStep) << "acted";
-  EXPECT_EQ(rejected(f.d, "inbox.wrong_step"), 4u);
+  EXPECT_EQ(rejected(f.d, "relay.wrong_step"), 4u);
   f.read(5);
   w = f.d.work();
   ASSERT_TRUE(w.output);
@@ -700,11 +723,8 @@ struct Bus {
         EXPECT_TRUE(co.on_share(k, std::move(*w.share), 1).accepted());
       }
     }
-    const RelayPlan plan = co.relay(t);
-    for (auto& [k, d] : procs) {
-      d->on_relay(W, Relay(plan.relay), t);
-      for (const auto& b : plan.deliveries) d->on_inbox(W, Delivery(b), t);
-    }
+    const Relay relay = co.relay(t);
+    for (auto& [k, d] : procs) d->on_relay(W, Relay(relay), t);
     for (auto& [k, d] : procs) {
       if (auto w = d->work(); w.output) {
         EXPECT_TRUE(co.on_command(k, std::move(*w.output), 1).accepted());
@@ -744,10 +764,10 @@ TEST(StepDriverEndToEnd, TwoDriversFlyAMissionToItsStepLimit) {
   EXPECT_EQ(d1.steps(), 6u);
   EXPECT_EQ(d2.steps(), 6u);
   EXPECT_EQ(d1.superseded_readings(), 0u);
-  // The only refusals: the other agent's samples on the shared topics.
+  // The only refusals: the other agent's readings (the bus gives every reading to every
+  // driver); the relay's other deliveries are no refusal.
   for (const auto* d : {&d1, &d2})
-    for (const auto& [k, v] : d->rejections())
-      EXPECT_TRUE(k == "reading.wrong_recipient" || k == "inbox.wrong_recipient") << k;
+    for (const auto& [k, v] : d->rejections()) EXPECT_EQ(k, "reading.wrong_recipient");
   EXPECT_TRUE(bus.co.rejections().empty());
 }
 
@@ -766,6 +786,7 @@ TEST(StepDriverEndToEnd, RestartedDriverTakesOverFromAKilledOne) {
   ASSERT_TRUE(bus.co.done());
   EXPECT_EQ(*bus.co.holder(1), SELF3);
   EXPECT_GE(rejected(d1b, "reading.wrong_recipient"), 1u) << "readings for agent 1 addressed to the killed process";
+  EXPECT_GE(rejected(d1b, "relay.wrong_recipient"), 1u) << "agent 1's deliveries addressed to the killed process";
   EXPECT_GE(d1b.steps(), 5u) << "flew after the takeover";
   EXPECT_EQ(d2.steps(), 12u);
   bus.end(2);

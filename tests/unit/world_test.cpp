@@ -181,9 +181,9 @@ TEST(WorldLost, AgentWithoutCommandsIsLostThenRejoins) {
 }
 
 // The relay carries each share that someone hears once (not once per receiver), and
-// nothing that nobody hears; the deliveries say who hears whom. With a delay, a step's
-// relay and deliveries arrive d steps later, unchanged.
-TEST(RelayPlan, EachHeardShareOnceAndTheDeliveriesSayWhoHearsIt) {
+// nothing that nobody hears; its deliveries say who hears whom. With a delay, a step's
+// shares and deliveries arrive d steps later, unchanged.
+TEST(Relay, EachHeardShareOnceAndTheDeliveriesSayWhoHearsIt) {
   for (int delay : {0, 1}) {
     MissionConfig cfg = two_uavs_apart();
     cfg.team.size = 3;
@@ -196,9 +196,9 @@ TEST(RelayPlan, EachHeardShareOnceAndTheDeliveriesSayWhoHearsIt) {
     for (int id = 1; id <= 3; ++id) agents.emplace_back(world.config(), id);
     std::vector<Share> shares;
     for (const auto& r : world.sense()) shares.push_back(agents[r.agent - 1].sense(r));
-    RelayPlan plan = world.relay_plan(shares);
+    Relay plan = world.relay_plan(shares);
     if (delay == 1) {
-      EXPECT_TRUE(plan.relay.shares.empty()) << "nothing arrives before the delay";
+      EXPECT_TRUE(plan.shares.empty()) << "nothing arrives before the delay";
       ASSERT_EQ(plan.deliveries.size(), 3u);
       for (const auto& d : plan.deliveries) EXPECT_TRUE(d.shares.empty());
       std::vector<AgentOutput> outs;
@@ -209,17 +209,17 @@ TEST(RelayPlan, EachHeardShareOnceAndTheDeliveriesSayWhoHearsIt) {
       plan = world.relay_plan(shares);
     }
     SCOPED_TRACE(delay);
-    EXPECT_EQ(plan.relay.step, static_cast<std::uint32_t>(delay));
-    ASSERT_EQ(plan.relay.shares.size(), 2u) << "agent 3's share reaches nobody";
-    EXPECT_EQ(plan.relay.shares[0].src, 1u);
-    EXPECT_EQ(plan.relay.shares[1].src, 2u);
-    EXPECT_EQ(plan.relay.shares[0].step, 0u) << "sent at step 0";
+    EXPECT_EQ(plan.step, static_cast<std::uint32_t>(delay));
+    ASSERT_EQ(plan.shares.size(), 2u) << "agent 3's share reaches nobody";
+    EXPECT_EQ(plan.shares[0].src, 1u);
+    EXPECT_EQ(plan.shares[1].src, 2u);
+    EXPECT_EQ(plan.shares[0].step, 0u) << "sent at step 0";
     ASSERT_EQ(plan.deliveries.size(), 3u);
     EXPECT_EQ(plan.deliveries[0].shares, (std::vector<std::uint32_t>{1})) << "agent 2's share";
     EXPECT_EQ(plan.deliveries[1].shares, (std::vector<std::uint32_t>{0})) << "agent 1's share";
     EXPECT_TRUE(plan.deliveries[2].shares.empty());
-    for (const auto& d : plan.deliveries) EXPECT_EQ(check_message(d, shape_of(cfg)), RejectReason::Ok);
-    EXPECT_EQ(check_message(plan.relay, shape_of(cfg)), RejectReason::Ok);
+    for (std::uint32_t id = 1; id <= 3; ++id) EXPECT_EQ(plan.deliveries[id - 1].dst, id) << "dst order";
+    EXPECT_EQ(check_message(plan, shape_of(cfg)), RejectReason::Ok);
   }
 }
 

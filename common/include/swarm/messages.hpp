@@ -72,7 +72,7 @@ inline std::size_t wire_bytes(const Share& s) {
 }
 
 /// 3. relay: what A_j receives at a step, every share from a UAV in range of j (and not
-/// lost/delayed). The agent's input; over DDS it is assembled from a Relay and a Delivery.
+/// lost/delayed). The agent's input; over DDS it is assembled from the step's Relay (assemble_inbox).
 struct Inbox {
   std::uint32_t step = 0;
   std::uint32_t dst = 0;
@@ -80,26 +80,21 @@ struct Inbox {
   std::vector<Share> shares;
 };
 
-/// 3a. The radio of one step: each share delivered to at least one agent at this step,
-/// once, in (src, step) order. World -> every agent (broadcast). Usually one share per
-/// src; with a bitrate cap two agents may get shares of one src from different steps.
+/// Which of a relay's shares reach A_dst (the world's link model: range, losses, delay,
+/// queues); the agent fuses only these.
+struct Delivery {
+  std::uint32_t dst = 0;
+  PeerKey recipient{};                ///< as SensorReading::recipient
+  std::vector<std::uint32_t> shares;  ///< indices into Relay::shares, ascending
+};
+
+/// 3a. The radio of one step, one sample world -> every agent: each share delivered to at
+/// least one agent at this step, once, in (src, step) order (usually one per src; with a
+/// bitrate cap two agents may get shares of one src from different steps), and one
+/// delivery per active agent (dst ascending).
 struct Relay {
   std::uint32_t step = 0;
   std::vector<Share> shares;
-};
-
-/// 3b. Which of the step's relayed shares reach A_j (the world's link model: range, losses,
-/// delay, queues). World -> A_j only, addressed like a reading.
-struct Delivery {
-  std::uint32_t step = 0;
-  std::uint32_t dst = 0;
-  PeerKey recipient{};              ///< as SensorReading::recipient
-  std::vector<std::uint32_t> shares;  ///< indices into the step's Relay::shares, ascending
-};
-
-/// The relay phase's result: the shared shares and one delivery per active agent (id order).
-struct RelayPlan {
-  Relay relay;
   std::vector<Delivery> deliveries;
 };
 

@@ -18,7 +18,7 @@ namespace swarm {
 /// A PeerKey (messages.hpp) as 24 hex digits (logs).
 std::string to_hex(const PeerKey& k);
 
-enum class MessageKind : std::uint8_t { Mission, Ready, Status, Reading, Share, Inbox, Command, Relay };
+enum class MessageKind : std::uint8_t { Mission, Ready, Status, Reading, Share, Relay, Command };
 const char* to_string(MessageKind k);
 
 /// Why a message was refused. The first group is decided from who sent it and when
@@ -44,13 +44,13 @@ enum class RejectReason : std::uint8_t {
   NonViableTurn,       ///< a turn that would leave the region (the world flies autopilot)
   EncodingMismatch,       ///< a share in another encoding than the mission's comm.encoding.kind
   BadPayload,          ///< a share's encoded map that does not decode (swarm/encoding.hpp)
-  NotRelayed,          ///< a delivery naming a share that the step's relay does not carry
+  NotRelayed,          ///< a delivery naming a share past its relay's shares
   // Decided by the transport before a sample is decoded (common/dds/wire_check.hpp).
   TooLarge,            ///< a sequence or text longer than the mission's MessageBounds allow
   BadEncoding,         ///< bytes that are not a sample of the type (lengths past the end, ...)
 };
 inline constexpr int kRejectReasons = static_cast<int>(RejectReason::BadEncoding) + 1;
-inline constexpr int kMessageKinds = static_cast<int>(MessageKind::Relay) + 1;
+inline constexpr int kMessageKinds = static_cast<int>(MessageKind::Command) + 1;
 const char* to_string(RejectReason r);
 
 /// "kind.reason", the key of summary.json "rejections".
@@ -88,7 +88,7 @@ struct MessageBounds {
   /// default: of delta16 at kMaxCells, the largest of any encoding).
   std::uint32_t payload = 1 + 3 * kMaxCells;
   std::uint32_t observations = kMaxCells;   ///< observations of a reading or share: the FoV (6)
-  std::uint32_t team = kMaxTeamSize;        ///< shares of a delivery, links of a share, UAVs of the ground truth
+  std::uint32_t team = kMaxTeamSize;        ///< deliveries of a relay and indices of each, links of a share, UAVs of the ground truth
   /// Shares of a relay: one per src, or with a bitrate cap (transmit queues) one per
   /// directed link at most (two receivers may get one src's shares of different steps).
   /// The default (a reader of any mission: probes, tools) is one per src: N(N-1) shares
@@ -104,18 +104,19 @@ MessageBounds bounds_of(const MissionConfig& cfg);
 RejectReason check_message(const SensorReading& r, const MissionShape& shape);
 RejectReason check_message(const Share& s, const MissionShape& shape);
 /// The relay itself: src ids in the team (UnknownId), (src, step) strictly ascending
-/// (Duplicate). Each share inside is checked on its own by the agent that uses it
-/// (Agent::act).
+/// (Duplicate); each delivery's dst in the team (UnknownId), dst strictly ascending and each
+/// delivery's indices strictly ascending (Duplicate). Each share inside is checked on its
+/// own by the agent that uses it (Agent::act); the indices by assemble_inbox.
 RejectReason check_message(const Relay& r, const MissionShape& shape);
-/// A delivery: addressee in the team (UnknownId), indices strictly ascending (Duplicate).
-RejectReason check_message(const Delivery& d, const MissionShape& shape);
+/// The delivery of `relay` addressed to agent `dst`, or nullptr (not active at this step).
+const Delivery* delivery_for(const Relay& relay, std::uint32_t dst);
 /// The inbox of a delivery: the shares of `relay` that `d` names, in its order, into
-/// `out` (`out` untouched on a refusal). NotRelayed when the steps differ or an index is
-/// past the relay; Duplicate when two named shares have one src; BadLink when one is the
-/// addressee's own. This is how an agent fuses only what was delivered to it.
+/// `out` (`out` untouched on a refusal). NotRelayed when an index is past the relay;
+/// Duplicate when two named shares have one src; BadLink when one is the addressee's own.
+/// This is how an agent fuses only what was delivered to it.
 RejectReason assemble_inbox(const Relay& relay, const Delivery& d, Inbox& out);
-/// Every delivery's inbox (the embedded engine, tests).
-std::vector<Inbox> inboxes_of(const RelayPlan& plan);
+/// Every delivery's inbox, dst order (the embedded engine, tests).
+std::vector<Inbox> inboxes_of(const Relay& relay);
 /// A command and its fused map are one sample: refused as a whole.
 RejectReason check_message(const AgentOutput& a, const MissionShape& shape);
 
