@@ -5,13 +5,15 @@
 #   50x50 N=4 (1000 steps), 100x100 N=16 (300), 50x50 N=32 (200), 50x50 N=64 (200)
 # and, after build only, 50x50 N=128 (200), each with every encoding of BENCH_ENCODINGS.
 # Per run, from the world's summary.json and agent-1.stats.json: status, steps, steps/s,
-# CDR payload world -> agents per step, handshake_s (all agents READY), agent 1 peak RSS.
+# CDR payload world -> agents per step, handshake_s (all agents READY), agent 1 peak RSS,
+# the load average (1 min) when the run ended.
 # Then REPEAT more N=64 missions of the after build (first encoding), each checked for a
 # complete run folder. OUT.md starts with the command, the load and every override used.
 #
 #   bench_scale.sh OUT.md [BEFORE_BIN_DIR] [REPEAT=0]
 #   (env: SWARM_BIN_DIR = after build, default build/; BENCH_DOMAIN, default 137;
-#    BENCH_CASES = "grid:n:steps ..." to run other cases; BENCH_ENCODINGS = comm.encoding.kind
+#    BENCH_CASES = "grid:n:steps[:discovery] ..." to run other cases (discovery: simple,
+#    peers or server for run_mission.sh --discovery; default its own choice); BENCH_ENCODINGS = comm.encoding.kind
 #    values, default "float32" (observations adds maps.fusion=evidence); BENCH_SET = more
 #    KEY=VALUE overrides for every run, e.g. "recording.enabled=false")
 set -u
@@ -28,32 +30,33 @@ encodings=${BENCH_ENCODINGS:-float32}
 common_sets=(team.placement=random mission.stop_uncertainty=1e-9)
 for kv in ${BENCH_SET:-}; do common_sets+=("$kv"); done
 
-row() {  # LABEL BIN GRID N STEPS ENCODING
-  local label=$1 bin=$2 grid=$3 n=$4 steps=$5 enc=$6 run=$work/$1-$3-$4-$6-$RANDOM rc kv
+row() {  # LABEL BIN GRID N STEPS ENCODING [DISCOVERY]
+  local label=$1 bin=$2 grid=$3 n=$4 steps=$5 enc=$6 disc=${7:-} run=$work/$1-$3-$4-$6-$RANDOM rc kv
   local sets=("${common_sets[@]}" "team.size=$n" "time.max_steps=$steps" "grid.cells_x=$grid" "grid.cells_y=$grid"
               "comm.encoding.kind=$enc")
   [[ $enc == observations ]] && sets+=(maps.fusion=evidence)
   local args=()
   for kv in "${sets[@]}"; do args+=(--set "$kv"); done
+  [[ -n $disc ]] && args+=(--discovery "$disc")
   SWARM_BIN_DIR=$bin "$root/launch/run_mission.sh" "$scenario" --domain "$domain" --out "$run" --quiet "${args[@]}" \
     >/dev/null 2>&1
   rc=$?
-  /usr/bin/python3 - "$run" "$label" "$grid" "$n" "$steps" "$rc" "$enc" <<'PY'
+  /usr/bin/python3 - "$run" "$label" "$grid" "$n" "$steps" "$rc" "$enc" "${disc:-default}" "$(cut -d' ' -f1 /proc/loadavg)" <<'PY'
 import json, os, sys
-run, label, grid, n, steps, rc, enc = sys.argv[1:]
+run, label, grid, n, steps, rc, enc, disc, load = sys.argv[1:]
 try:
     s = json.load(open(f"{run}/summary.json"))
 except (OSError, ValueError):
-    print(f"| {grid}x{grid} | {n} | {enc} | {label} | no summary (exit {rc}) | | | | | |")
+    print(f"| {grid}x{grid} | {n} | {enc} | {disc} | {label} | no summary (exit {rc}) | | | | | | {load} |")
     sys.exit()
 p = s.get("process", {})
 a1 = {}
 if os.path.exists(f"{run}/agent-1.stats.json"):
     a1 = json.load(open(f"{run}/agent-1.stats.json"))
 fmt = lambda v, f: "-" if v is None else format(v, f)
-print(f"| {grid}x{grid} | {n} | {enc} | {label} | {s['status']} (exit {rc}) | {s['steps']} | {fmt(p.get('steps_per_s'), '.1f')} "
+print(f"| {grid}x{grid} | {n} | {enc} | {disc} | {label} | {s['status']} (exit {rc}) | {s['steps']} | {fmt(p.get('steps_per_s'), '.1f')} "
       f"| {fmt(p.get('payload_bytes_to_agents_per_step', 0) / 1024, '.0f')} | {fmt(p.get('handshake_s'), '.2f')} "
-      f"| {fmt(a1.get('peak_rss_kb', 0) / 1024, '.1f')} |")
+      f"| {fmt(a1.get('peak_rss_kb', 0) / 1024, '.1f')} | {load} |")
 PY
   # Keep only the folders of failed runs (for a look), the rest is large.
   [[ $rc == 0 || $rc == 3 ]] && rm -rf "$run"
@@ -63,12 +66,12 @@ load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 start=$(date -u +%Y-%m-%dT%H:%M:%SZ)
 rows=()
 for c in $cases; do
-  IFS=: read -r grid n steps <<<"$c"
+  IFS=: read -r grid n steps disc <<<"$c"
   for enc in $encodings; do
     if [[ -n $before ]] && ((n <= 64)); then
-      r=$(row before "$before" "$grid" "$n" "$steps" "$enc"); echo "$r"; rows+=("$r")
+      r=$(row before "$before" "$grid" "$n" "$steps" "$enc" "$disc"); echo "$r"; rows+=("$r")
     fi
-    r=$(row after "$after" "$grid" "$n" "$steps" "$enc"); echo "$r"; rows+=("$r")
+    r=$(row after "$after" "$grid" "$n" "$steps" "$enc" "$disc"); echo "$r"; rows+=("$r")
   done
 done
 complete=0
@@ -84,8 +87,8 @@ load_after=$(cut -d' ' -f1-3 /proc/loadavg)
   echo "Scenario $scenario with, for every run: ${common_sets[*]}, and per row team.size, time.max_steps,"
   echo "grid.cells_x/y, comm.encoding.kind (observations: also maps.fusion=evidence)."
   echo
-  echo "| grid | N | encoding | build | status | steps | steps/s | world -> agents KB/step | all READY after s | agent 1 VmHWM MB |"
-  echo "|---|---|---|---|---|---|---|---|---|---|"
+  echo "| grid | N | encoding | discovery | build | status | steps | steps/s | world -> agents KB/step | all READY after s | agent 1 VmHWM MB | load (1 min, at the end) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
   printf '%s\n' "${rows[@]}"
   ((repeat)) && { echo; echo "N = 64 repeated: $complete of $repeat complete run folders (status step_limit, 200 steps)."; }
 } >"$out"
