@@ -113,17 +113,26 @@ RejectReason StepDriver::on_reading(const PeerKey& from, SensorReading&& r, doub
   return RejectReason::Ok;
 }
 
-RejectReason StepDriver::on_inbox(const PeerKey& from, Inbox&& b, double now) {
+RejectReason StepDriver::on_relay(const PeerKey& from, Relay&& r, double now) {
   if (state_ == State::WaitingForMission || state_ == State::Finished) return RejectReason::Ok;
-  if (from != world_key_) return refuse(MessageKind::Inbox, RejectReason::ForeignParticipant, "not our world");
-  if (b.dst != static_cast<std::uint32_t>(options_.id) || b.recipient != options_.self)
-    return refuse(MessageKind::Inbox, RejectReason::WrongRecipient);
-  if (const auto why = check_message(b, shape_of(agent_->config())); why != RejectReason::Ok)
-    return refuse(MessageKind::Inbox, why);
-  const auto step = static_cast<std::int64_t>(b.step);
-  if (step < sensed_ || step <= acted_ || inboxes_.count(b.step))
-    return refuse(MessageKind::Inbox, RejectReason::WrongStep, fmt::format("old step {}", b.step));
-  inboxes_[b.step] = std::move(b);
+  if (from != world_key_) return refuse(MessageKind::Relay, RejectReason::ForeignParticipant, "not our world");
+  if (const auto why = check_message(r, shape_of(agent_->config())); why != RejectReason::Ok)
+    return refuse(MessageKind::Relay, why);
+  // Every agent gets every relay; a relay with no delivery for us is a step the world does
+  // not count us active in (not admitted yet, or LOST), as no inbox was before.
+  const Delivery* mine = delivery_for(r, static_cast<std::uint32_t>(options_.id));
+  if (!mine) return RejectReason::Ok;
+  if (mine->recipient != options_.self)
+    return refuse(MessageKind::Relay, RejectReason::WrongRecipient,
+                  "the world admitted process " + to_hex(mine->recipient) + " for this id");
+  const auto step = static_cast<std::int64_t>(r.step);
+  if (step < sensed_ || step <= acted_ || inboxes_.count(r.step))
+    return refuse(MessageKind::Relay, RejectReason::WrongStep, fmt::format("old step {}", r.step));
+  // Only what our delivery names: the relay also carries shares meant for others.
+  Inbox inbox;
+  if (const auto why = assemble_inbox(r, *mine, inbox); why != RejectReason::Ok)
+    return refuse(MessageKind::Relay, why, fmt::format("step {}", r.step));  // no command: the world flies autopilot
+  inboxes_[r.step] = std::move(inbox);
   while (inboxes_.size() > kMaxQueuedInboxes) inboxes_.erase(inboxes_.begin());
   last_sample_ = now;
   return RejectReason::Ok;

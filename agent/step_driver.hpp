@@ -47,7 +47,9 @@ class StepDriver {
 
   RejectReason on_status(const PeerKey& from, const StatusMessage& s);
   RejectReason on_reading(const PeerKey& from, SensorReading&& r, double now);
-  RejectReason on_inbox(const PeerKey& from, Inbox&& b, double now);
+  /// The step's relay (every agent gets it): the inbox of the step is the relay's shares
+  /// that this agent's delivery names (assemble_inbox), taken on receipt.
+  RejectReason on_relay(const PeerKey& from, Relay&& r, double now);
 
   /// What to publish after the samples taken so far: the share of the newest reading,
   /// then the command of the step sensed once its inbox is there.
@@ -89,7 +91,7 @@ class StepDriver {
   std::optional<int> exit_;
 
   std::optional<SensorReading> reading_;  // the newest reading not yet sensed
-  std::map<std::uint32_t, Inbox> inboxes_;
+  std::map<std::uint32_t, Inbox> inboxes_;  // by step, assembled from the relays
   std::int64_t sensed_ = -1, acted_ = -1;
   double last_sample_ = 0, last_announce_ = 0;
   double reannounce_s_ = 1, idle_s_ = 120;

@@ -89,23 +89,32 @@ Share from_idl(idl::Share&& s) {
   return o;
 }
 
-idl::Inbox to_idl(Inbox&& b) {
-  idl::Inbox o;
-  o.step(b.step);
-  o.dst(b.dst);
-  o.recipient(b.recipient);
-  o.shares().reserve(b.shares.size());
-  for (auto& s : b.shares) o.shares().push_back(to_idl(std::move(s)));
+idl::Relay to_idl(Relay&& r) {
+  idl::Relay o;
+  o.step(r.step);
+  o.shares().reserve(r.shares.size());
+  for (auto& s : r.shares) o.shares().push_back(to_idl(std::move(s)));
+  o.deliveries().resize(r.deliveries.size());
+  for (std::size_t i = 0; i < r.deliveries.size(); ++i) {
+    auto& d = r.deliveries[i];
+    auto& w = o.deliveries()[i];
+    w.dst(d.dst);
+    w.recipient(d.recipient);
+    w.shares(std::move(d.shares));
+  }
   return o;
 }
 
-Inbox from_idl(idl::Inbox&& b) {
-  Inbox o;
-  o.step = b.step();
-  o.dst = b.dst();
-  o.recipient = b.recipient();
-  o.shares.reserve(b.shares().size());
-  for (auto& s : b.shares()) o.shares.push_back(from_idl(std::move(s)));
+Relay from_idl(idl::Relay&& r) {
+  Relay o;
+  o.step = r.step();
+  o.shares.reserve(r.shares().size());
+  for (auto& s : r.shares()) o.shares.push_back(from_idl(std::move(s)));
+  o.deliveries.resize(r.deliveries().size());
+  for (std::size_t i = 0; i < o.deliveries.size(); ++i) {
+    auto& w = r.deliveries()[i];
+    o.deliveries[i] = {w.dst(), w.recipient(), std::move(w.shares())};
+  }
   return o;
 }
 
