@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <unordered_map>
 
@@ -87,21 +88,44 @@ bool is_connected(const std::vector<Node>& nodes, const std::vector<Edge>& edges
 }
 
 std::vector<Edge> minimum_spanning_forest(const std::vector<Node>& nodes, const std::vector<Edge>& edges) {
-  const auto idx = index_by_id(nodes);
-  struct Weighted {
-    double w;
-    Edge e;
+  // Prim on the dense adjacency, O(V^2): a UAV's local graph is near complete, and sorting
+  // its V(V-1)/2 edges (Kruskal) was the largest part of the MST's cost at N = 64
+  // (docs/PERFORMANCE.md "Scale"). The keys (weight, edge) are a strict total order, so
+  // each component's tree is unique: the forest Kruskal gives under the same order.
+  struct Key {
+    double w = std::numeric_limits<double>::infinity();  // infinity: no edge
+    Edge e{0, 0};
+    bool operator<(const Key& o) const { return w != o.w ? w < o.w : e < o.e; }
   };
-  std::vector<Weighted> sorted;
-  sorted.reserve(edges.size());
-  for (const auto& e : edges) sorted.push_back({link_weight(distance(nodes[idx.at(e.first)].pos, nodes[idx.at(e.second)].pos)), e});
-  std::sort(sorted.begin(), sorted.end(), [](const Weighted& a, const Weighted& b) {
-    return a.w != b.w ? a.w < b.w : a.e < b.e;  // unique weights: ties broken by ids
-  });
-  DisjointSets sets(nodes.size());
+  const std::size_t n = nodes.size();
+  const auto idx = index_by_id(nodes);
+  std::vector<Key> adj(n * n);
+  for (const auto& e : edges) {
+    const std::size_t i = idx.at(e.first), j = idx.at(e.second);
+    if (i == j) continue;
+    const Key k{link_weight(distance(nodes[i].pos, nodes[j].pos)), e};
+    if (k < adj[i * n + j]) adj[i * n + j] = adj[j * n + i] = k;
+  }
+  std::vector<char> in_tree(n, 0);
+  std::vector<Key> best(n);
   std::vector<Edge> tree;
-  for (const auto& we : sorted)
-    if (sets.unite(idx.at(we.e.first), idx.at(we.e.second))) tree.push_back(we.e);
+  const auto add = [&](std::size_t v) {
+    in_tree[v] = 1;
+    for (std::size_t u = 0; u < n; ++u)
+      if (!in_tree[u] && adj[v * n + u] < best[u]) best[u] = adj[v * n + u];
+  };
+  for (std::size_t root = 0; root < n; ++root) {
+    if (in_tree[root]) continue;
+    add(root);
+    for (;;) {
+      std::size_t next = n;
+      for (std::size_t v = 0; v < n; ++v)
+        if (!in_tree[v] && std::isfinite(best[v].w) && (next == n || best[v] < best[next])) next = v;
+      if (next == n) break;  // this component is spanned
+      tree.push_back(best[next].e);
+      add(next);
+    }
+  }
   std::sort(tree.begin(), tree.end());
   return tree;
 }

@@ -123,5 +123,47 @@ RC_GTEST_PROP(GraphProperty, SpanningForestHasOneEdgeLessThanNodesPerComponent, 
   if (is_connected(nodes, edges)) RC_ASSERT(tree.size() + 1 == nodes.size());
 }
 
+// Kruskal in (weight (3), smaller id, larger id) order, the definition the MST follows:
+// written here independently of graph.cpp's Prim, for a random subset of the radio edges.
+std::vector<Edge> kruskal(const std::vector<Node>& nodes, const std::vector<Edge>& edges) {
+  std::vector<std::size_t> parent(nodes.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto at = [&](int id) {
+    return static_cast<std::size_t>(std::find_if(nodes.begin(), nodes.end(), [&](const Node& n) { return n.id == id; }) -
+                                    nodes.begin());
+  };
+  const auto root = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x];
+    return x;
+  };
+  const auto weight = [&](const Edge& e) {
+    const Vec2 a = nodes[at(e.first)].pos, b = nodes[at(e.second)].pos;
+    return link_weight(std::hypot(a.x - b.x, a.y - b.y));
+  };
+  std::vector<Edge> sorted = edges;
+  std::sort(sorted.begin(), sorted.end(), [&](const Edge& a, const Edge& b) {
+    return weight(a) != weight(b) ? weight(a) < weight(b) : a < b;
+  });
+  std::vector<Edge> tree;
+  for (const auto& e : sorted) {
+    const std::size_t ra = root(at(e.first)), rb = root(at(e.second));
+    if (ra == rb) continue;
+    parent[rb] = ra;
+    tree.push_back(e);
+  }
+  std::sort(tree.begin(), tree.end());
+  return tree;
+}
+
+RC_GTEST_PROP(GraphProperty, SpanningForestIsKruskalsInWeightThenIdOrder, ()) {
+  const auto nodes = random_nodes();
+  const auto all = communication_edges(nodes, kRange);
+  std::vector<Edge> edges;  // a random subset, in a random order
+  for (const auto& e : all)
+    if (*rc::gen::inRange(0, 4) != 0) edges.push_back(e);
+  for (int i = static_cast<int>(edges.size()) - 1; i > 0; --i) std::swap(edges[i], edges[*rc::gen::inRange(0, i + 1)]);
+  RC_ASSERT(minimum_spanning_forest(nodes, edges) == kruskal(nodes, edges));
+}
+
 }  // namespace
 }  // namespace swarm

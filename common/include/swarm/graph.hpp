@@ -31,8 +31,8 @@ double algebraic_connectivity(const std::vector<Node>& nodes, const std::vector<
 
 bool is_connected(const std::vector<Node>& nodes, const std::vector<Edge>& edges);
 
-/// Minimum spanning forest (Kruskal) of the given edges, weights (3); ties broken by
-/// (smaller id, larger id) so that every UAV computes the same tree from the same data.
+/// Minimum spanning forest of the given edges, weights (3); ties broken by (smaller id,
+/// larger id) so that every UAV computes the same tree from the same data (Prim, O(V^2)).
 std::vector<Edge> minimum_spanning_forest(const std::vector<Node>& nodes, const std::vector<Edge>& edges);
 
 /// Local MST (Li, Hou, Sha 2003): A_self builds the MST of its 1-hop graph (itself and
