@@ -128,11 +128,12 @@ RejectReason StepDriver::on_relay(const PeerKey& from, Relay&& r, double now) {
   const auto step = static_cast<std::int64_t>(r.step);
   if (step < sensed_ || step <= acted_ || inboxes_.count(r.step))
     return refuse(MessageKind::Relay, RejectReason::WrongStep, fmt::format("old step {}", r.step));
-  // Only what our delivery names: the relay also carries shares meant for others.
+  // Only what our delivery names: the relay also carries shares meant for others (moved
+  // out on success: the relay is not used again; a refused one is left whole).
   Inbox inbox;
-  if (const auto why = assemble_inbox(r, *mine, inbox); why != RejectReason::Ok)
+  if (const auto why = assemble_inbox(std::move(r), *mine, inbox); why != RejectReason::Ok)
     return refuse(MessageKind::Relay, why, fmt::format("step {}", r.step));  // no command: the world flies autopilot
-  inboxes_[r.step] = std::move(inbox);
+  inboxes_[inbox.step] = std::move(inbox);
   while (inboxes_.size() > kMaxQueuedInboxes) inboxes_.erase(inboxes_.begin());
   last_sample_ = now;
   return RejectReason::Ok;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 namespace swarm {
 
@@ -106,17 +107,22 @@ bool check_payload(ShareEncoding e, std::span<const std::uint8_t> payload, std::
     return true;
   }
   if (payload.empty() || payload[0] > 1) return false;
-  pos = 1;
-  std::int64_t index = -1;
-  while (pos < payload.size()) {
-    std::uint32_t gap = 0;
-    if (!encoding_detail::read_varint(payload, pos, gap)) return false;
-    index += std::int64_t{gap} + 1;
-    if (index >= static_cast<std::int64_t>(cells)) return false;
-    if (payload.size() - pos < static_cast<std::size_t>(bits / 8)) return false;
-    if (std::abs(std::int32_t{encoding_detail::read_code(payload, pos, bits)}) > top) return false;
-  }
-  return true;
+  // Every share an agent fuses passes here first: one pass, the code width fixed per loop.
+  const auto check_entries = [&](auto code_bytes) {
+    std::size_t at = 1;
+    std::int64_t index = -1;
+    const auto cell_count = static_cast<std::int64_t>(cells);
+    while (at < payload.size()) {
+      std::uint32_t gap = 0;
+      if (!encoding_detail::read_varint(payload, at, gap)) return false;
+      index += std::int64_t{gap} + 1;
+      if (index >= cell_count || payload.size() - at < code_bytes) return false;
+      if (std::abs(std::int32_t{encoding_detail::read_code(payload, at, 8 * code_bytes)}) > top) return false;
+    }
+    return true;
+  };
+  return bits == 8 ? check_entries(std::integral_constant<std::size_t, 1>{})
+                   : check_entries(std::integral_constant<std::size_t, 2>{});
 }
 
 std::size_t max_payload_bytes(ShareEncoding e, std::size_t cells) {
@@ -161,7 +167,9 @@ void ShareEncoder::encode(std::span<const float> h, Share& s) {
 NeighbourCopy::NeighbourCopy(const EncodingConfig& cfg, std::size_t cells, double prior_h)
     : cfg_(cfg), bits_(code_bits(cfg.kind)) {
   if (bits_) {
+    step_ = quantisation_step(cfg.q_max, bits_);
     prior_codes_ = codes_of(prior_h, cells, cfg.q_max, bits_);
+    prior_value_ = dequantise(prior_codes_.empty() ? 0 : prior_codes_.front(), cfg.q_max, bits_);
     codes_.resize(cells);
     h_.resize(cells);
   }
@@ -174,7 +182,8 @@ std::span<const float> NeighbourCopy::update(const Share& s) {
     case ShareEncoding::Observations: return {};
     default: break;
   }
-  const auto refresh = [&](std::size_t c) { h_[c] = dequantise(codes_[c], cfg_.q_max, bits_); };
+  // dequantise (code * step, as float) with the step computed once: the same value.
+  const auto refresh = [&](std::size_t c) { h_[c] = static_cast<float>(codes_[c] * step_); };
   if (!is_delta(cfg_.kind)) {
     decode_dense(s.payload, bits_, codes_);
     for (std::size_t c = 0; c < codes_.size(); ++c) refresh(c);
@@ -184,8 +193,8 @@ std::span<const float> NeighbourCopy::update(const Share& s) {
   // stale until a keyframe rebuilds it from the prior map: meanwhile nothing is fused, or
   // (stale_copy fuse) the copy as of its last complete share.
   if (delta_is_keyframe(s.payload)) {
-    codes_ = prior_codes_;
-    for (std::size_t c = 0; c < codes_.size(); ++c) refresh(c);
+    std::copy(prior_codes_.begin(), prior_codes_.end(), codes_.begin());
+    std::fill(h_.begin(), h_.end(), prior_value_);  // the prior map is one code everywhere
     synced_ = true;
     complete_once_ = true;
   } else if (!synced_ || s.seq != last_seq_ + 1) {

@@ -87,27 +87,21 @@ bool is_connected(const std::vector<Node>& nodes, const std::vector<Edge>& edges
   return components == 1;
 }
 
-std::vector<Edge> minimum_spanning_forest(const std::vector<Node>& nodes, const std::vector<Edge>& edges) {
-  // Prim on the dense adjacency, O(V^2): a UAV's local graph is near complete, and sorting
-  // its V(V-1)/2 edges (Kruskal) was the largest part of the MST's cost at N = 64
-  // (docs/PERFORMANCE.md "Scale"). The keys (weight, edge) are a strict total order, so
-  // each component's tree is unique: the forest Kruskal gives under the same order.
-  struct Key {
-    double w = std::numeric_limits<double>::infinity();  // infinity: no edge
-    Edge e{0, 0};
-    bool operator<(const Key& o) const { return w != o.w ? w < o.w : e < o.e; }
-  };
-  const std::size_t n = nodes.size();
-  const auto idx = index_by_id(nodes);
-  std::vector<Key> adj(n * n);
-  for (const auto& e : edges) {
-    const std::size_t i = idx.at(e.first), j = idx.at(e.second);
-    if (i == j) continue;
-    const Key k{link_weight(distance(nodes[i].pos, nodes[j].pos)), e};
-    if (k < adj[i * n + j]) adj[i * n + j] = adj[j * n + i] = k;
-  }
+namespace {
+/// An MST key: weight (3), then the edge (smaller id, larger id). A strict total order, so
+/// each component's tree is unique: the forest Kruskal gives under the same order.
+struct MstKey {
+  double w = std::numeric_limits<double>::infinity();  // infinity: no edge
+  Edge e{0, 0};
+  bool operator<(const MstKey& o) const { return w != o.w ? w < o.w : e < o.e; }
+};
+
+/// Prim on a dense n x n key matrix, O(V^2): a UAV's local graph is near complete, and
+/// sorting its V(V-1)/2 edges (Kruskal) was the largest part of the MST's cost at N = 64
+/// (docs/PERFORMANCE.md "Scale"). Returns the forest's edges, unsorted.
+std::vector<Edge> prim_forest(std::size_t n, const std::vector<MstKey>& adj) {
   std::vector<char> in_tree(n, 0);
-  std::vector<Key> best(n);
+  std::vector<MstKey> best(n);
   std::vector<Edge> tree;
   const auto add = [&](std::size_t v) {
     in_tree[v] = 1;
@@ -126,16 +120,42 @@ std::vector<Edge> minimum_spanning_forest(const std::vector<Node>& nodes, const 
       add(next);
     }
   }
+  return tree;
+}
+}  // namespace
+
+std::vector<Edge> minimum_spanning_forest(const std::vector<Node>& nodes, const std::vector<Edge>& edges) {
+  const std::size_t n = nodes.size();
+  const auto idx = index_by_id(nodes);
+  std::vector<MstKey> adj(n * n);
+  for (const auto& e : edges) {
+    const std::size_t i = idx.at(e.first), j = idx.at(e.second);
+    if (i == j) continue;
+    const MstKey k{link_weight(distance(nodes[i].pos, nodes[j].pos)), e};
+    if (k < adj[i * n + j]) adj[i * n + j] = adj[j * n + i] = k;
+  }
+  auto tree = prim_forest(n, adj);
   std::sort(tree.begin(), tree.end());
   return tree;
 }
 
 std::vector<int> local_mst_links(const Node& self, const std::vector<Node>& neighbours, double range_m) {
+  // minimum_spanning_forest(local, communication_edges(local, range_m)) without the edge
+  // list: each pair's distance once, the keys straight into the matrix (same predicate,
+  // same weights, same keys, so the same tree).
   std::vector<Node> local{self};
   local.insert(local.end(), neighbours.begin(), neighbours.end());
-  const auto tree = minimum_spanning_forest(local, communication_edges(local, range_m));
+  const std::size_t n = local.size();
+  std::vector<MstKey> adj(n * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double d = distance(local[i].pos, local[j].pos);
+      if (!(d <= range_m)) continue;  // communication_edges' predicate
+      const MstKey k{link_weight(d), {std::min(local[i].id, local[j].id), std::max(local[i].id, local[j].id)}};
+      if (k < adj[i * n + j]) adj[i * n + j] = adj[j * n + i] = k;
+    }
   std::vector<int> links;
-  for (const auto& [a, b] : tree) {
+  for (const auto& [a, b] : prim_forest(n, adj)) {
     if (a == self.id) links.push_back(b);
     else if (b == self.id) links.push_back(a);
   }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 
 namespace swarm {
@@ -171,9 +172,8 @@ const Delivery* delivery_for(const Relay& relay, std::uint32_t dst) {
   return it != relay.deliveries.end() && it->dst == dst ? &*it : nullptr;
 }
 
-RejectReason assemble_inbox(const Relay& relay, const Delivery& d, Inbox& out) {
-  Inbox box{relay.step, d.dst, d.recipient, {}};
-  box.shares.reserve(d.shares.size());
+namespace {
+RejectReason check_delivery(const Relay& relay, const Delivery& d) {
   std::int64_t previous = 0;
   for (auto i : d.shares) {
     if (i >= relay.shares.size()) return RejectReason::NotRelayed;
@@ -181,11 +181,27 @@ RejectReason assemble_inbox(const Relay& relay, const Delivery& d, Inbox& out) {
     if (s.src == d.dst) return RejectReason::BadLink;
     if (s.src <= previous) return RejectReason::Duplicate;  // one share per src, src order
     previous = s.src;
-    box.shares.push_back(s);
+  }
+  return RejectReason::Ok;
+}
+
+template <class R>
+RejectReason assemble(R&& relay, const Delivery& d, Inbox& out) {
+  if (const auto why = check_delivery(relay, d); why != RejectReason::Ok) return why;
+  Inbox box{relay.step, d.dst, d.recipient, {}};
+  box.shares.reserve(d.shares.size());
+  for (auto i : d.shares) {
+    if constexpr (std::is_rvalue_reference_v<R&&>) box.shares.push_back(std::move(relay.shares[i]));
+    else box.shares.push_back(relay.shares[i]);
   }
   out = std::move(box);
   return RejectReason::Ok;
 }
+}  // namespace
+
+RejectReason assemble_inbox(const Relay& relay, const Delivery& d, Inbox& out) { return assemble(relay, d, out); }
+
+RejectReason assemble_inbox(Relay&& relay, const Delivery& d, Inbox& out) { return assemble(std::move(relay), d, out); }
 
 std::vector<Inbox> inboxes_of(const Relay& relay) {
   std::vector<Inbox> out(relay.deliveries.size());

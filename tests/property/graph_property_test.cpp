@@ -101,6 +101,30 @@ RC_GTEST_PROP(LmstProperty, LinksAreNeighboursAndSorted, ()) {
   }
 }
 
+// local_mst_links builds its key matrix straight from the positions: it must keep exactly
+// the links of the forest minimum_spanning_forest gives for the local graph's edge list.
+// Twenty node sets per case: a reversed id tie-break shows in about one in 400.
+RC_GTEST_PROP(LmstProperty, LinksAreThoseOfTheLocalGraphsSpanningForest, ()) {
+  for (int round = 0; round < 20; ++round) {
+    const auto nodes = random_nodes();
+    const double range = proptest::one_of<double>({kRange, 500.0, 1e9});
+    for (const auto& self : nodes) {
+      std::vector<Node> nb;
+      for (const auto& o : nodes)
+        if (o.id != self.id && *rc::gen::inRange(0, 4) != 0) nb.push_back(o);  // any subset: in range or not
+      std::vector<Node> local{self};
+      local.insert(local.end(), nb.begin(), nb.end());
+      std::vector<int> expected;
+      for (const auto& [a, b] : minimum_spanning_forest(local, communication_edges(local, range))) {
+        if (a == self.id) expected.push_back(b);
+        if (b == self.id) expected.push_back(a);
+      }
+      std::sort(expected.begin(), expected.end());
+      RC_ASSERT(local_mst_links(self, nb, range) == expected);
+    }
+  }
+}
+
 RC_GTEST_PROP(GraphProperty, Lambda2PositiveIffConnected, ()) {
   const auto nodes = random_nodes();
   RC_PRE(nodes.size() >= 2u);

@@ -552,6 +552,32 @@ TEST(AssembleInbox, TheDeliveredSharesInOrderOrNothing) {
   EXPECT_TRUE(untouched.shares.empty());
 }
 
+TEST(AssembleInbox, FromAnRvalueRelayTheSameSharesMovedOutAndARefusalLeavesItWhole) {
+  Relay relay{4, {}, {}};
+  for (std::uint32_t src : {1u, 3u, 4u}) {
+    Share s;
+    s.src = src;
+    s.step = 4;
+    s.payload.assign(10 * src, static_cast<std::uint8_t>(src));
+    relay.shares.push_back(s);
+  }
+  relay.deliveries = {Delivery{2, SELF, {0, 2}}};
+  Inbox copied, moved, untouched;
+  ASSERT_EQ(assemble_inbox(relay, relay.deliveries[0], copied), RejectReason::Ok);
+  Relay bad = relay;
+  EXPECT_EQ(assemble_inbox(std::move(bad), Delivery{2, SELF, {0, 5}}, untouched), RejectReason::NotRelayed);
+  EXPECT_TRUE(untouched.shares.empty());
+  EXPECT_EQ(bad.shares[0].payload.size(), 10u) << "refused before anything was moved";
+  ASSERT_EQ(assemble_inbox(std::move(relay), relay.deliveries[0], moved), RejectReason::Ok);
+  ASSERT_EQ(moved.shares.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(moved.shares[i].src, copied.shares[i].src);
+    EXPECT_EQ(moved.shares[i].payload, copied.shares[i].payload);
+  }
+  EXPECT_TRUE(relay.shares[0].payload.empty()) << "moved, not copied";  // NOLINT(bugprone-use-after-move)
+  EXPECT_EQ(relay.shares[1].payload.size(), 30u) << "a share not named stays";
+}
+
 TEST(StepDriverInbox, InboxBeforeTheReadingIsKept) {
   Flying f;
   EXPECT_EQ(f.box(0), RejectReason::Ok);

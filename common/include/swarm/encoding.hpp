@@ -92,6 +92,8 @@ class NeighbourCopy {
  private:
   EncodingConfig cfg_;
   int bits_;
+  double step_ = 0;       // quantisation_step(q_max, bits): dequantise without a division per cell
+  float prior_value_ = 0; // dequantise of the prior map's code: a keyframe's base
   bool synced_ = false;
   bool complete_once_ = false;  // a keyframe was applied: h_ is some share's H
   std::uint32_t last_seq_ = 0;
@@ -104,6 +106,10 @@ class NeighbourCopy {
 namespace encoding_detail {
 /// LEB128: 7 bits per byte, low first, high bit = more. False past the end or > 3 bytes.
 inline bool read_varint(std::span<const std::uint8_t> p, std::size_t& pos, std::uint32_t& out) {
+  if (pos < p.size() && p[pos] < 0x80) {  // a gap under 128, nearly every one: no loop
+    out = p[pos++];
+    return true;
+  }
   out = 0;
   for (int i = 0; i < 3; ++i) {
     if (pos >= p.size()) return false;

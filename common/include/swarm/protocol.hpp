@@ -115,6 +115,9 @@ const Delivery* delivery_for(const Relay& relay, std::uint32_t dst);
 /// Duplicate when two named shares have one src; BadLink when one is the addressee's own.
 /// This is how an agent fuses only what was delivered to it.
 RejectReason assemble_inbox(const Relay& relay, const Delivery& d, Inbox& out);
+/// The same, moving the named shares out of `relay` (an agent's relay, used once; each
+/// index is named once, which check_message(Relay) guarantees); `d` may be one of its own.
+RejectReason assemble_inbox(Relay&& relay, const Delivery& d, Inbox& out);
 /// Every delivery's inbox, dst order (the embedded engine, tests).
 std::vector<Inbox> inboxes_of(const Relay& relay);
 /// A command and its fused map are one sample: refused as a whole.
