@@ -52,11 +52,26 @@ double quantisation_step(double q_max, int bits) {
   return q_max / max_code(bits);
 }
 
-std::int32_t quantise(double h, double q_max, int bits) {
-  const double step = quantisation_step(q_max, bits);
+namespace {
+/// std::lround (half away from zero) without the library call: truncate, then the exact
+/// fraction decides. Outside +-2^31 (and for NaN) std::lround itself.
+std::int64_t round_half_away(double x) {
+  if (!(std::abs(x) < 2147483648.0)) return std::lround(x);
+  const auto t = static_cast<std::int64_t>(x);
+  const double frac = x - static_cast<double>(t);  // exact for |x| < 2^52
+  return t + (frac >= 0.5) - (frac <= -0.5);
+}
+
+/// quantise with the step and the top code computed by the caller (once per map).
+std::int32_t quantise_with(double h, double q_max, double step, std::int32_t top) {
   const double clipped = std::clamp(h, -q_max, q_max);
-  const auto code = static_cast<std::int32_t>(std::lround(clipped / step));
-  return std::clamp(code, -max_code(bits), max_code(bits));  // q_max / step may round past the top
+  const auto code = static_cast<std::int32_t>(round_half_away(clipped / step));
+  return std::clamp(code, -top, top);  // q_max / step may round past the top
+}
+}  // namespace
+
+std::int32_t quantise(double h, double q_max, int bits) {
+  return quantise_with(h, q_max, quantisation_step(q_max, bits), max_code(bits));
 }
 
 float dequantise(std::int32_t code, double q_max, int bits) {
@@ -154,7 +169,10 @@ void ShareEncoder::encode(std::span<const float> h, Share& s) {
     default: break;
   }
   if (h.size() != codes_.size()) throw std::invalid_argument("ShareEncoder::encode: H of another grid");
-  for (std::size_t c = 0; c < h.size(); ++c) codes_[c] = static_cast<std::int16_t>(quantise(h[c], cfg_.q_max, bits_));
+  const double step = quantisation_step(cfg_.q_max, bits_);
+  const std::int32_t top = max_code(bits_);
+  for (std::size_t c = 0; c < h.size(); ++c)
+    codes_[c] = static_cast<std::int16_t>(quantise_with(h[c], cfg_.q_max, step, top));
   if (!is_delta(cfg_.kind)) {
     s.payload = encode_dense(codes_, bits_);
     return;

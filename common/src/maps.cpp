@@ -41,10 +41,16 @@ void fuse_consensus(std::span<const float> own_h, const std::vector<std::span<co
                     int team_size, double q_max, std::span<double> q_out) {
   const auto w = consensus_weights(static_cast<int>(neighbour_h.size()), team_size);
   const std::size_t n = q_out.size();
-  for (std::size_t c = 0; c < n; ++c) q_out[c] = w.self * own_h[c];
-  for (const auto& hj : neighbour_h)
-    for (std::size_t c = 0; c < n; ++c) q_out[c] += w.neighbour * hj[c];
-  for (std::size_t c = 0; c < n; ++c) q_out[c] = clamp_log_odds(q_out[c], q_max);
+  // In tiles of cells, so that a tile of Q stays in the L1 cache while every neighbour's
+  // map is added to it (a 100 x 100 Q is 80 KB); each cell's sum in the same order.
+  constexpr std::size_t kTile = 1024;
+  for (std::size_t begin = 0; begin < n; begin += kTile) {
+    const std::size_t end = std::min(n, begin + kTile);
+    for (std::size_t c = begin; c < end; ++c) q_out[c] = w.self * own_h[c];
+    for (const auto& hj : neighbour_h)
+      for (std::size_t c = begin; c < end; ++c) q_out[c] += w.neighbour * hj[c];
+    for (std::size_t c = begin; c < end; ++c) q_out[c] = clamp_log_odds(q_out[c], q_max);
+  }
 }
 
 void fuse_evidence(std::span<const float> own_h, std::span<const Observation> own_obs,

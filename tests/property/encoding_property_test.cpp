@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -25,6 +26,27 @@ RC_GTEST_PROP(EncodingProperty, QuantiserErrorIsAtMostHalfAStepInsideAndClipsOut
   const double float_eps = 1e-6 * q_max;  // the value travels as float
   if (std::abs(h) <= q_max) RC_ASSERT(std::abs(back - h) <= step / 2 + float_eps);
   else RC_ASSERT(std::abs(back - std::copysign(q_max, h)) <= float_eps);
+}
+
+// quantise rounds without std::lround (docs/PERFORMANCE.md): it must give std::lround's
+// code (half away from zero) for every value, exact halves and the clipping edges included.
+// With q_max = top / 16 the step is 1/16, so (k + 1/2) * step is an exact tie.
+RC_GTEST_PROP(EncodingProperty, QuantiserRoundsAsLroundHalfAwayFromZero, ()) {
+  const int bits = *rc::gen::element(8, 16);
+  const int top = (1 << (bits - 1)) - 1;
+  const double q_max = *rc::gen::element(1.0, 6.0, 6.35, 7.3, top / 16.0);
+  const double step = q_max / top;
+  const int k = *rc::gen::inRange(-top - 2, top + 2);
+  std::vector<double> hs{*rc::gen::inRange(-3'000'000, 3'000'001) / 1e6 * q_max};
+  double tie = (k + 0.5) * step;  // and its float neighbours, on both sides
+  for (int i = 0; i < 3; ++i) tie = std::nextafter(tie, -1e9);
+  for (int i = 0; i < 7; ++i, tie = std::nextafter(tie, 1e9)) hs.push_back(tie);
+  for (const double h : hs) {
+    const double clipped = std::min(std::max(h, -q_max), q_max);
+    const long rounded = std::lround(clipped / step);
+    const auto expected = static_cast<std::int32_t>(std::min<long>(std::max<long>(rounded, -top), top));
+    RC_ASSERT(quantise(h, q_max, bits) == expected);
+  }
 }
 
 RC_GTEST_PROP(EncodingProperty, DenseRoundTrip, ()) {
