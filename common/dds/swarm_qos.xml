@@ -9,11 +9,7 @@
   swarm_step_*   the lock-step path (sensor, share, relay, command, telemetry):
                  RELIABLE, VOLATILE, deep KEEP_LAST (never blocks a writer; the
                  protocol has at most one sample per agent and step in flight), short
-                 heartbeat so a lost fragment is repaired in ~100 ms, not 3 s. No
-                 heartbeat piggybacked on each sample: a reader would answer every one
-                 with an ACKNACK, a message and a wake-up each way per sample; the
-                 periodic heartbeat acknowledges a step's samples together (N = 64:
-                 +14 % steps/s, docs/PERFORMANCE.md "Heartbeats").
+                 heartbeat so a lost fragment is repaired in ~50 ms, not 3 s.
   swarm_state_*  mission and status: RELIABLE, TRANSIENT_LOCAL, so agents started
                  late (or restarted) get the mission and the world gets their READY.
   swarm_truth_*  ground truth for observers: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 16
@@ -61,10 +57,9 @@
           <max_blocking_time><sec>1</sec><nanosec>0</nanosec></max_blocking_time>
         </reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
       </times>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
