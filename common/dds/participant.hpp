@@ -73,7 +73,7 @@ inline constexpr const char* kTruthReader = "swarm_truth_reader";
 
 /// Shared-memory segment of a participant that keeps Fast DDS's builtin transports
 /// (UDPv4 + shared memory): the builtin segment is 512 KB, and a sample that finds no
-/// free buffer in it is lost and repaired only after a heartbeat (100 ms), which stalls
+/// free buffer in it is lost and repaired only after a heartbeat (50 ms), which stalls
 /// the lock-step loop when the world writes a relay of N maps in one step.
 /// `segment_bytes` > 512 KB replaces the builtin transports by the same two with that
 /// segment; $SWARM_SHM_SEGMENT_MB (0..1024, 0 = builtin) overrides it. A profile that
