@@ -91,11 +91,13 @@ secure_agent() {
   return "$rc"
 }
 
-# probe NAME CREDENTIAL_ARGS...: a swarm-spoof --probe for the whole mission (~5 s of steps)
+# probe NAME CREDENTIAL_ARGS...: a swarm-spoof --probe for the whole mission (~5 s of steps),
+# also when an agent's authentication never completed and secure_agent restarted it after
+# its 20 s wait: the mission then starts ~21 s late (a 9 s probe missed it, CI 2026-12-18).
 probe() {
   local name=$1
   shift
-  "$spoof" --domain "$domain" --world-id "$wid" --agents 4 --probe 9 --report "$work/probe-$name.json" "$@" \
+  "$spoof" --domain "$domain" --world-id "$wid" --agents 4 --probe 32 --report "$work/probe-$name.json" "$@" \
     >"$work/probe-$name.out" 2>&1 &
   pids+=($!)
 }
