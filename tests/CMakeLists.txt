@@ -33,6 +33,7 @@ add_executable(swarm_property_tests
   property/engine_property_test.cpp
   property/graph_property_test.cpp
   property/maps_property_test.cpp
+  property/metrics_property_test.cpp
 )
 target_link_libraries(swarm_property_tests PRIVATE swarm::engine rapidcheck rapidcheck_gtest GTest::gtest)
 gtest_discover_tests(swarm_property_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

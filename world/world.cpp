@@ -588,8 +588,9 @@ void World::metrics_row(const Admitted& in, const CommGraph& g, StepRecord& rec)
   row.step = step_;
   row.t = step_ * cfg_.time.dt_s;
   row.avg_uncertainty = global_average_uncertainty(eta);
-  row.deviation = uncertainty_deviation(eta);
-  row.deviation_literal = uncertainty_deviation_literal(eta);
+  const UncertaintyDeviations deviations = uncertainty_deviations(eta, row.avg_uncertainty);
+  row.deviation = deviations.per_cell;
+  row.deviation_literal = deviations.literal;
   row.coverage = aggregated_coverage(covered_);
   row.revisited_rate = global_revisited_rate(revisit);
   row.lambda2 = algebraic_connectivity(g.nodes, rec.edges);

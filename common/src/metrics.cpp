@@ -28,26 +28,37 @@ double aggregated_coverage(std::span<const std::uint8_t> covered) {
 }
 
 double uncertainty_deviation(const std::vector<std::vector<double>>& eta) {
-  if (eta.empty() || eta.front().empty()) return 0;
-  const std::size_t cells = eta.front().size();
-  const double agents = static_cast<double>(eta.size());
-  double sum = 0;
-  for (std::size_t c = 0; c < cells; ++c) {
-    double mean = 0;
-    for (const auto& map : eta) mean += map[c];
-    mean /= agents;
-    for (const auto& map : eta) sum += std::abs(map[c] - mean);
-  }
-  return sum / (agents * static_cast<double>(cells));
+  return uncertainty_deviations(eta, global_average_uncertainty(eta)).per_cell;
 }
 
 double uncertainty_deviation_literal(const std::vector<std::vector<double>>& eta) {
-  if (eta.empty() || eta.front().empty()) return 0;
-  const double mean = global_average_uncertainty(eta);
-  double sum = 0;
-  for (const auto& map : eta)
-    for (double e : map) sum += std::abs(e - mean);
-  return sum / (static_cast<double>(eta.size()) * static_cast<double>(eta.front().size()));
+  return uncertainty_deviations(eta, global_average_uncertainty(eta)).literal;
+}
+
+UncertaintyDeviations uncertainty_deviations(const std::vector<std::vector<double>>& eta, double mean) {
+  if (eta.empty() || eta.front().empty()) return {0, 0};
+  const std::size_t cells = eta.front().size(), maps = eta.size();
+  const double agents = static_cast<double>(maps);
+  double per_cell = 0, literal = 0;
+  // The per-cell sum runs cell by cell, the literal one map by map (its position: lm, lc);
+  // one loop steps both, so that their two chains of additions overlap.
+  std::size_t lm = 0, lc = 0;
+  const double* literal_map = eta[0].data();
+  for (std::size_t c = 0; c < cells; ++c) {
+    double cell_mean = 0;
+    for (const auto& map : eta) cell_mean += map[c];
+    cell_mean /= agents;
+    for (const auto& map : eta) {
+      per_cell += std::abs(map[c] - cell_mean);
+      literal += std::abs(literal_map[lc] - mean);
+      if (++lc == cells) {
+        lc = 0;
+        if (++lm < maps) literal_map = eta[lm].data();
+      }
+    }
+  }
+  const double terms = agents * static_cast<double>(cells);
+  return {per_cell / terms, literal / terms};
 }
 
 double min_pairwise_distance(std::span<const Vec2> positions) {

@@ -28,6 +28,13 @@ double aggregated_coverage(std::span<const std::uint8_t> covered);
 double uncertainty_deviation(const std::vector<std::vector<double>>& eta);
 /// (35) as printed, with the scalar global average, for comparison.
 double uncertainty_deviation_literal(const std::vector<std::vector<double>>& eta);
+/// Both forms of (35) in one pass over the maps, given `mean` = (33) of the same maps:
+/// the same values, bit for bit, as the two functions above (each sum keeps its order).
+struct UncertaintyDeviations {
+  double per_cell;  ///< uncertainty_deviation
+  double literal;   ///< uncertainty_deviation_literal
+};
+UncertaintyDeviations uncertainty_deviations(const std::vector<std::vector<double>>& eta, double mean);
 
 /// Minimum distance between any two UAVs (infinity with fewer than two).
 double min_pairwise_distance(std::span<const Vec2> positions);
