@@ -28,6 +28,9 @@ namespace {
 namespace wire = swarm::dds;  // the DDS side: participant, topics, conversions
 namespace idl = swarm::idl;
 constexpr double kCheckpointS = 0.1;  // run folder on disk at least this often (s of wall clock)
+// create_sensor_writers() waits at most this long (or half --wait-timeout), and this long
+// after the last share writer matched.
+constexpr double kSensorWritersLatestS = 10, kSensorWritersQuietS = 1;
 
 class WorldShell {
  public:
@@ -48,12 +51,9 @@ class WorldShell {
         status_w_(participant_, wire::topic::kStatus, wire::profile::kStateWriter, partition_, wake()),
         truth_w_(participant_, wire::topic::kGroundTruth, wire::profile::kTruthWriter, partition_, wake()),
         relay_w_(participant_, wire::topic::kRelay, wire::profile::kStepWriter, partition_, wake()) {
-    for (int id = 1; id <= world.config().team.size; ++id) {
-      sensor_w_.push_back(std::make_unique<SensorWriter>(participant_, wire::topic::sensor(id), wire::profile::kStepWriter,
-                                                         partition_, wake()));
-    }
-    // Readers last: their callbacks use everything above. Decoding and conversion run
-    // outside m_; the coordinator only under it (the loop thread uses it too).
+    // The per-agent sensor writers come later (create_sensor_writers). Readers last: their
+    // callbacks use everything above. Decoding and conversion run outside m_; the
+    // coordinator only under it (the loop thread uses it too).
     share_r_ = std::make_unique<ShareReader>(participant_, wire::topic::kShare, wire::profile::kStepReader, partition_,
         [this](idl::Share&& s, const auto& info) {
           const auto bytes = idl::Share::getCdrSerializedSize(s);
@@ -90,6 +90,7 @@ class WorldShell {
                coord_.world_id(), coord_.announcement().team_size);
     std::unique_lock<std::mutex> lock(m_);
     const double t0 = swarm::now_s();
+    create_sensor_writers(lock, t0);
     cv_.wait_until(lock, swarm::at_s(t0 + coord_.options().wait_timeout_s), [&] { return stop_ || coord_.ready_to_start(); });
     const double handshake_s = swarm::now_s() - t0;  // discovery (and authentication) of every agent
     if (stop_) coord_.abort("interrupted");
@@ -187,7 +188,8 @@ class WorldShell {
     return [this] { { std::lock_guard<std::mutex> lock(m_); } cv_.notify_all(); };
   }
   bool matched(int id, const swarm::PeerKey& k) const {
-    return sensor_w_[id - 1]->matched_with(k) && relay_w_.matched_with(k) &&
+    return static_cast<std::size_t>(id) <= sensor_w_.size() && sensor_w_[id - 1]->matched_with(k) &&
+           relay_w_.matched_with(k) &&
            share_r_->matched_with(k) &&
            command_r_->matched_with(k);
   }
@@ -197,6 +199,35 @@ class WorldShell {
       std::lock_guard<std::mutex> lock(m_);
       coord_.on_undecodable(kind, why, n);
     };
+  }
+  /// The per-agent sensor writers, once every agent's share writer matched, or when none
+  /// matched for kSensorWritersQuietS (agents started one by one), at the latest after
+  /// kSensorWritersLatestS (a missing agent does not keep the others from READY). An endpoint created after the agents matched is announced to them once; one
+  /// that exists when an agent joins is sent to it as history, and Fast DDS 2.9 follows
+  /// each such announcement with a heartbeat to every matched participant: at N = 64 the
+  /// 64 sensor writers made that N^2 x 64 messages, half of the start-up
+  /// (docs/PERFORMANCE.md "Lazy sensor writers").
+  void create_sensor_writers(std::unique_lock<std::mutex>& lock, double t0) {
+    const int n = coord_.announcement().team_size;
+    const double latest = t0 + std::min(coord_.options().wait_timeout_s / 2, kSensorWritersLatestS);
+    int matched = share_r_->matched();
+    double changed = swarm::now_s();  // when `matched` last changed: agents started one by one wait no longer
+    while (!stop_ && matched < n) {
+      const double now = swarm::now_s();
+      if (now >= latest || (matched > 0 && now - changed >= kSensorWritersQuietS)) break;
+      cv_.wait_until(lock, swarm::at_s(matched > 0 ? std::min(latest, changed + kSensorWritersQuietS) : latest));
+      if (const int m = share_r_->matched(); m != matched) matched = m, changed = swarm::now_s();
+    }
+    if (stop_) return;
+    lock.unlock();
+    std::vector<std::unique_ptr<SensorWriter>> writers;
+    for (int id = 1; id <= n; ++id)
+      writers.push_back(std::make_unique<SensorWriter>(participant_, wire::topic::sensor(id), wire::profile::kStepWriter,
+                                                       partition_, wake()));
+    lock.lock();
+    sensor_w_ = std::move(writers);  // matched() reads it under m_
+    log_->info("sensor writers created after {:.2f} s ({} of {} agents' share writers matched)", swarm::now_s() - t0,
+               matched, n);
   }
   /// --wait-observers: up to the rest of --wait-timeout for that many ground-truth readers
   /// (swarm/ground_truth is VOLATILE: a reader matched after step k never gets step k).
@@ -253,7 +284,7 @@ class WorldShell {
   wire::Writer<idl::Status, idl::StatusPubSubType> status_w_;
   wire::Writer<idl::GroundTruth, idl::GroundTruthPubSubType> truth_w_;
   wire::Writer<idl::Relay, idl::RelayPubSubType> relay_w_;
-  std::vector<std::unique_ptr<SensorWriter>> sensor_w_;
+  std::vector<std::unique_ptr<SensorWriter>> sensor_w_;  // by id - 1; set once, under m_, before step 0
   std::unique_ptr<ShareReader> share_r_;
   std::unique_ptr<CommandReader> command_r_;
   std::unique_ptr<StatusReader> status_r_;

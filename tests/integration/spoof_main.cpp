@@ -280,10 +280,12 @@ void run_preempter(int domain, const std::string& wid, int id, double timeout) {
   Observer obs(node, sh, wid);
   Closer closer{node};
   if (!obs.await_mission(timeout)) return;
+  // Matching wakes the wait below (the world creates its sensor writers late).
   R<idl::SensorReading, idl::SensorReadingPubSubType> sensor(node, dds::topic::sensor(id), dds::profile::kStepReader,
-                                                            dds::mission_partition(wid), [](auto&&, const auto&) {});
+                                                            dds::mission_partition(wid), [](auto&&, const auto&) {},
+                                                            sh.wake());
   R<idl::Relay, idl::RelayPubSubType> relay(node, dds::topic::kRelay, dds::profile::kStepReader,
-                                            dds::mission_partition(wid), [](auto&&, const auto&) {});
+                                            dds::mission_partition(wid), [](auto&&, const auto&) {}, sh.wake());
   StepWriters out(node, sh, wid);
   Closer closer2{node};
   const auto w = *sh.world;
