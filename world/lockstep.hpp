@@ -7,6 +7,7 @@
 // feed it by hand with a fake clock.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -34,6 +35,30 @@ struct Admission {
   RejectReason reason = RejectReason::Ok;
   bool phase_complete = false;  ///< the last expected sample of the phase arrived: wake the loop
   bool accepted() const { return reason == RejectReason::Ok; }
+};
+
+/// When swarm-world creates its per-agent sensor writers (docs/DDS.md "Protocol as
+/// implemented"). A writer that exists when an agent joins reaches it as discovery
+/// history, which Fast DDS 2.9 follows with a heartbeat to every matched participant, so
+/// these N writers come once the agents have joined: when every agent's share writer
+/// matched, when that count has not grown for `quiet_s` (agents started one by one), and
+/// at the latest at `latest`.
+class SensorWriterTiming {
+ public:
+  SensorWriterTiming(int team_size, double now, double latest, double quiet_s = 1.0)
+      : team_size_(team_size), latest_(latest), quiet_s_(quiet_s), changed_(now) {}
+  /// `matched`: the share writers matched now. Whether to create the writers now.
+  bool due(int matched, double now) {
+    if (matched != matched_) matched_ = matched, changed_ = now;
+    return matched_ >= team_size_ || now >= latest_ || (matched_ > 0 && now - changed_ >= quiet_s_);
+  }
+  /// When to ask again at the latest (a change of the count is to be asked about at once).
+  double next_check() const { return matched_ > 0 ? std::min(latest_, changed_ + quiet_s_) : latest_; }
+
+ private:
+  int team_size_;
+  double latest_, quiet_s_, changed_;
+  int matched_ = 0;
 };
 
 class LockstepCoordinator {

@@ -29,7 +29,7 @@ namespace wire = swarm::dds;  // the DDS side: participant, topics, conversions
 namespace idl = swarm::idl;
 constexpr double kCheckpointS = 0.1;  // run folder on disk at least this often (s of wall clock)
 // create_sensor_writers() waits at most this long (or half --wait-timeout), and this long
-// after the last share writer matched.
+// after the last share writer matched (swarm::SensorWriterTiming).
 constexpr double kSensorWritersLatestS = 10, kSensorWritersQuietS = 1;
 
 class WorldShell {
@@ -200,23 +200,17 @@ class WorldShell {
       coord_.on_undecodable(kind, why, n);
     };
   }
-  /// The per-agent sensor writers, once every agent's share writer matched, or when none
-  /// matched for kSensorWritersQuietS (agents started one by one), at the latest after
-  /// kSensorWritersLatestS (a missing agent does not keep the others from READY). An endpoint created after the agents matched is announced to them once; one
-  /// that exists when an agent joins is sent to it as history, and Fast DDS 2.9 follows
-  /// each such announcement with a heartbeat to every matched participant: at N = 64 the
-  /// 64 sensor writers made that N^2 x 64 messages, half of the start-up
-  /// (docs/PERFORMANCE.md "Lazy sensor writers").
+  /// The per-agent sensor writers, once the agents have joined (swarm::SensorWriterTiming:
+  /// at N = 64 the writers that existed when the agents joined cost N^2 x 64 discovery
+  /// messages, half of the start-up; docs/PERFORMANCE.md "Lazy sensor writers").
   void create_sensor_writers(std::unique_lock<std::mutex>& lock, double t0) {
     const int n = coord_.announcement().team_size;
     const double latest = t0 + std::min(coord_.options().wait_timeout_s / 2, kSensorWritersLatestS);
+    swarm::SensorWriterTiming timing(n, t0, latest, kSensorWritersQuietS);
     int matched = share_r_->matched();
-    double changed = swarm::now_s();  // when `matched` last changed: agents started one by one wait no longer
-    while (!stop_ && matched < n) {
-      const double now = swarm::now_s();
-      if (now >= latest || (matched > 0 && now - changed >= kSensorWritersQuietS)) break;
-      cv_.wait_until(lock, swarm::at_s(matched > 0 ? std::min(latest, changed + kSensorWritersQuietS) : latest));
-      if (const int m = share_r_->matched(); m != matched) matched = m, changed = swarm::now_s();
+    while (!stop_ && !timing.due(matched, swarm::now_s())) {
+      cv_.wait_until(lock, swarm::at_s(timing.next_check()));
+      matched = share_r_->matched();
     }
     if (stop_) return;
     lock.unlock();

@@ -133,6 +133,35 @@ struct Rig {
 
 // ---------------------------------------------------------------- handshake
 
+// The world's sensor writers come once the agents have joined (docs/DDS.md).
+TEST(SensorWriterTiming, DueWhenEveryShareWriterMatched) {
+  SensorWriterTiming t(4, 100.0, 110.0, 1.0);
+  EXPECT_FALSE(t.due(0, 100.0));
+  EXPECT_DOUBLE_EQ(t.next_check(), 110.0);  // nothing matched: only the latest time
+  EXPECT_FALSE(t.due(2, 100.2));
+  EXPECT_DOUBLE_EQ(t.next_check(), 101.2);  // 1 s after the count last grew
+  EXPECT_FALSE(t.due(3, 100.9));
+  EXPECT_DOUBLE_EQ(t.next_check(), 101.9);
+  EXPECT_TRUE(t.due(4, 101.0));             // every agent: at once
+}
+
+TEST(SensorWriterTiming, DueAfterTheQuietTimeWhenAgentsComeOneByOne) {
+  SensorWriterTiming t(4, 0.0, 10.0, 1.0);
+  EXPECT_FALSE(t.due(1, 0.5));
+  EXPECT_FALSE(t.due(1, 1.49));
+  EXPECT_TRUE(t.due(1, 1.5));  // no new share writer for 1 s
+}
+
+TEST(SensorWriterTiming, DueAtTheLatestWhileTheCountKeepsGrowingOrStaysZero) {
+  SensorWriterTiming growing(64, 0.0, 10.0, 1.0);
+  for (int k = 1; k < 20; ++k) EXPECT_FALSE(growing.due(k, 0.5 * k)) << k;  // one more every 0.5 s
+  EXPECT_DOUBLE_EQ(growing.next_check(), 10.0);                              // min(latest, 9.5 + 1)
+  EXPECT_TRUE(growing.due(20, 10.0));
+  SensorWriterTiming none(4, 0.0, 10.0, 1.0);
+  EXPECT_FALSE(none.due(0, 9.99));  // no quiet rule without a single agent
+  EXPECT_TRUE(none.due(0, 10.0));
+}
+
 TEST(LockstepHandshake, AnnouncementAndWaitingStatusDescribeTheMission) {
   Rig r;
   const auto& a = r.co.announcement();
