@@ -45,7 +45,7 @@ struct Admission {
 /// at the latest at `latest`.
 class SensorWriterTiming {
  public:
-  SensorWriterTiming(int team_size, double now, double latest, double quiet_s = 1.0)
+  SensorWriterTiming(int team_size, double now, double latest, double quiet_s)
       : team_size_(team_size), latest_(latest), quiet_s_(quiet_s), changed_(now) {}
   /// `matched`: the share writers matched now. Whether to create the writers now.
   bool due(int matched, double now) {
