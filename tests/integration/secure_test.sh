@@ -42,7 +42,7 @@ keys=$work/keys
 # probes act during the mission), started 0.15 s apart as run_mission.sh --secure does
 # (docs/DEPLOYMENT.md, pitfalls), then one probe per PROBE ARGS word list separated by
 # "--"; waits for every process, then compares with swarm-sim.
-secure_mission() {
+run_secure_mission() {
   local wid=$1
   shift
   "$bin/world/swarm-world" "$scenario" --domain "$domain" --world-id "$wid" --secure "$keys" --pace 0.004 \
@@ -73,6 +73,36 @@ secure_mission() {
   ((world_rc == 0)) || { cat "$work/world.out"; fail "swarm-world exited with $world_rc (see $work/dds/world.log)"; }
   "$sim" "$scenario" --out "$work/sim" --quiet || fail "swarm-sim failed"
   "$here/../compare_runs.sh" "$work/dds" "$work/sim" || fail "the secure run differs from swarm-sim"
+}
+
+# secure_mission WID [PROBE ARGS]...: run_secure_mission, once more when a probe with
+# credentials never heard the world's mission (TRANSIENT_LOCAL, readable with any of the
+# test's credentials): its authentication with the world did not complete, the Fast DDS
+# 2.9 case secure_agent restarts agents for (docs/DEPLOYMENT.md "DDS Security"). A
+# permission fault fails both runs alike.
+secure_mission() {
+  local try name word credentialed unheard
+  for try in 1 2; do
+    run_secure_mission "$@"
+    unheard=()
+    name="" credentialed=0
+    for word in "${@:2}" --; do
+      if [[ $word == -- ]]; then
+        ((credentialed)) && [[ $(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["received"].get("swarm/mission", 0))' \
+          "$work/probe-$name.json" 2>/dev/null) == 0 ]] && unheard+=("$name")
+        name="" credentialed=0
+      elif [[ -z $name ]]; then
+        name=$word
+      elif [[ $word == --secure ]]; then
+        credentialed=1
+      fi
+    done
+    ((${#unheard[@]} == 0)) && return 0
+    ((try == 2)) && return 0  # the checks that follow name what the probe missed
+    echo "probe(s) ${unheard[*]} never heard the world (authentication not completed): the mission once more" >&2
+    rm -rf "${work:?}/dds" "$work/sim" "$work/logs" "$work"/probe-*
+    pids=()
+  done
 }
 
 # secure_agent ID WID: swarm-agent --secure, started again (at most 3 times) when it exits 1
